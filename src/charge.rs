@@ -1,0 +1,56 @@
+//! Activation charge, eq. 1: ACh(t+1) = ACh(t) + Cu * spike - CL, floored at 0.
+//!
+//! The floor is Fig. 3's: the charge decays to zero and no lower. The leak is subtractive,
+//! so a neuron that fires faster than 1000 * CL / Cu Hz gains charge without bound; the
+//! charge therefore saturates at `bounds::CHARGE`, far above what a 3-minute run reaches.
+
+use crate::config::bounds;
+
+/// One neuron's charge update (eq. 1). `spiked` is 0 or 1.
+#[inline]
+pub fn update(charge: f32, spiked: f32, charge_unit: f32, leak: f32) -> f32 {
+    (charge + charge_unit * spiked - leak).clamp(0.0, bounds::CHARGE)
+}
+
+/// Applies eq. 1 to every neuron; `spiked[i]` is 1.0 for the neurons that fired this step.
+/// Returns the highest charge after the update.
+pub fn update_all(charges: &mut [f32], spiked: &[f32], charge_unit: f32, leak: f32) -> f32 {
+    let mut peak = 0.0f32;
+    for (c, &s) in charges.iter_mut().zip(spiked) {
+        *c = update(*c, s, charge_unit, leak);
+        peak = peak.max(*c);
+    }
+    peak
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq1_by_hand() {
+        // A spike adds Cu = 30, then the leak of 1 is taken away: 10 + 30 - 1 = 39.
+        assert_eq!(update(10.0, 1.0, 30.0, 1.0), 39.0);
+        // No spike: 10 - 3 = 7.
+        assert_eq!(update(10.0, 0.0, 30.0, 3.0), 7.0);
+        // The floor at 0 (Fig. 3).
+        assert_eq!(update(2.0, 0.0, 30.0, 3.0), 0.0);
+        // The floor applies to the whole expression: 0 + 30 - 3 = 27, not max(0, 0 - 3) + 30.
+        assert_eq!(update(0.0, 1.0, 30.0, 3.0), 27.0);
+        // L0: no leak, charge only grows.
+        assert_eq!(update(1e5, 1.0, 30.0, 0.0), 1e5 + 30.0);
+    }
+
+    #[test]
+    fn saturates_far_above_a_three_minute_run() {
+        assert_eq!(update(bounds::CHARGE, 1.0, 30.0, 0.0), bounds::CHARGE);
+        assert!(bounds::CHARGE >= 100.0 * 1e5);
+    }
+
+    #[test]
+    fn update_all_matches_update() {
+        let mut c = [0.0, 5.0, 40.0];
+        update_all(&mut c, &[1.0, 0.0, 1.0], 30.0, 2.0);
+        assert_eq!(c, [28.0, 3.0, 68.0]);
+    }
+}

@@ -1,0 +1,168 @@
+//! Every constant and default of the model, each with its source.
+//!
+//! "Paper" means a value fixed by Baraglia, Nagai and Asada; "chosen" means the
+//! paper leaves it open and this crate picks it (see `PAPER-NOTES.md` for the
+//! readings of the paper's contradictions). A chosen value lives here once and
+//! nowhere else, so it can be found, changed and cited.
+
+use crate::schedule::{ClSetting, LrSetting};
+
+/// Paper, eq. 2-4: the fixed learning rate eta.
+pub const ETA: f32 = 0.01;
+/// Paper, eq. 1: the charge unit Cu added to a neuron's activation charge when it spikes (30 mV).
+pub const CHARGE_UNIT: f32 = 30.0;
+/// Paper, Sec. III.B: "the inhibitory/excitatory ratio is 60%". Read literally as
+/// inhibitory : excitatory = 0.6, so 56 of 150 neurons are inhibitory. The other reading
+/// (60 % of the neurons inhibitory) is `inhibitory_ratio = 1.5`.
+pub const INHIBITORY_RATIO: f32 = 0.6;
+/// Paper, Sec. IV: learning lasts about 3 minutes. At one step per millisecond that is
+/// 180,000 steps, used as `tf` in the R3/R4/L3/L4 schedules.
+pub const FINAL_LEARNING_STEP: u32 = 180_000;
+
+/// Chosen: the spectral radius the recurrent weight matrix is scaled to (Sec. II.A says the
+/// matrix is scaled by its eigenvalue, not to what). 1.0 is the edge-of-stability value
+/// reservoir-computing practice starts from.
+pub const SPECTRAL_RADIUS: f32 = 1.0;
+/// Chosen: current (in the Izhikevich model's units) injected per unit of the
+/// spectrally-scaled recurrent weight. The scaled weights are of order 0.2, far too small
+/// to move an Izhikevich neuron; with 20 a single excitatory spike gives about 4 units,
+/// close to the 6 of Izhikevich's own spnet network, so the reservoir has recurrent
+/// dynamics without running away.
+pub const RECURRENT_GAIN: f32 = 20.0;
+/// Chosen: current per unit of input weight per unit of STO. The simulator feeds STO as a
+/// closing speed in pixels per second; hand speeds peak at a few hundred px/s, so with
+/// weights of 0.5 on average a reach drives its connected neurons with roughly 5-15
+/// units, above the ~4 an RS neuron needs to fire.
+pub const INPUT_GAIN: f32 = 0.05;
+/// Chosen: initial readout weights are uniform in [-READOUT_INIT, +READOUT_INIT].
+/// Small and of both signs, so that the outputs start mixed and AllNeg has something to
+/// correct (PAPER-NOTES: "initial W_o random in a small range").
+pub const READOUT_INIT: f32 = 0.1;
+
+/// Chosen: number of recurrent synapses each neuron sends (fixed out-degree, as in
+/// Izhikevich's spnet; the mean in-degree is the same).
+pub const FAN_OUT: usize = 16;
+/// Chosen: number of reservoir neurons each input channel (object) connects to.
+pub const INPUT_FAN_OUT: usize = 32;
+
+/// Izhikevich 2003: spike peak; a neuron whose v reaches it fires and is reset.
+pub const V_PEAK: f32 = 30.0;
+/// Izhikevich 2003: resting state used at init (v = c = -65 mV, u = b * v).
+pub const V_REST: f32 = -65.0;
+
+/// Izhikevich 2003 parameters of one neuron type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NeuronParams {
+    pub a: f32,
+    pub b: f32,
+    pub c: f32,
+    pub d: f32,
+}
+
+/// Izhikevich 2003, regular spiking (RS): the excitatory type.
+pub const EXCITATORY: NeuronParams = NeuronParams {
+    a: 0.02,
+    b: 0.2,
+    c: -65.0,
+    d: 8.0,
+};
+/// Izhikevich 2003, fast spiking (FS): the inhibitory type.
+pub const INHIBITORY: NeuronParams = NeuronParams {
+    a: 0.1,
+    b: 0.2,
+    c: -65.0,
+    d: 2.0,
+};
+
+/// Saturation bounds. None of them is reached by a paper-faithful 3-minute run; they exist
+/// so that any input, however extreme, leaves a finite state (see the reliability section
+/// of the README).
+pub mod bounds {
+    /// Total input current of a neuron is clamped to +-CURRENT (normal currents are < 50).
+    pub const CURRENT: f32 = 1.0e4;
+    /// v is floored here after integration; only currents far beyond normal reach it.
+    pub const V_FLOOR: f32 = -1.0e3;
+    /// The recovery variable u is clamped to +-U.
+    pub const U: f32 = 1.0e4;
+    /// Activation charge saturates here. The subtractive leak lets a fast-firing neuron's
+    /// charge grow without limit; 3-minute runs were seen near 1e5.
+    pub const CHARGE: f32 = 1.6e7;
+    /// Readout weights saturate at +-READOUT (3-minute runs were seen near 1e3).
+    pub const READOUT: f32 = 1.0e6;
+    /// STO inputs are clamped to +-INPUT before they become current.
+    pub const INPUT: f32 = 1.0e6;
+    /// Outputs saturate at +-OUTPUT, to stay finite between rewards.
+    pub const OUTPUT: f32 = 1.0e30;
+}
+
+/// The configuration of one network. `Config::default()` is the paper-faithful default for
+/// two objects; change `n_objects`, `seed` and the settings for your task.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    /// Objects in the scene: the number of inputs and of outputs (1..=M).
+    pub n_objects: usize,
+    /// Seed of every random draw at init (connectivity, weights, initial readout).
+    pub seed: u64,
+    /// The learning-rate setting of Table I.
+    pub lr: LrSetting,
+    /// The charge-leak setting of Table I.
+    pub cl: ClSetting,
+    /// tf of Table I: the final learning step.
+    pub tf: u32,
+    pub eta: f32,
+    pub charge_unit: f32,
+    pub inhibitory_ratio: f32,
+    pub spectral_radius: f32,
+    pub recurrent_gain: f32,
+    pub input_gain: f32,
+    pub readout_init: f32,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            n_objects: 2,
+            seed: 1,
+            lr: LrSetting::R6,
+            cl: ClSetting::L6,
+            tf: FINAL_LEARNING_STEP,
+            eta: ETA,
+            charge_unit: CHARGE_UNIT,
+            inhibitory_ratio: INHIBITORY_RATIO,
+            spectral_radius: SPECTRAL_RADIUS,
+            recurrent_gain: RECURRENT_GAIN,
+            input_gain: INPUT_GAIN,
+            readout_init: READOUT_INIT,
+        }
+    }
+}
+
+impl Config {
+    /// Checks every field; `max_objects` is the capacity of the network being built.
+    pub fn validate(&self, max_objects: usize) -> Result<(), crate::Error> {
+        let finite_in = |x: f32, lo: f32, hi: f32| x.is_finite() && x >= lo && x <= hi;
+        let ok = self.n_objects >= 1
+            && self.n_objects <= max_objects
+            && self.tf >= 1
+            && finite_in(self.eta, 0.0, 1.0e3)
+            && finite_in(self.charge_unit, 0.0, 1.0e4)
+            && finite_in(self.inhibitory_ratio, 0.0, 1.0e3)
+            && finite_in(self.spectral_radius, 0.0, 1.0e3)
+            && finite_in(self.recurrent_gain, 0.0, 1.0e4)
+            && finite_in(self.input_gain, -1.0e4, 1.0e4)
+            && finite_in(self.readout_init, 0.0, 1.0e3);
+        if ok {
+            Ok(())
+        } else {
+            Err(crate::Error::Config)
+        }
+    }
+
+    /// Number of inhibitory neurons among `n`, from the inhibitory : excitatory ratio.
+    pub fn inhibitory_count(&self, n: usize) -> usize {
+        let r = self.inhibitory_ratio;
+        let share = r / (1.0 + r);
+        let count = libm::roundf(share * n as f32);
+        (count as usize).min(n)
+    }
+}

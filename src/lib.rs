@@ -1,0 +1,68 @@
+//! # alsm: the adaptive Liquid State Machine
+//!
+//! A `no_std`, allocation-free implementation of the aLSM of Baraglia, Nagai and Asada,
+//! "Action Understanding using an Adaptive Liquid State Machine based on Environmental
+//! Ambiguity": a reservoir of Izhikevich spiking neurons whose readout learns online from
+//! reward, with a learning rate and a charge leak that can follow how ambiguous the scene is.
+//!
+//! The layers, in the order data flows through one step:
+//! 1. [`reservoir`]: the fixed, seeded connectivity. Inputs (one STO value per object) and the
+//!    previous step's spikes become input currents.
+//! 2. [`neuron`]: the Izhikevich population integrates the currents and fires.
+//! 3. [`charge`]: each spike adds to its neuron's activation charge, which leaks (eq. 1).
+//! 4. [`readout`]: the outputs accumulate the readout weights of the neurons that fired
+//!    (eq. 8); a reward moves the weights along the charge (eq. 2-4).
+//! 5. [`ambiguity`] and [`schedule`]: Omega (eq. 5-6) of the inputs and outputs drives the
+//!    adaptive settings of Table I.
+//! 6. [`network`]: [`Network`] ties them together into `step`, `reward` and `predict`.
+//! 7. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code.
+//!
+//! Every constant, and whether the paper fixes it or this crate chose it, is in [`config`].
+//!
+//! ```
+//! use alsm::{Config, Network, Reward};
+//! let mut net = alsm::DefaultNetwork::new(&Config::default()).unwrap();
+//! net.set_target(Some(0)).unwrap();
+//! for _ in 0..500 {
+//!     net.step(&[300.0, -100.0]).unwrap(); // the hand closes on object 0
+//! }
+//! let kind: Reward = net.reward_auto(0).unwrap();
+//! let p = net.predict();
+//! assert!(p.object < 2 && (0.0..=100.0).contains(&p.ambiguity));
+//! # let _ = kind;
+//! ```
+#![no_std]
+#![deny(unsafe_code)]
+
+pub mod ambiguity;
+pub mod charge;
+pub mod config;
+pub mod ffi;
+pub mod network;
+pub mod neuron;
+pub mod readout;
+pub mod reservoir;
+pub mod schedule;
+
+pub use config::Config;
+pub use network::{Network, Prediction, Stats};
+pub use readout::Reward;
+pub use schedule::{ClSetting, LrSetting};
+
+/// The paper's network: 150 neurons, and up to 8 objects (the C ABI's configuration).
+pub type DefaultNetwork = Network<150, 8>;
+
+/// Why a call was refused. A refused call changes nothing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Error {
+    /// A configuration value is out of range, or the sizes cannot be built.
+    Config,
+    /// A slice's length differs from the number of objects in use.
+    Length,
+    /// An input is NaN or infinite.
+    NonFinite,
+    /// An object index is out of range.
+    ObjectRange,
+    /// An argument is not one of the values allowed (e.g. an unknown reward kind).
+    InvalidArgument,
+}

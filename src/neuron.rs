@@ -1,0 +1,149 @@
+//! The Izhikevich (2003) neuron population, as a structure of arrays.
+//!
+//! Integration scheme (identical on every target): one step is 1 ms.
+//! 1. v += 0.5 (0.04 v^2 + 5 v + 140 - u + I), twice (two 0.5 ms half-steps, as in
+//!    Izhikevich's own code, for numerical stability);
+//! 2. u += a (b v - u), with the v of step 1;
+//! 3. if v >= 30 mV the neuron fires: v = c, u += d.
+//!
+//! Izhikevich's MATLAB code detects and resets at the start of the next step; doing it at the
+//! end of the same step gives the same trajectory with the spike reported one step sooner,
+//! so that a spike reaches the charge and the output in the step whose input caused it.
+//!
+//! Neurons `0..n_exc` are excitatory (RS) and `n_exc..N` inhibitory (FS), so each block runs
+//! with constant parameters and nothing per neuron is stored but v and u.
+//!
+//! Saturation (see `config::bounds`): I is clamped, v is floored after integration and u is
+//! clamped, so that any finite input leaves a finite state. Normal dynamics never reach them.
+
+use crate::config::{bounds, NeuronParams, V_PEAK, V_REST};
+
+/// v and u of N neurons.
+#[derive(Clone, Debug, PartialEq)]
+#[repr(C)]
+pub struct Population<const N: usize> {
+    pub v: [f32; N],
+    pub u: [f32; N],
+}
+
+impl<const N: usize> Population<N> {
+    /// Every neuron at rest: v = -65, u = b v.
+    pub fn at_rest(exc: &NeuronParams, inh: &NeuronParams, n_exc: usize) -> Self {
+        let mut p = Population {
+            v: [V_REST; N],
+            u: [0.0; N],
+        };
+        for (i, u) in p.u.iter_mut().enumerate() {
+            let b = if i < n_exc { exc.b } else { inh.b };
+            *u = b * V_REST;
+        }
+        p
+    }
+
+    /// Advances every neuron by one step with input currents `current`. Writes 1.0 into
+    /// `spiked[i]` for each neuron that fired (0.0 otherwise) and calls `on_spike(i)` for
+    /// each, in index order.
+    pub fn step(
+        &mut self,
+        current: &[f32; N],
+        n_exc: usize,
+        exc: &NeuronParams,
+        inh: &NeuronParams,
+        spiked: &mut [f32; N],
+        mut on_spike: impl FnMut(usize),
+    ) {
+        let n_exc = n_exc.min(N);
+        for i in 0..N {
+            // The split at n_exc is a compile-time-free branch the predictor always gets right.
+            let p = if i < n_exc { exc } else { inh };
+            let (fired, v, u) = izhikevich(self.v[i], self.u[i], current[i], p);
+            self.v[i] = v;
+            self.u[i] = u;
+            spiked[i] = if fired { 1.0 } else { 0.0 };
+            if fired {
+                on_spike(i);
+            }
+        }
+    }
+}
+
+/// One step of one neuron: returns (fired, v, u).
+#[inline]
+pub fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (bool, f32, f32) {
+    let i = current.clamp(-bounds::CURRENT, bounds::CURRENT);
+    let mut v = v;
+    v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
+    v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
+    let mut u = u + p.a * (p.b * v - u);
+    let fired = v >= V_PEAK;
+    if fired {
+        v = p.c;
+        u += p.d;
+    }
+    (fired, v.max(bounds::V_FLOOR), u.clamp(-bounds::U, bounds::U))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{EXCITATORY, INHIBITORY};
+
+    #[test]
+    fn one_step_by_hand() {
+        // RS neuron at v = -65, u = -13, I = 10.
+        // half-step 1: 0.04*4225 - 325 + 140 + 13 + 10 = 169 - 162 = 7 -> v = -65 + 3.5 = -61.5
+        // half-step 2: 0.04*3782.25 = 151.29; 151.29 - 307.5 + 140 + 13 + 10 = 6.79 -> v = -58.105
+        // u: -13 + 0.02 * (0.2 * -58.105 + 13) = -13 + 0.02 * 1.379 = -12.97242
+        let (fired, v, u) = izhikevich(-65.0, -13.0, 10.0, &EXCITATORY);
+        assert!(!fired);
+        assert!((v - -58.105).abs() < 1e-4, "v = {v}");
+        assert!((u - -12.97242).abs() < 1e-5, "u = {u}");
+    }
+
+    #[test]
+    fn spike_resets_v_and_bumps_u() {
+        // From v = 25 the quadratic term carries v past 30 within the step.
+        let (fired, v, u) = izhikevich(25.0, -10.0, 0.0, &EXCITATORY);
+        assert!(fired);
+        assert_eq!(v, EXCITATORY.c);
+        // u was updated with the pre-reset v, then bumped by d = 8.
+        assert!(u > -10.0 + 8.0);
+        let (fired, v, _) = izhikevich(25.0, -10.0, 0.0, &INHIBITORY);
+        assert!(fired && v == INHIBITORY.c);
+    }
+
+    #[test]
+    fn rest_is_a_fixed_point_without_input() {
+        // An RS neuron at rest with no input stays below threshold for a second.
+        let mut p = Population::<2>::at_rest(&EXCITATORY, &INHIBITORY, 1);
+        let mut spiked = [0.0; 2];
+        let mut count = 0;
+        for _ in 0..1000 {
+            p.step(&[0.0; 2], 1, &EXCITATORY, &INHIBITORY, &mut spiked, |_| count += 1);
+        }
+        assert_eq!(count, 0);
+    }
+
+    #[test]
+    fn tonic_current_gives_regular_spiking() {
+        // Izhikevich's RS neuron under I = 10 fires tonically, at a few tens of Hz.
+        let mut p = Population::<1>::at_rest(&EXCITATORY, &INHIBITORY, 1);
+        let mut spiked = [0.0; 1];
+        let mut count = 0;
+        for _ in 0..1000 {
+            p.step(&[10.0], 1, &EXCITATORY, &INHIBITORY, &mut spiked, |_| count += 1);
+        }
+        assert!((5..=60).contains(&count), "{count} spikes in 1 s");
+    }
+
+    #[test]
+    fn extreme_currents_leave_a_finite_state() {
+        let mut p = Population::<2>::at_rest(&EXCITATORY, &INHIBITORY, 1);
+        let mut spiked = [0.0; 2];
+        for k in 0..2000 {
+            let i = if k % 3 == 0 { f32::MAX } else { -f32::MAX };
+            p.step(&[i, -i], 1, &EXCITATORY, &INHIBITORY, &mut spiked, |_| {});
+            assert!(p.v.iter().chain(&p.u).all(|x| x.is_finite()));
+        }
+    }
+}

@@ -1,0 +1,277 @@
+//! The fixed reservoir: seeded connectivity, spectral-radius scaling and spike propagation.
+//!
+//! Every draw comes from one `Xoshiro128PlusPlus` stream seeded with the caller's seed, in a
+//! fixed order (recurrent synapses neuron by neuron, then the input synapses channel by
+//! channel, then the initial readout), using only integer operations. The same seed
+//! therefore gives the same network, bit for bit, on every target.
+//!
+//! Weights are drawn as one of the 65,536 levels q of [0, 1] (w = q / 65535): a resolution of
+//! 1.5e-5, far finer than anything the model is sensitive to. Holding them as 16-bit levels
+//! halves their memory, and it lets spike propagation add integers, whose sum does not depend
+//! on the order of the additions; the scale to current is applied once per neuron.
+//! Weights leaving an inhibitory neuron are negative (Dale's law).
+
+use rand_core::Rng;
+use rand_xoshiro::Xoshiro128PlusPlus;
+
+/// Largest weight level: q / WEIGHT_LEVELS is the weight in [0, 1].
+pub const WEIGHT_LEVELS: f32 = 65535.0;
+/// Power iterations discarded before the spectral radius is measured.
+const POWER_BURN_IN: usize = 64;
+/// Power iterations over which the growth rate is averaged.
+const POWER_ITERATIONS: usize = 512;
+
+/// The fixed synapses of N neurons (F recurrent synapses each) and M input channels (FI
+/// synapses each).
+#[derive(Clone, Debug, PartialEq)]
+#[repr(C)]
+pub struct Reservoir<const N: usize, const M: usize, const F: usize, const FI: usize> {
+    /// targets[j][k]: the neuron that synapse k of neuron j projects to.
+    pub targets: [[u16; F]; N],
+    /// weights[j][k]: its weight level q (weight q / 65535, negative if j is inhibitory).
+    pub weights: [[u16; F]; N],
+    pub input_targets: [[u16; FI]; M],
+    pub input_weights: [[u16; FI]; M],
+    /// Neurons 0..n_exc are excitatory.
+    pub n_exc: u32,
+    /// Spectral radius of the unscaled recurrent matrix (weights q / 65535), as estimated.
+    pub raw_spectral_radius: f32,
+    /// Current per recurrent weight level: gain * (target radius / raw radius) / 65535.
+    pub recurrent_scale: f32,
+    /// Current per input weight level and unit of input: gain / 65535.
+    pub input_scale: f32,
+}
+
+/// A uniform index in 0..n from one 32-bit draw (multiply-shift; bias below n / 2^32).
+pub fn uniform_index(rng: &mut Xoshiro128PlusPlus, n: usize) -> usize {
+    ((rng.next_u32() as u64 * n as u64) >> 32) as usize
+}
+
+/// A weight level in 0..=65535 from one 32-bit draw.
+pub fn weight_level(rng: &mut Xoshiro128PlusPlus) -> u16 {
+    (rng.next_u32() >> 16) as u16
+}
+
+/// Fills `out` with distinct indices in 0..n, none equal to `exclude`.
+/// The caller guarantees `out.len() < n` (or `<= n` with no exclusion).
+fn distinct_indices(rng: &mut Xoshiro128PlusPlus, n: usize, exclude: Option<usize>, out: &mut [u16]) {
+    let mut filled = 0;
+    while filled < out.len() {
+        let r = uniform_index(rng, n);
+        let taken = out[..filled].iter().any(|&t| t as usize == r);
+        if Some(r) != exclude && !taken {
+            out[filled] = r as u16;
+            filled += 1;
+        }
+    }
+}
+
+impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<N, M, F, FI> {
+    /// True when the sizes can be built: F < N, FI <= N, N fits the 16-bit targets.
+    pub const SIZES_OK: bool = N >= 2 && F < N && FI <= N && N <= u16::MAX as usize + 1 && M >= 1;
+
+    /// Draws the synapses from `rng` and scales the recurrent matrix to `spectral_radius`.
+    /// Returns None when the sizes cannot be built.
+    pub fn generate(
+        rng: &mut Xoshiro128PlusPlus,
+        n_exc: usize,
+        spectral_radius: f32,
+        recurrent_gain: f32,
+        input_gain: f32,
+    ) -> Option<Self> {
+        if !Self::SIZES_OK {
+            return None;
+        }
+        let mut r = Reservoir {
+            targets: [[0; F]; N],
+            weights: [[0; F]; N],
+            input_targets: [[0; FI]; M],
+            input_weights: [[0; FI]; M],
+            n_exc: n_exc.min(N) as u32,
+            raw_spectral_radius: 0.0,
+            recurrent_scale: 0.0,
+            input_scale: input_gain / WEIGHT_LEVELS,
+        };
+        for (j, (t, w)) in r.targets.iter_mut().zip(r.weights.iter_mut()).enumerate() {
+            distinct_indices(rng, N, Some(j), t);
+            w.iter_mut().for_each(|q| *q = weight_level(rng));
+        }
+        for (t, w) in r.input_targets.iter_mut().zip(r.input_weights.iter_mut()) {
+            distinct_indices(rng, N, None, t);
+            w.iter_mut().for_each(|q| *q = weight_level(rng));
+        }
+        r.raw_spectral_radius = r.estimate_spectral_radius();
+        r.recurrent_scale = if r.raw_spectral_radius > 0.0 {
+            recurrent_gain * (spectral_radius / r.raw_spectral_radius) / WEIGHT_LEVELS
+        } else {
+            0.0
+        };
+        Some(r)
+    }
+
+    fn is_excitatory(&self, j: usize) -> bool {
+        j < self.n_exc as usize
+    }
+
+    /// The signed weight of synapse k of neuron j, in [-1, 1].
+    pub fn weight(&self, j: usize, k: usize) -> f32 {
+        let q = self.weights[j][k] as f32 / WEIGHT_LEVELS;
+        if self.is_excitatory(j) {
+            q
+        } else {
+            -q
+        }
+    }
+
+    /// y = W x for the unscaled recurrent matrix (W[post][pre] = weight of pre's synapse).
+    fn multiply(&self, x: &[f32; N], y: &mut [f32; N]) {
+        y.fill(0.0);
+        for (j, &xj) in x.iter().enumerate() {
+            for (k, &t) in self.targets[j].iter().enumerate() {
+                if let Some(yt) = y.get_mut(t as usize) {
+                    *yt += self.weight(j, k) * xj;
+                }
+            }
+        }
+    }
+
+    /// The spectral radius of the unscaled recurrent matrix, without allocation: the mean
+    /// growth rate of power iteration, exp(mean ln(|W x| / |x|)), after a burn-in. The growth
+    /// rate converges to the spectral radius even when the dominant eigenvalues are a complex
+    /// pair (where the iterate itself never settles). The host test compares it with
+    /// nalgebra's eigenvalues.
+    pub fn estimate_spectral_radius(&self) -> f32 {
+        let mut x = [0.0f32; N];
+        let mut y = [0.0f32; N];
+        // A fixed, non-symmetric start vector (deterministic; not orthogonal to anything in
+        // particular).
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = 1.0 + (i % 7) as f32 / 7.0;
+        }
+        normalise(&mut x);
+        let mut log_growth = 0.0f32;
+        for it in 0..POWER_BURN_IN + POWER_ITERATIONS {
+            self.multiply(&x, &mut y);
+            let norm = normalise(&mut y);
+            if norm <= 0.0 || !norm.is_finite() {
+                return 0.0; // nilpotent (or degenerate) matrix
+            }
+            if it >= POWER_BURN_IN {
+                log_growth += libm::logf(norm);
+            }
+            core::mem::swap(&mut x, &mut y);
+        }
+        libm::expf(log_growth / POWER_ITERATIONS as f32)
+    }
+
+    /// Integer recurrent drive of the next step: acc[post] = sum of +-q over the synapses of
+    /// the neurons in `fired`.
+    pub fn propagate(&self, fired: &[u16], acc: &mut [i32; N]) {
+        acc.fill(0);
+        for &j in fired {
+            let j = j as usize;
+            let (Some(targets), Some(weights)) = (self.targets.get(j), self.weights.get(j)) else {
+                continue;
+            };
+            let excitatory = self.is_excitatory(j);
+            for (&t, &q) in targets.iter().zip(weights) {
+                if let Some(a) = acc.get_mut(t as usize) {
+                    *a = if excitatory { *a + q as i32 } else { *a - q as i32 };
+                }
+            }
+        }
+    }
+
+    /// Input currents of this step: the recurrent drive plus each input channel's STO value
+    /// through its synapses. `sto` holds one value per object in use.
+    pub fn currents(&self, acc: &[i32; N], sto: &[f32], current: &mut [f32; N]) {
+        for (c, &a) in current.iter_mut().zip(acc) {
+            *c = a as f32 * self.recurrent_scale;
+        }
+        for ((&s, targets), weights) in sto.iter().zip(&self.input_targets).zip(&self.input_weights) {
+            let per_level = s * self.input_scale;
+            for (&t, &q) in targets.iter().zip(weights) {
+                if let Some(c) = current.get_mut(t as usize) {
+                    *c += q as f32 * per_level;
+                }
+            }
+        }
+    }
+}
+
+/// Scales x to unit Euclidean norm and returns the norm it had.
+fn normalise<const N: usize>(x: &mut [f32; N]) -> f32 {
+    let norm = libm::sqrtf(x.iter().map(|v| v * v).sum());
+    if norm > 0.0 && norm.is_finite() {
+        let inv = 1.0 / norm;
+        x.iter_mut().for_each(|v| *v *= inv);
+    }
+    norm
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_core::SeedableRng;
+
+    type R = Reservoir<150, 8, 16, 32>;
+
+    fn build(seed: u64) -> R {
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(seed);
+        R::generate(&mut rng, 94, 1.0, 20.0, 0.05).unwrap()
+    }
+
+    #[test]
+    fn same_seed_same_network_other_seed_other_network() {
+        assert_eq!(build(7), build(7));
+        assert_ne!(build(7).targets, build(8).targets);
+    }
+
+    #[test]
+    fn synapses_are_distinct_and_never_self() {
+        let r = build(3);
+        for (j, t) in r.targets.iter().enumerate() {
+            for (a, &x) in t.iter().enumerate() {
+                assert_ne!(x as usize, j);
+                assert!((x as usize) < 150);
+                assert!(t[..a].iter().all(|&y| y != x));
+            }
+        }
+        for t in &r.input_targets {
+            for (a, &x) in t.iter().enumerate() {
+                assert!(t[..a].iter().all(|&y| y != x));
+            }
+        }
+    }
+
+    #[test]
+    fn dale_sign_and_range() {
+        let r = build(5);
+        assert!((0..16).all(|k| r.weight(0, k) >= 0.0));
+        assert!((0..16).all(|k| r.weight(149, k) <= 0.0));
+        assert!((0..150).all(|j| (0..16).all(|k| r.weight(j, k).abs() <= 1.0)));
+    }
+
+    #[test]
+    fn propagation_sums_signed_levels() {
+        let r = build(9);
+        let mut acc = [0i32; 150];
+        r.propagate(&[0, 149], &mut acc);
+        let mut expect = [0i32; 150];
+        for k in 0..16 {
+            expect[r.targets[0][k] as usize] += r.weights[0][k] as i32;
+            expect[r.targets[149][k] as usize] -= r.weights[149][k] as i32;
+        }
+        assert_eq!(acc, expect);
+        // An index out of range is ignored, not a panic.
+        r.propagate(&[u16::MAX], &mut acc);
+        assert_eq!(acc, [0; 150]);
+    }
+
+    #[test]
+    fn impossible_sizes_are_refused() {
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(1);
+        assert!(Reservoir::<4, 1, 4, 2>::generate(&mut rng, 2, 1.0, 1.0, 1.0).is_none());
+        assert!(Reservoir::<4, 1, 2, 5>::generate(&mut rng, 2, 1.0, 1.0, 1.0).is_none());
+    }
+}
