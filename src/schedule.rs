@@ -59,7 +59,9 @@ const CL_ALL: [ClSetting; 7] = [
 
 impl LrSetting {
     /// All seven, in Table I order.
-    pub const ALL: [LrSetting; 7] = LR_ALL;
+    pub fn all() -> [LrSetting; 7] {
+        LR_ALL
+    }
 
     /// R0..R6 from its index 0..6.
     pub fn from_index(i: u32) -> Option<Self> {
@@ -91,7 +93,9 @@ impl LrSetting {
 
 impl ClSetting {
     /// All seven, in Table I order.
-    pub const ALL: [ClSetting; 7] = CL_ALL;
+    pub fn all() -> [ClSetting; 7] {
+        CL_ALL
+    }
 
     /// L0..L6 from its index 0..6.
     pub fn from_index(i: u32) -> Option<Self> {
