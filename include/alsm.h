@@ -285,6 +285,15 @@ int32_t alsm_step(struct alsm_t *net, const float *sto, size_t n);
 int32_t alsm_reward(struct alsm_t *net, int32_t kind, int32_t object);
 
 /**
+ * Sets the outputs OUT to 0 without learning. During testing nothing rewards the network;
+ * call this at the start of each reach you want judged on its own.
+ *
+ * @param[in,out] net  the state.
+ * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+ */
+int32_t alsm_clear_outputs(struct alsm_t *net);
+
+/**
  * Copies the outputs OUT (eq. 8), accumulated since the last reward.
  *
  * @param[in]  net  the state.

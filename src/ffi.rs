@@ -11,6 +11,9 @@
 //! This module holds the crate's only `unsafe` code: turning C pointers into references.
 #![allow(non_camel_case_types)]
 #![allow(unsafe_code)]
+// The entry points are for C callers, for whom every function takes raw pointers; they check
+// NULL and lengths, and their documented contract (valid pointers) is C's, as in rustls-ffi.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 use crate::readout::Reward;
 use crate::schedule::{ClSetting, LrSetting};
@@ -24,7 +27,8 @@ pub const ALSM_VERSION_MINOR: u32 = 1;
 /// Library version: patch.
 pub const ALSM_VERSION_PATCH: u32 = 0;
 /// The packed library version, as `alsm_version()` returns it: major << 16 | minor << 8 | patch.
-pub const ALSM_VERSION: u32 = (ALSM_VERSION_MAJOR << 16) | (ALSM_VERSION_MINOR << 8) | ALSM_VERSION_PATCH;
+pub const ALSM_VERSION: u32 =
+    (ALSM_VERSION_MAJOR << 16) | (ALSM_VERSION_MINOR << 8) | ALSM_VERSION_PATCH;
 
 /// Reservoir neurons in this build.
 pub const ALSM_NEURONS: u32 = 150;
@@ -141,7 +145,10 @@ struct State {
     net: DefaultNetwork,
 }
 
-const _: () = assert!(size_of::<State>() <= ALSM_STATE_SIZE, "ALSM_STATE_SIZE is too small");
+const _: () = assert!(
+    size_of::<State>() <= ALSM_STATE_SIZE,
+    "ALSM_STATE_SIZE is too small"
+);
 const _: () = assert!(align_of::<State>() <= align_of::<alsm_t>());
 const _: () = assert!(size_of::<alsm_t>() == ALSM_STATE_SIZE);
 
@@ -362,6 +369,19 @@ pub extern "C" fn alsm_reward(net: *mut alsm_t, kind: i32, object: i32) -> i32 {
     })
 }
 
+/// Sets the outputs OUT to 0 without learning. During testing nothing rewards the network;
+/// call this at the start of each reach you want judged on its own.
+///
+/// @param[in,out] net  the state.
+/// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+#[no_mangle]
+pub extern "C" fn alsm_clear_outputs(net: *mut alsm_t) -> i32 {
+    run(|| {
+        state_mut(net)?.net.clear_outputs();
+        Ok(())
+    })
+}
+
 /// Copies the outputs OUT (eq. 8), accumulated since the last reward.
 ///
 /// @param[in]  net  the state.
@@ -468,9 +488,15 @@ mod tests {
     #[test]
     fn uninitialised_state_is_refused() {
         let mut s = fresh();
-        assert_eq!(alsm_step(s.ptr(), [0.0f32; 2].as_ptr(), 2), ALSM_ERR_NOT_INITIALISED);
+        assert_eq!(
+            alsm_step(s.ptr(), [0.0f32; 2].as_ptr(), 2),
+            ALSM_ERR_NOT_INITIALISED
+        );
         assert_eq!(alsm_set_target(s.ptr(), 0), ALSM_ERR_NOT_INITIALISED);
-        assert_eq!(alsm_step(core::ptr::null_mut(), [0.0f32; 2].as_ptr(), 2), ALSM_ERR_NULL);
+        assert_eq!(
+            alsm_step(core::ptr::null_mut(), [0.0f32; 2].as_ptr(), 2),
+            ALSM_ERR_NULL
+        );
     }
 
     #[test]
@@ -493,7 +519,10 @@ mod tests {
         assert_eq!(alsm_stats(s.ptr(), &mut st), ALSM_OK);
         assert_eq!(st.steps, 200);
         assert_eq!(st.learning_step, 200);
-        assert_eq!(st.rewards_pos_known + st.rewards_neg_known + st.rewards_all_neg, 1);
+        assert_eq!(
+            st.rewards_pos_known + st.rewards_neg_known + st.rewards_all_neg,
+            1
+        );
     }
 
     #[test]

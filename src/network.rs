@@ -275,24 +275,36 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             self.t = self.t.saturating_add(1);
             self.omega_in = ambiguity::omega(input, target);
             self.omega_out = ambiguity::omega(self.outputs(), target);
-            self.leak = self
-                .cl_setting()
-                .value(self.t, self.config.tf, self.omega_in, self.omega_out);
+            self.leak =
+                self.cl_setting()
+                    .value(self.t, self.config.tf, self.omega_in, self.omega_out);
         }
 
         let mut current = [0.0f32; N];
-        self.reservoir.currents(&self.recurrent, input, &mut current);
+        self.reservoir
+            .currents(&self.recurrent, input, &mut current);
 
         let mut fired = heapless::Vec::<u16, N>::new();
         let mut spiked = [0.0f32; N];
         let n_exc = self.reservoir.n_exc as usize;
-        self.neurons
-            .step(&current, n_exc, &EXCITATORY, &INHIBITORY, &mut spiked, |i| {
+        self.neurons.step(
+            &current,
+            n_exc,
+            &EXCITATORY,
+            &INHIBITORY,
+            &mut spiked,
+            |i| {
                 // Capacity is N, one slot per neuron: the push cannot fail.
                 let _ = fired.push(i as u16);
-            });
+            },
+        );
 
-        let peak = crate::charge::update_all(&mut self.charges, &spiked, self.config.charge_unit, self.leak);
+        let peak = crate::charge::update_all(
+            &mut self.charges,
+            &spiked,
+            self.config.charge_unit,
+            self.leak,
+        );
         self.readout.accumulate(&fired);
         self.reservoir.propagate(&fired, &mut self.recurrent);
 
@@ -348,6 +360,13 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         let kind = self.auto_reward(correct);
         self.reward(kind, Some(correct))?;
         Ok(kind)
+    }
+
+    /// Sets OUT to 0 without learning. During testing nothing rewards the network, so a
+    /// caller that judges each reach on its own clears OUT at the start of the reach, as a
+    /// reward does during learning.
+    pub fn clear_outputs(&mut self) {
+        self.readout.out.fill(0.0);
     }
 
     /// argmax(OUT) and its ambiguity.

@@ -80,7 +80,11 @@ pub fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (bool, f32,
         v = p.c;
         u += p.d;
     }
-    (fired, v.max(bounds::V_FLOOR), u.clamp(-bounds::U, bounds::U))
+    (
+        fired,
+        v.max(bounds::V_FLOOR),
+        u.clamp(-bounds::U, bounds::U),
+    )
 }
 
 #[cfg(test)]
@@ -119,7 +123,9 @@ mod tests {
         let mut spiked = [0.0; 2];
         let mut count = 0;
         for _ in 0..1000 {
-            p.step(&[0.0; 2], 1, &EXCITATORY, &INHIBITORY, &mut spiked, |_| count += 1);
+            p.step(&[0.0; 2], 1, &EXCITATORY, &INHIBITORY, &mut spiked, |_| {
+                count += 1
+            });
         }
         assert_eq!(count, 0);
     }
@@ -131,7 +137,9 @@ mod tests {
         let mut spiked = [0.0; 1];
         let mut count = 0;
         for _ in 0..1000 {
-            p.step(&[10.0], 1, &EXCITATORY, &INHIBITORY, &mut spiked, |_| count += 1);
+            p.step(&[10.0], 1, &EXCITATORY, &INHIBITORY, &mut spiked, |_| {
+                count += 1
+            });
         }
         assert!((5..=60).contains(&count), "{count} spikes in 1 s");
     }

@@ -20,7 +20,11 @@ pub enum Reward {
 
 /// Cr of Sec. II.B, for `n_objects` outputs in use and the correct object `correct`.
 /// Entries past `n_objects` are 0, so unused rows never change.
-pub fn correction<const M: usize>(kind: Reward, correct: usize, n_objects: usize) -> SVector<f32, M> {
+pub fn correction<const M: usize>(
+    kind: Reward,
+    correct: usize,
+    n_objects: usize,
+) -> SVector<f32, M> {
     let mut cr = SVector::<f32, M>::zeros();
     for (k, c) in cr.iter_mut().enumerate().take(n_objects) {
         *c = match kind {

@@ -54,7 +54,12 @@ pub fn weight_level(rng: &mut Xoshiro128PlusPlus) -> u16 {
 
 /// Fills `out` with distinct indices in 0..n, none equal to `exclude`.
 /// The caller guarantees `out.len() < n` (or `<= n` with no exclusion).
-fn distinct_indices(rng: &mut Xoshiro128PlusPlus, n: usize, exclude: Option<usize>, out: &mut [u16]) {
+fn distinct_indices(
+    rng: &mut Xoshiro128PlusPlus,
+    n: usize,
+    exclude: Option<usize>,
+    out: &mut [u16],
+) {
     let mut filled = 0;
     while filled < out.len() {
         let r = uniform_index(rng, n);
@@ -176,7 +181,11 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<
             let excitatory = self.is_excitatory(j);
             for (&t, &q) in targets.iter().zip(weights) {
                 if let Some(a) = acc.get_mut(t as usize) {
-                    *a = if excitatory { *a + q as i32 } else { *a - q as i32 };
+                    *a = if excitatory {
+                        *a + q as i32
+                    } else {
+                        *a - q as i32
+                    };
                 }
             }
         }
@@ -188,7 +197,8 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<
         for (c, &a) in current.iter_mut().zip(acc) {
             *c = a as f32 * self.recurrent_scale;
         }
-        for ((&s, targets), weights) in sto.iter().zip(&self.input_targets).zip(&self.input_weights) {
+        for ((&s, targets), weights) in sto.iter().zip(&self.input_targets).zip(&self.input_weights)
+        {
             let per_level = s * self.input_scale;
             for (&t, &q) in targets.iter().zip(weights) {
                 if let Some(c) = current.get_mut(t as usize) {

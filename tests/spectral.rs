@@ -26,7 +26,9 @@ fn check<const N: usize, const F: usize>(seed: u64, n_exc: usize) {
         .fold(0.0f64, f64::max) as f32;
     let est = r.raw_spectral_radius;
     let rel = (est - exact).abs() / exact;
-    println!("N={N} F={F} seed={seed}: estimate {est:.5}, nalgebra {exact:.5}, relative error {rel:.5}");
+    println!(
+        "N={N} F={F} seed={seed}: estimate {est:.5}, nalgebra {exact:.5}, relative error {rel:.5}"
+    );
     assert!(rel < TOLERANCE, "relative error {rel}");
 }
 
