@@ -6,6 +6,9 @@
 
 use crate::config::bounds;
 
+// The bound must sit far above the ~1e5 seen in 3-minute paper-faithful runs.
+const _: () = assert!(bounds::CHARGE >= 100.0 * 1e5);
+
 /// One neuron's charge update (eq. 1). `spiked` is 0 or 1.
 #[inline]
 pub fn update(charge: f32, spiked: f32, charge_unit: f32, leak: f32) -> f32 {
@@ -44,7 +47,6 @@ mod tests {
     #[test]
     fn saturates_far_above_a_three_minute_run() {
         assert_eq!(update(bounds::CHARGE, 1.0, 30.0, 0.0), bounds::CHARGE);
-        assert!(bounds::CHARGE >= 100.0 * 1e5);
     }
 
     #[test]
