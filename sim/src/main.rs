@@ -1,10 +1,280 @@
-use alsm_sim::protocol::*;
+//! `alsm-sim`: reproduce the paper's sweep, run one run, export a trace, draw a run.
+
 use alsm::{ClSetting, LrSetting};
-fn main() {
-    let t = std::time::Instant::now();
-    for s in Setting::ALL {
-        let r = run(&RunSpec::paper(s, LrSetting::R6, ClSetting::L6, 0, 1), &mut NoObserver).unwrap();
-        println!("{:?} {:.2} half {:.2} early {:?} learn {} test {} pos {} neg {} allneg {} peak {} const {} wo {:.3} [{:.3},{:.3}] rates {:.1} {:.1} lr {} cl {}", s, r.success, r.success_at_half, r.early_fraction, r.learn_reaches, r.test_reaches, r.pos_known, r.neg_known, r.all_neg, r.peak_charge, r.constant_answer, r.wo_mean, r.wo_min, r.wo_max, r.rate_rest_hz, r.rate_reach_hz, r.final_lr, r.final_cl);
+use alsm_sim::output::OutDir;
+use alsm_sim::protocol::{run, secs_to_steps, NoObserver, RunResult, RunSpec, Setting, LEARN_SECS, TEST_SECS};
+use alsm_sim::rng::run_seed;
+use alsm_sim::sweep::{sweep, SweepSpec};
+use alsm_sim::{render, report, trace};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Longest phase accepted (s): one hour keeps the step counts far inside u32.
+const MAX_SECS: f64 = 3600.0;
+
+#[derive(Parser)]
+#[command(name = "alsm-sim", version, about = "The aLSM arm world and the experiments of Baraglia, Nagai & Asada")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run the 7 LR x 7 CL x settings x reps sweep and write the report (Fig. 9 and 10).
+    Reproduce(ReproduceArgs),
+    /// Run one run and print its metrics.
+    Run(RunArgs),
+    /// Export one run as a trace (CSV and a C header) for the C replay.
+    Trace(TraceArgs),
+    /// Draw one run: the scene and the outputs over a test reach.
+    Render(RenderArgs),
+}
+
+#[derive(Args, Clone, Copy)]
+struct Durations {
+    /// Simulated seconds of learning (paper: about 180).
+    #[arg(long, default_value_t = LEARN_SECS, value_parser = parse_secs)]
+    learn_secs: f64,
+    /// Simulated seconds of testing (paper: 30).
+    #[arg(long, default_value_t = TEST_SECS, value_parser = parse_secs)]
+    test_secs: f64,
+}
+
+#[derive(Args)]
+struct ReproduceArgs {
+    /// Repetitions per LR x CL cell and setting (paper: at least 3).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    reps: u32,
+    /// Seed of the whole sweep; each run's seed derives from it and the run's coordinates.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Settings to run, comma-separated.
+    #[arg(long, default_value = "A,B,C,D", value_parser = parse_settings)]
+    settings: SettingList,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    threads: Option<u32>,
+    #[command(flatten)]
+    durations: Durations,
+}
+
+#[derive(Args)]
+struct One {
+    /// Object setting: A, B, C or D.
+    #[arg(long, value_parser = parse_setting)]
+    setting: Setting,
+    /// Learning-rate setting R0..R6 of Table I, as 0..6.
+    #[arg(long, default_value_t = 6, value_parser = clap::value_parser!(u32).range(0..=6))]
+    lr: u32,
+    /// Charge-leak setting L0..L6 of Table I, as 0..6.
+    #[arg(long, default_value_t = 6, value_parser = clap::value_parser!(u32).range(0..=6))]
+    cl: u32,
+    /// Sweep seed (the run is the one `reproduce --seed` would run at this cell and rep).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Repetition index within the cell.
+    #[arg(long, default_value_t = 0)]
+    rep: u32,
+    #[command(flatten)]
+    durations: Durations,
+}
+
+impl One {
+    fn spec(&self) -> RunSpec {
+        let lr = LrSetting::from_index(self.lr).unwrap_or(LrSetting::R6);
+        let cl = ClSetting::from_index(self.cl).unwrap_or(ClSetting::L6);
+        RunSpec {
+            setting: self.setting,
+            lr,
+            cl,
+            rep: self.rep as usize,
+            seed: run_seed(self.seed, self.setting.index(), self.lr as usize, self.cl as usize, self.rep as usize),
+            learn_steps: secs_to_steps(self.durations.learn_secs),
+            test_steps: secs_to_steps(self.durations.test_secs),
+        }
     }
-    println!("{:?}", t.elapsed());
+}
+
+#[derive(Args)]
+struct RunArgs {
+    #[command(flatten)]
+    one: One,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct TraceArgs {
+    #[command(flatten)]
+    one: One,
+    /// Output directory for trace.csv and trace.h.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    #[command(flatten)]
+    one: One,
+    /// Output directory for scene.svg/png and outputs.svg/png.
+    #[arg(long)]
+    out: PathBuf,
+    /// Which test reach to draw (default: the first one predicted right).
+    #[arg(long)]
+    reach: Option<usize>,
+}
+
+#[derive(Clone, Debug)]
+struct SettingList(Vec<Setting>);
+
+fn parse_setting(s: &str) -> Result<Setting, String> {
+    Setting::parse(s).ok_or_else(|| format!("unknown setting '{s}' (expected A, B, C or D)"))
+}
+
+fn parse_settings(s: &str) -> Result<SettingList, String> {
+    let mut v = Vec::new();
+    for part in s.split(',') {
+        let p = parse_setting(part)?;
+        if !v.contains(&p) {
+            v.push(p);
+        }
+    }
+    v.sort();
+    Ok(SettingList(v))
+}
+
+fn parse_secs(s: &str) -> Result<f64, String> {
+    let x: f64 = s.parse().map_err(|_| format!("'{s}' is not a number of seconds"))?;
+    if x.is_finite() && x > 0.0 && x <= MAX_SECS {
+        Ok(x)
+    } else {
+        Err(format!("{s}: expected seconds in (0, {MAX_SECS}]"))
+    }
+}
+
+fn print_run(r: &RunResult) {
+    println!(
+        "setting {} {} {} rep {} seed {}",
+        r.setting.name(),
+        r.lr,
+        r.cl,
+        r.rep,
+        r.seed
+    );
+    println!(
+        "success {:.1}% of {} test reaches (at 50% of the reach: {:.1}%), right for good from {} of the reach, mean ambiguity {:.1}",
+        100.0 * r.success,
+        r.test_reaches,
+        100.0 * r.success_at_half,
+        r.early_fraction.map_or("-".into(), |f| format!("{:.0}%", 100.0 * f)),
+        r.mean_ambiguity
+    );
+    println!(
+        "learning: {} reaches, PosKnown {}, NegKnown {}, AllNeg {} ({} before the first reach); final LR {:.4}, CL {:.4}",
+        r.learn_reaches, r.pos_known, r.neg_known, r.all_neg, r.all_neg_initial, r.final_lr, r.final_cl
+    );
+    println!(
+        "diagnostics: peak charge {:.4e}, constant answer {}, W_o mean {:.4} range [{:.4}, {:.4}], firing {:.2} Hz at rest, {:.2} Hz reaching",
+        r.peak_charge, r.constant_answer, r.wo_mean, r.wo_min, r.wo_max, r.rate_rest_hz, r.rate_reach_hz
+    );
+    let answers: Vec<String> = r.reaches.iter().map(|t| format!("{}->{}", t.object, t.predicted)).collect();
+    println!("test reaches (object->predicted): {}", answers.join(" "));
+}
+
+fn main_inner(cli: Cli) -> Result<(), String> {
+    match cli.cmd {
+        Cmd::Reproduce(a) => {
+            let mut out = OutDir::prepare(&a.out)?;
+            let spec = SweepSpec {
+                settings: a.settings.0.clone(),
+                reps: a.reps as usize,
+                seed: a.seed,
+                learn_steps: secs_to_steps(a.durations.learn_secs),
+                test_steps: secs_to_steps(a.durations.test_secs),
+            };
+            let runs = spec.settings.len() * 49 * spec.reps;
+            let start = Instant::now();
+            let results = sweep(&spec, a.threads.map(|t| t as usize), true)?;
+            let wall = start.elapsed().as_secs_f64();
+            let analysis = report::write_all(&mut out, &spec, &results)?;
+            let files = out.commit()?;
+            print!("{}", report::terminal_table(&analysis));
+            println!(
+                "{runs} runs in {wall:.1} s on {} thread(s); {} files in {}",
+                a.threads.map_or(rayon::current_num_threads(), |t| t as usize),
+                files.len(),
+                a.out.display()
+            );
+            Ok(())
+        }
+        Cmd::Run(a) => {
+            let r = run(&a.one.spec(), &mut NoObserver).map_err(|e| format!("the core refused a step: {e:?}"))?;
+            if a.json {
+                let v = serde_json::json!({ "run": &r, "test_reaches": &r.reaches });
+                println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+            } else {
+                print_run(&r);
+            }
+            Ok(())
+        }
+        Cmd::Trace(a) => {
+            let mut out = OutDir::prepare(&a.out)?;
+            let t = trace::record(&a.one.spec()).map_err(|e| format!("the core refused a step: {e:?}"))?;
+            out.write("trace.csv", &trace::csv(&t)?)?;
+            out.write("trace.h", trace::c_header(&t).as_bytes())?;
+            out.commit()?;
+            println!(
+                "{} steps, {} operations, {} checkpoints written to {}",
+                t.rows(),
+                t.ops.len(),
+                t.checks.len(),
+                a.out.display()
+            );
+            Ok(())
+        }
+        Cmd::Render(a) => {
+            let mut out = OutDir::prepare(&a.out)?;
+            let (r, chosen) = render::render(&a.one.spec(), &mut out, a.reach)?;
+            out.commit()?;
+            println!(
+                "drew test reach {chosen} of {} (success {:.1}% overall) into {}",
+                r.test_reaches,
+                100.0 * r.success,
+                a.out.display()
+            );
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            // One line: clap's first line names the bad option and why.
+            let text = e.render().to_string();
+            let line = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments");
+            eprintln!("alsm-sim: {}", line.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    match main_inner(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("alsm-sim: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }
