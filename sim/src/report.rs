@@ -28,6 +28,8 @@ pub struct SettingSummary {
     pub by_cl: [f64; 7],
     pub rate_rest_hz: f64,
     pub rate_reach_hz: f64,
+    /// Share (%) of runs whose success is below chance (1 / objects).
+    pub below_chance_share: f64,
 }
 
 impl SettingSummary {
@@ -132,6 +134,13 @@ pub fn analyse(results: &[RunResult]) -> Analysis {
             by_cl,
             rate_rest_hz: mean(runs.iter().map(|r| r.rate_rest_hz)),
             rate_reach_hz: mean(runs.iter().map(|r| r.rate_reach_hz)),
+            below_chance_share: mean(runs.iter().map(|r| {
+                if r.success < 1.0 / s.n_objects() as f64 - 1e-9 {
+                    100.0
+                } else {
+                    0.0
+                }
+            })),
         });
         for lr in 0..7 {
             for cl in 0..7 {
@@ -337,9 +346,19 @@ fn success_sentence(s: &SettingSummary) -> String {
             s.constant_share, s.median_peak_charge, s.mean_all_neg, s.mean_wo
         );
     }
+    let _ = write!(
+        out,
+        " {:.0}% of its runs scored below the {:.0}% of chance, i.e. learned a mapping that points at the wrong object.",
+        s.below_chance_share,
+        100.0 / s.setting.n_objects() as f64
+    );
     if s.setting.test_keeps_only_reached() {
         out.push_str(
-            " In this setting only the reached object is in view during testing, so only its input is driven, and a network that maps each input to its own output succeeds whatever it learned about ambiguity.",
+            " In testing only the reached object is in view, so only its input is driven, whereas in learning every object was in view and a reach to one object also closes on the others (from the robot's rest, the path to a far object passes near a near one): a network can succeed in learning and still answer wrongly here.",
+        );
+    } else {
+        out.push_str(
+            " In testing every object is in view at a new position, reached by the experimenter's arm from the other side, so the learned relation between the inputs must carry over to a new geometry.",
         );
     }
     out
@@ -628,7 +647,7 @@ fn draw_fig10<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, a: &Analysis) -
     let legend = ["Env (either)", "Env (both)", "!Env"];
     for (k, name) in legend.iter().enumerate() {
         // One row above the bars, left to right.
-        let (x, y) = (0.05 + 0.3 * k as f64 * n / 4.0f64.max(n), 114.0);
+        let (x, y) = (0.05 + 0.8 * k as f64 * n / 4.0f64.max(n), 114.0);
         chart.draw_series(std::iter::once(Rectangle::new(
             [(x, y), (x + 0.05 * n / 4.0f64.max(n), y + 4.0)],
             colours[k].filled(),
