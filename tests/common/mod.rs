@@ -1,0 +1,97 @@
+//! Shared by the integration tests that build and run C against `libalsm.a`.
+#![allow(dead_code)] // each test binary uses a different part
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Builds `libalsm.a` (the `alsm-capi` crate, release profile) for `target` (None: the host)
+/// in a target directory of its own, and returns the library's path. `target/debug/lib*.a`
+/// is not what `cargo test` just built, so the tests never link that (TOOLCHAIN pitfall 4).
+pub fn build_staticlib(target: Option<&str>) -> PathBuf {
+    let target_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("capi");
+    let mut cmd = Command::new(env!("CARGO"));
+    cmd.current_dir(root())
+        .args([
+            "build",
+            "--quiet",
+            "--release",
+            "-p",
+            "alsm-capi",
+            "--target-dir",
+        ])
+        .arg(&target_dir);
+    if let Some(t) = target {
+        cmd.args(["--target", t]);
+    }
+    let status = cmd.status().expect("run cargo build for alsm-capi");
+    assert!(status.success(), "building libalsm.a failed");
+    let dir = match target {
+        Some(t) => target_dir.join(t).join("release"),
+        None => target_dir.join("release"),
+    };
+    let lib = dir.join("libalsm.a");
+    assert!(lib.exists(), "{} missing", lib.display());
+    lib
+}
+
+/// The host's target triple, from `rustc -vV` (tests do not get cargo's TARGET variable).
+fn host_triple() -> String {
+    let out = Command::new("rustc")
+        .arg("-vV")
+        .output()
+        .expect("run rustc -vV");
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    text.lines()
+        .find_map(|l| l.strip_prefix("host: "))
+        .expect("rustc -vV prints the host")
+        .to_string()
+}
+
+/// The host C compiler, as the `cc` crate finds it (honours CC and CFLAGS).
+fn host_compiler() -> cc::Tool {
+    let host = host_triple();
+    cc::Build::new()
+        .cargo_metadata(false)
+        .target(&host)
+        .host(&host)
+        .opt_level(2)
+        .warnings(false)
+        .get_compiler()
+}
+
+/// Compiles `sources` (C99, strict warnings as errors) against `include/alsm.h` and links
+/// them with `lib` into `out`. `extra` is passed to the compiler (e.g. sanitizer flags).
+pub fn compile_c(sources: &[&Path], lib: &Path, out: &Path, extra: &[&str]) {
+    let compiler = host_compiler();
+    let mut cmd = compiler.to_command();
+    cmd.args(["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror"])
+        .arg("-I")
+        .arg(root().join("include"))
+        .args(extra)
+        .args(sources)
+        .arg(lib)
+        // --gc-sections drops the unused unwinding glue a no_std staticlib carries
+        // (TOOLCHAIN pitfall 3); libm serves the C examples' own maths.
+        .args(["-Wl,--gc-sections", "-lm", "-o"])
+        .arg(out);
+    let output = cmd.output().expect("run the C compiler");
+    assert!(
+        output.status.success(),
+        "C compile failed:\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+/// Runs a program and returns (exit code, stdout).
+pub fn run(program: &Path) -> (i32, String) {
+    let output = Command::new(program).output().expect("run the C program");
+    (
+        output.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+    )
+}
