@@ -462,6 +462,7 @@ const _: () = assert!(config::FINAL_LEARNING_STEP == 180_000);
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
     use core::mem::MaybeUninit;
 
@@ -483,6 +484,13 @@ mod tests {
         let mut c = unsafe { c.assume_init() };
         c.n_objects = n;
         c
+    }
+
+    #[test]
+    fn state_fits_with_little_waste() {
+        let used = state_bytes_used();
+        std::println!("State uses {used} of ALSM_STATE_SIZE = {ALSM_STATE_SIZE} bytes");
+        assert!(used <= ALSM_STATE_SIZE && ALSM_STATE_SIZE - used < 1024);
     }
 
     #[test]

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs everything the build, the tests and the benchmarks need on a fresh Debian 12
+# machine with rustup's stable toolchain. Safe to run again: each step is skipped when its
+# tool is already there.
+set -euo pipefail
+
+as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
+
+# Cortex-M targets: M4F with hard float (f32 step) and M0 without an FPU (fixed-point step).
+rustup target add thumbv7em-none-eabihf thumbv6m-none-eabi
+
+# rustfmt and clippy, in case the toolchain came without them.
+rustup component add rustfmt clippy
+
+# The ARM C compiler with newlib, and QEMU for the emulated boards.
+missing=()
+command -v arm-none-eabi-gcc >/dev/null || missing+=(gcc-arm-none-eabi libnewlib-arm-none-eabi)
+command -v qemu-system-arm >/dev/null || missing+=(qemu-system-arm)
+command -v nm >/dev/null || missing+=(binutils)
+command -v cc >/dev/null || missing+=(gcc)
+if [ ${#missing[@]} -gt 0 ]; then
+  as_root apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+fi

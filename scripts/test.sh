@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh Debian machine: installs what it needs, then checks
+# formatting and lints, runs every test, and builds the library for both Cortex-M targets.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/setup.sh
+
+echo "== format and lints"
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets -- -D warnings
+
+echo "== tests"
+cargo test --workspace
+
+echo "== Cortex-M builds (the rlib, and libalsm.a)"
+for target in thumbv7em-none-eabihf thumbv6m-none-eabi; do
+  cargo build --release --target "$target"
+  cargo build --release -p alsm-capi --target "$target"
+done
+echo "== all passed"
