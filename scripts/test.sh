@@ -8,7 +8,9 @@ bash scripts/setup.sh
 
 echo "== format and lints"
 cargo fmt --all -- --check
+cargo fmt --manifest-path capi/Cargo.toml -- --check
 cargo clippy --workspace --all-targets -- -D warnings
+cargo clippy --manifest-path capi/Cargo.toml -- -D warnings
 
 echo "== tests"
 cargo test --workspace
@@ -16,6 +18,6 @@ cargo test --workspace
 echo "== Cortex-M builds (the rlib, and libalsm.a)"
 for target in thumbv7em-none-eabihf thumbv6m-none-eabi; do
   cargo build --release --target "$target"
-  cargo build --release -p alsm-capi --target "$target"
+  cargo build --release --manifest-path capi/Cargo.toml --target "$target"
 done
 echo "== all passed"

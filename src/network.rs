@@ -430,3 +430,153 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         (self.omega_in, self.omega_out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type Net = Network<150, 8>;
+
+    fn net(lr: LrSetting, cl: ClSetting, n: usize) -> Net {
+        Net::new(&Config {
+            n_objects: n,
+            seed: 11,
+            lr,
+            cl,
+            ..Config::default()
+        })
+        .unwrap()
+    }
+
+    /// Closing speed of a 1 s reach at step s: a bell peaking at 300 px/s.
+    fn bell(s: usize) -> f32 {
+        let x = s as f32 / 1000.0;
+        300.0 * 16.0 * x * x * (1.0 - x) * (1.0 - x)
+    }
+
+    #[test]
+    fn refused_steps_change_nothing() {
+        let mut a = net(LrSetting::R6, ClSetting::L6, 2);
+        a.set_target(Some(1)).unwrap();
+        for s in 0..300 {
+            a.step(&[-0.3 * bell(s), bell(s)]).unwrap();
+        }
+        let before = a.clone();
+        assert_eq!(a.step(&[1.0]), Err(Error::Length));
+        assert_eq!(a.step(&[1.0, 2.0, 3.0]), Err(Error::Length));
+        assert_eq!(a.step(&[f32::NAN, 0.0]), Err(Error::NonFinite));
+        assert_eq!(a.step(&[0.0, f32::NEG_INFINITY]), Err(Error::NonFinite));
+        assert_eq!(a.set_target(Some(2)), Err(Error::ObjectRange));
+        assert_eq!(a.reward(Reward::PosKnown, Some(2)), Err(Error::ObjectRange));
+        assert_eq!(a.reward(Reward::NegKnown, None), Err(Error::ObjectRange));
+        assert_eq!(a.reward_auto(5), Err(Error::ObjectRange));
+        assert_eq!(a, before);
+    }
+
+    #[test]
+    fn bad_config_is_refused() {
+        let mut a = net(LrSetting::R0, ClSetting::L0, 2);
+        let before = a.clone();
+        for c in [
+            Config { n_objects: 0, ..Config::default() },
+            Config { n_objects: 9, ..Config::default() },
+            Config { tf: 0, ..Config::default() },
+            Config { eta: f32::NAN, ..Config::default() },
+            Config { spectral_radius: -1.0, ..Config::default() },
+        ] {
+            assert_eq!(a.init(&c), Err(Error::Config));
+        }
+        assert_eq!(a, before);
+    }
+
+    #[test]
+    fn same_seed_same_run() {
+        let run = || {
+            let mut a = net(LrSetting::R3, ClSetting::L5, 3);
+            a.set_target(Some(2)).unwrap();
+            for s in 0..2000 {
+                let b = bell(s % 1000);
+                a.step(&[0.1 * b, -0.2 * b, b]).unwrap();
+                if s % 1000 == 999 {
+                    a.reward_auto(2).unwrap();
+                }
+            }
+            a
+        };
+        let (x, y) = (run(), run());
+        assert_eq!(x, y);
+        assert!(x.stats().spikes > 0, "the reservoir responds to a reach");
+    }
+
+    #[test]
+    fn learning_clock_and_leak_freeze_without_a_target() {
+        let mut a = net(LrSetting::R3, ClSetting::L4, 2);
+        a.step(&[100.0, 0.0]).unwrap();
+        assert_eq!(a.learning_step(), 0, "no target: t does not advance");
+        a.set_target(Some(0)).unwrap();
+        for _ in 0..10 {
+            a.step(&[100.0, 0.0]).unwrap();
+        }
+        assert_eq!(a.learning_step(), 10);
+        // L4 at t = 10, tf = 180,000: 1 - exp(-0.0001 * 179,990).
+        let expect = 1.0 - libm::expf(-0.0001 * 179_990.0);
+        assert_eq!(a.leak(), expect);
+        let (leak, omegas) = (a.leak(), a.ambiguities());
+        a.set_target(None).unwrap();
+        for _ in 0..10 {
+            a.step(&[0.0, 100.0]).unwrap();
+        }
+        assert_eq!((a.learning_step(), a.leak(), a.ambiguities()), (10, leak, omegas));
+    }
+
+    #[test]
+    fn omega_in_drives_l5_during_learning() {
+        let mut a = net(LrSetting::R5, ClSetting::L5, 2);
+        a.set_target(Some(0)).unwrap();
+        a.step(&[200.0, 50.0]).unwrap();
+        // Omega(IN) = 100 / 200 * 50 = 25: L5 = 0.03 * 25 = 0.75, R5 = 1 - 0.25 = 0.75.
+        assert_eq!(a.ambiguities().0, 25.0);
+        assert!((a.leak() - 0.75).abs() < 1e-6);
+        assert!((a.learning_rate() - 0.75).abs() < 1e-6);
+    }
+
+    #[test]
+    fn automatic_reward_picks_the_paper_kind() {
+        let mut a = net(LrSetting::R0, ClSetting::L1, 2);
+        a.readout.out = SVector::from_column_slice(&[-1.0, -2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(a.auto_reward(0), Reward::AllNeg);
+        a.readout.out[0] = 3.0;
+        assert_eq!(a.auto_reward(0), Reward::PosKnown);
+        assert_eq!(a.auto_reward(1), Reward::NegKnown);
+        assert_eq!(a.reward_auto(1), Ok(Reward::NegKnown));
+        assert_eq!(a.outputs(), &[0.0, 0.0], "a reward resets OUT");
+        assert_eq!(a.stats().rewards, [0, 1, 0]);
+    }
+
+    #[test]
+    fn reward_applies_eq4_to_the_charges() {
+        let mut a = net(LrSetting::R1, ClSetting::L1, 2);
+        a.charges[3] = 60.0;
+        let before = *a.readout_weights();
+        a.reward(Reward::PosKnown, Some(1)).unwrap();
+        let after = a.readout_weights();
+        // eta * LR * Cr * ACh = 0.01 * 0.02 * (+-0.1) * 60 = +-0.0012, only in column 3.
+        assert!((after[(1, 3)] - before[(1, 3)] - 0.0012).abs() < 1e-7);
+        assert!((after[(0, 3)] - before[(0, 3)] + 0.0012).abs() < 1e-7);
+        assert_eq!(after[(2, 3)], before[(2, 3)], "rows past n_objects never change");
+        for j in (0..150).filter(|&j| j != 3 && a.charges[j] == 0.0) {
+            assert_eq!(after.column(j), before.column(j));
+        }
+    }
+
+    #[test]
+    fn prediction_and_confidence() {
+        let mut a = net(LrSetting::R0, ClSetting::L1, 3);
+        a.readout.out = SVector::from_column_slice(&[1.0, 4.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let p = a.predict();
+        assert_eq!(p.object, 1);
+        assert_eq!(p.ambiguity, 50.0, "100 / 4 * 2");
+        a.clear_outputs();
+        assert_eq!(a.predict().ambiguity, 100.0, "all zero: fully ambiguous");
+    }
+}

@@ -9,7 +9,7 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Builds `libalsm.a` (the `alsm-capi` crate, release profile) for `target` (None: the host)
+/// Builds `libalsm.a` (the `capi/` crate, release profile) for `target` (None: the host)
 /// in a target directory of its own, and returns the library's path. `target/debug/lib*.a`
 /// is not what `cargo test` just built, so the tests never link that (TOOLCHAIN pitfall 4).
 pub fn build_staticlib(target: Option<&str>) -> PathBuf {
