@@ -478,11 +478,26 @@ mod tests {
         let mut a = net(LrSetting::R0, ClSetting::L0, 2);
         let before = a.clone();
         for c in [
-            Config { n_objects: 0, ..Config::default() },
-            Config { n_objects: 9, ..Config::default() },
-            Config { tf: 0, ..Config::default() },
-            Config { eta: f32::NAN, ..Config::default() },
-            Config { spectral_radius: -1.0, ..Config::default() },
+            Config {
+                n_objects: 0,
+                ..Config::default()
+            },
+            Config {
+                n_objects: 9,
+                ..Config::default()
+            },
+            Config {
+                tf: 0,
+                ..Config::default()
+            },
+            Config {
+                eta: f32::NAN,
+                ..Config::default()
+            },
+            Config {
+                spectral_radius: -1.0,
+                ..Config::default()
+            },
         ] {
             assert_eq!(a.init(&c), Err(Error::Config));
         }
@@ -526,7 +541,10 @@ mod tests {
         for _ in 0..10 {
             a.step(&[0.0, 100.0]).unwrap();
         }
-        assert_eq!((a.learning_step(), a.leak(), a.ambiguities()), (10, leak, omegas));
+        assert_eq!(
+            (a.learning_step(), a.leak(), a.ambiguities()),
+            (10, leak, omegas)
+        );
     }
 
     #[test]
@@ -563,7 +581,11 @@ mod tests {
         // eta * LR * Cr * ACh = 0.01 * 0.02 * (+-0.1) * 60 = +-0.0012, only in column 3.
         assert!((after[(1, 3)] - before[(1, 3)] - 0.0012).abs() < 1e-7);
         assert!((after[(0, 3)] - before[(0, 3)] + 0.0012).abs() < 1e-7);
-        assert_eq!(after[(2, 3)], before[(2, 3)], "rows past n_objects never change");
+        assert_eq!(
+            after[(2, 3)],
+            before[(2, 3)],
+            "rows past n_objects never change"
+        );
         for j in (0..150).filter(|&j| j != 3 && a.charges[j] == 0.0) {
             assert_eq!(after.column(j), before.column(j));
         }
