@@ -20,15 +20,15 @@ pub fn build_staticlib(target: Option<&str>) -> PathBuf {
             "build",
             "--quiet",
             "--release",
-            "-p",
-            "alsm-capi",
-            "--target-dir",
+            "--manifest-path",
+            "capi/Cargo.toml",
         ])
+        .arg("--target-dir")
         .arg(&target_dir);
     if let Some(t) = target {
         cmd.args(["--target", t]);
     }
-    let status = cmd.status().expect("run cargo build for alsm-capi");
+    let status = cmd.status().expect("run cargo build for capi/");
     assert!(status.success(), "building libalsm.a failed");
     let dir = match target {
         Some(t) => target_dir.join(t).join("release"),
