@@ -109,6 +109,32 @@
 #define ALSM_REWARD_AUTO 3
 
 /**
+ * Rule option: multiplicative charge decay, ACh = ACh * (1 - 0.001 CL) + Cu * spike,
+ * instead of the paper's subtractive leak.
+ */
+#define ALSM_RULE_DECAY_LEAK (1 << 0)
+
+/**
+ * Rule option: every charge is set to 0 after each reward.
+ */
+#define ALSM_RULE_RESET_CHARGE (1 << 1)
+
+/**
+ * Rule option: the update uses ACh / max(ACh).
+ */
+#define ALSM_RULE_NORMALISED_UPDATE (1 << 2)
+
+/**
+ * Rule option: PosKnown/NegKnown corrections are centred on their mean over the objects.
+ */
+#define ALSM_RULE_CENTRED_READOUT (1 << 3)
+
+/**
+ * Rule option: Omega(IN) is measured on the STO summed since the last reward.
+ */
+#define ALSM_RULE_REACH_AMBIGUITY (1 << 4)
+
+/**
  * `alsm_set_target` object meaning "unknown" (testing).
  */
 #define ALSM_TARGET_UNKNOWN -1
@@ -165,6 +191,11 @@ typedef struct alsm_config_t {
    * Initial readout weights are uniform in [-readout_init, readout_init] (chosen: 0.1).
    */
   float readout_init;
+  /**
+   * Learning-rule options beyond the paper: a bitwise OR of ALSM_RULE_* (default 0, the
+   * paper's rule). Unknown bits are refused with ALSM_ERR_CONFIG.
+   */
+  uint32_t rule;
 } alsm_config_t;
 
 /**
@@ -225,6 +256,8 @@ typedef struct alsm_stats_t {
    */
   float omega_out;
 } alsm_stats_t;
+
+
 
 #ifdef __cplusplus
 extern "C" {

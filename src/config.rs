@@ -5,6 +5,7 @@
 //! readings of the paper's contradictions). A chosen value lives here once and
 //! nowhere else, so it can be found, changed and cited.
 
+use crate::rule::Rule;
 use crate::schedule::{ClSetting, LrSetting};
 
 /// Paper, eq. 2-4: the fixed learning rate eta.
@@ -116,6 +117,9 @@ pub struct Config {
     pub recurrent_gain: f32,
     pub input_gain: f32,
     pub readout_init: f32,
+    /// Learning-rule options beyond the paper (`rule::bits`); `Rule::PAPER` (none) is the
+    /// paper-faithful default.
+    pub rule: Rule,
 }
 
 impl Default for Config {
@@ -133,6 +137,7 @@ impl Default for Config {
             recurrent_gain: RECURRENT_GAIN,
             input_gain: INPUT_GAIN,
             readout_init: READOUT_INIT,
+            rule: Rule::PAPER,
         }
     }
 }
@@ -150,7 +155,8 @@ impl Config {
             && finite_in(self.spectral_radius, 0.0, 1.0e3)
             && finite_in(self.recurrent_gain, 0.0, 1.0e4)
             && finite_in(self.input_gain, -1.0e4, 1.0e4)
-            && finite_in(self.readout_init, 0.0, 1.0e3);
+            && finite_in(self.readout_init, 0.0, 1.0e3)
+            && self.rule.is_valid();
         if ok {
             Ok(())
         } else {

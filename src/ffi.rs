@@ -16,6 +16,7 @@
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 use crate::readout::Reward;
+use crate::rule::{self, Rule};
 use crate::schedule::{ClSetting, LrSetting};
 use crate::{config, Config, DefaultNetwork, Error};
 use core::mem::{align_of, size_of};
@@ -66,6 +67,27 @@ pub const ALSM_REWARD_ALL_NEG: i32 = 2;
 /// else POS_KNOWN if argmax(OUT) is the object, else NEG_KNOWN.
 pub const ALSM_REWARD_AUTO: i32 = 3;
 
+/// Rule option: multiplicative charge decay, ACh = ACh * (1 - 0.001 CL) + Cu * spike,
+/// instead of the paper's subtractive leak.
+pub const ALSM_RULE_DECAY_LEAK: u32 = 1 << 0;
+/// Rule option: every charge is set to 0 after each reward.
+pub const ALSM_RULE_RESET_CHARGE: u32 = 1 << 1;
+/// Rule option: the update uses ACh / max(ACh).
+pub const ALSM_RULE_NORMALISED_UPDATE: u32 = 1 << 2;
+/// Rule option: PosKnown/NegKnown corrections are centred on their mean over the objects.
+pub const ALSM_RULE_CENTRED_READOUT: u32 = 1 << 3;
+/// Rule option: Omega(IN) is measured on the STO summed since the last reward.
+pub const ALSM_RULE_REACH_AMBIGUITY: u32 = 1 << 4;
+
+// The C names are literals so that cbindgen can print them; they must be the core's bits.
+const _: () = assert!(
+    ALSM_RULE_DECAY_LEAK == rule::bits::DECAY_LEAK
+        && ALSM_RULE_RESET_CHARGE == rule::bits::RESET_CHARGE
+        && ALSM_RULE_NORMALISED_UPDATE == rule::bits::NORMALISED_UPDATE
+        && ALSM_RULE_CENTRED_READOUT == rule::bits::CENTRED_READOUT
+        && ALSM_RULE_REACH_AMBIGUITY == rule::bits::REACH_AMBIGUITY
+);
+
 /// `alsm_set_target` object meaning "unknown" (testing).
 pub const ALSM_TARGET_UNKNOWN: i32 = -1;
 
@@ -108,6 +130,9 @@ pub struct alsm_config_t {
     pub input_gain: f32,
     /// Initial readout weights are uniform in [-readout_init, readout_init] (chosen: 0.1).
     pub readout_init: f32,
+    /// Learning-rule options beyond the paper: a bitwise OR of ALSM_RULE_* (default 0, the
+    /// paper's rule). Unknown bits are refused with ALSM_ERR_CONFIG.
+    pub rule: u32,
 }
 
 /// Counters and adaptive values, for diagnostics.
@@ -182,6 +207,7 @@ impl From<&Config> for alsm_config_t {
             recurrent_gain: c.recurrent_gain,
             input_gain: c.input_gain,
             readout_init: c.readout_init,
+            rule: c.rule.0,
         }
     }
 }
@@ -202,6 +228,7 @@ impl alsm_config_t {
             recurrent_gain: self.recurrent_gain,
             input_gain: self.input_gain,
             readout_init: self.readout_init,
+            rule: Rule(self.rule),
         };
         config.validate(ALSM_MAX_OBJECTS as usize)?;
         Ok(config)

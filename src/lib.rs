@@ -18,6 +18,8 @@
 //! 7. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code.
 //!
 //! Every constant, and whether the paper fixes it or this crate chose it, is in [`config`].
+//! Options of the learning rule that go beyond the paper are in [`rule`]; none is on by
+//! default.
 //!
 //! ```
 //! use alsm::{Config, Network, Reward};
@@ -42,11 +44,13 @@ pub mod network;
 pub mod neuron;
 pub mod readout;
 pub mod reservoir;
+pub mod rule;
 pub mod schedule;
 
 pub use config::Config;
 pub use network::{Network, Prediction, Stats};
 pub use readout::Reward;
+pub use rule::Rule;
 pub use schedule::{ClSetting, LrSetting};
 
 /// The paper's network: 150 neurons, and up to 8 objects (the C ABI's configuration).

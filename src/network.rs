@@ -21,6 +21,7 @@ use crate::config::{bounds, Config, EXCITATORY, FAN_OUT, INHIBITORY, INPUT_FAN_O
 use crate::neuron::Population;
 use crate::readout::{correction, Readout, Reward};
 use crate::reservoir::Reservoir;
+use crate::rule::{self, bits, Rule};
 use crate::schedule::{ClSetting, LrSetting};
 use crate::Error;
 use nalgebra::{SMatrix, SVector};
@@ -71,6 +72,7 @@ struct Stored {
     recurrent_gain: f32,
     input_gain: f32,
     readout_init: f32,
+    rule: u32,
 }
 
 /// An aLSM of N reservoir neurons and up to M objects, with F recurrent synapses per neuron
@@ -99,6 +101,8 @@ pub struct Network<
     leak: f32,
     omega_in: f32,
     omega_out: f32,
+    /// STO summed since the last reward (used by `bits::REACH_AMBIGUITY`).
+    input_sum: [f32; M],
 }
 
 impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N, M, F, FI> {
@@ -146,12 +150,14 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
                 recurrent_gain: 0.0,
                 input_gain: 0.0,
                 readout_init: 0.0,
+                rule: 0,
             },
             t: 0,
             target: NO_TARGET,
             leak: 0.0,
             omega_in: 0.0,
             omega_out: 0.0,
+            input_sum: [0.0; M],
         }
     }
 
@@ -196,7 +202,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             recurrent_gain: config.recurrent_gain,
             input_gain: config.input_gain,
             readout_init: config.readout_init,
+            rule: config.rule.0,
         };
+        self.input_sum = [0.0; M];
         self.t = 0;
         self.target = NO_TARGET;
         // Before any learning step nothing is known: Omega is at its maximum.
@@ -222,7 +230,13 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             recurrent_gain: c.recurrent_gain,
             input_gain: c.input_gain,
             readout_init: c.readout_init,
+            rule: self.rule(),
         }
+    }
+
+    /// The learning-rule options in force.
+    pub fn rule(&self) -> Rule {
+        Rule(self.config.rule)
     }
 
     fn lr_setting(&self) -> LrSetting {
@@ -271,9 +285,19 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         }
         let input = &input[..n];
 
+        let reach_ambiguity = self.rule().has(bits::REACH_AMBIGUITY);
+        if reach_ambiguity {
+            for (sum, &x) in self.input_sum.iter_mut().zip(input) {
+                *sum = (*sum + x).clamp(-bounds::OUTPUT, bounds::OUTPUT);
+            }
+        }
         if let Some(target) = self.target() {
             self.t = self.t.saturating_add(1);
-            self.omega_in = ambiguity::omega(input, target);
+            self.omega_in = if reach_ambiguity {
+                ambiguity::omega(&self.input_sum[..n], target)
+            } else {
+                ambiguity::omega(input, target)
+            };
             self.omega_out = ambiguity::omega(self.outputs(), target);
             self.leak =
                 self.cl_setting()
@@ -299,12 +323,17 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             },
         );
 
-        let peak = crate::charge::update_all(
-            &mut self.charges,
-            &spiked,
-            self.config.charge_unit,
-            self.leak,
-        );
+        let (unit, leak) = (self.config.charge_unit, self.leak);
+        let peak = if self.rule().has(bits::DECAY_LEAK) {
+            let mut peak = 0.0f32;
+            for (c, &sp) in self.charges.iter_mut().zip(&spiked) {
+                *c = rule::decay_update(*c, sp, unit, leak);
+                peak = peak.max(*c);
+            }
+            peak
+        } else {
+            crate::charge::update_all(&mut self.charges, &spiked, unit, leak)
+        };
         self.readout.accumulate(&fired);
         self.reservoir.propagate(&fired, &mut self.recurrent);
 
@@ -340,8 +369,28 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         let lr = self
             .lr_setting()
             .value(self.t, self.config.tf, self.omega_in, self.omega_out);
-        let cr = correction::<M>(kind, correct, n);
-        self.readout.learn(&cr, self.config.eta * lr, &self.charges);
+        let options = self.rule();
+        let mut cr = correction::<M>(kind, correct, n);
+        if options.has(bits::CENTRED_READOUT) && kind != Reward::AllNeg {
+            rule::centre(cr.as_mut_slice(), n);
+        }
+        let rate = self.config.eta * lr;
+        if options.has(bits::NORMALISED_UPDATE) {
+            let peak = self.charges.iter().fold(0.0f32, |m, &c| m.max(c));
+            let mut unit_charges = [0.0f32; N];
+            if peak > 0.0 {
+                for (u, &c) in unit_charges.iter_mut().zip(&self.charges) {
+                    *u = c / peak;
+                }
+            }
+            self.readout.learn(&cr, rate, &unit_charges);
+        } else {
+            self.readout.learn(&cr, rate, &self.charges);
+        }
+        if options.has(bits::RESET_CHARGE) {
+            self.charges = [0.0; N];
+        }
+        self.input_sum = [0.0; M];
         let slot = match kind {
             Reward::PosKnown => 0,
             Reward::NegKnown => 1,
@@ -600,5 +649,102 @@ mod tests {
         assert_eq!(p.ambiguity, 50.0, "100 / 4 * 2");
         a.clear_outputs();
         assert_eq!(a.predict().ambiguity, 100.0, "all zero: fully ambiguous");
+    }
+
+    fn with_rule(rule: u32, n: usize) -> Net {
+        Net::new(&Config {
+            n_objects: n,
+            seed: 5,
+            lr: LrSetting::R0,
+            cl: ClSetting::L1,
+            rule: Rule(rule),
+            ..Config::default()
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn unknown_rule_bits_are_refused() {
+        let c = Config {
+            rule: Rule(1 << 20),
+            ..Config::default()
+        };
+        assert_eq!(Net::new(&c), Err(Error::Config));
+    }
+
+    #[test]
+    fn reset_charge_clears_after_a_reward() {
+        let mut a = with_rule(bits::RESET_CHARGE, 2);
+        a.set_target(Some(0)).unwrap();
+        for s in 0..500 {
+            a.step(&[bell(s), 0.0]).unwrap();
+        }
+        assert!(a.charges().iter().any(|&c| c > 0.0));
+        a.reward_auto(0).unwrap();
+        assert!(a.charges().iter().all(|&c| c == 0.0));
+    }
+
+    #[test]
+    fn centred_readout_keeps_column_sums() {
+        let mut a = with_rule(bits::CENTRED_READOUT, 4);
+        a.charges = [50.0; 150];
+        let sums = |n: &Net| -> [f32; 150] {
+            core::array::from_fn(|j| (0..4).map(|k| n.readout_weights()[(k, j)]).sum())
+        };
+        let before = sums(&a);
+        a.reward(Reward::PosKnown, Some(2)).unwrap();
+        a.reward(Reward::NegKnown, Some(1)).unwrap();
+        for (x, y) in sums(&a).iter().zip(before) {
+            assert!((x - y).abs() < 1e-5, "{x} vs {y}");
+        }
+        // Without the option PosKnown for 4 objects pulls every column sum down.
+        let mut b = with_rule(0, 4);
+        b.charges = [50.0; 150];
+        let before = sums(&b);
+        b.reward(Reward::PosKnown, Some(2)).unwrap();
+        assert!(sums(&b).iter().zip(before).all(|(x, y)| *x < y));
+    }
+
+    #[test]
+    fn normalised_update_is_bounded_by_eta_lr_cr() {
+        let mut a = with_rule(bits::NORMALISED_UPDATE, 2);
+        a.charges[0] = 1.0e6;
+        a.charges[1] = 5.0e5;
+        let before = *a.readout_weights();
+        a.reward(Reward::PosKnown, Some(0)).unwrap();
+        // eta * LR * Cr * ACh / max = 0.01 * 1 * 0.1 * (1, 0.5).
+        assert!((a.readout_weights()[(0, 0)] - before[(0, 0)] - 0.001).abs() < 1e-6);
+        assert!((a.readout_weights()[(0, 1)] - before[(0, 1)] - 0.0005).abs() < 1e-6);
+    }
+
+    #[test]
+    fn reach_ambiguity_uses_the_summed_inputs() {
+        let mut a = with_rule(bits::REACH_AMBIGUITY, 2);
+        a.set_target(Some(0)).unwrap();
+        a.step(&[100.0, 10.0]).unwrap();
+        a.step(&[1.0, 10.0]).unwrap();
+        // Summed: (101, 20): Omega = 100 / 101 * 20; the last step alone would give 100.
+        assert!((a.ambiguities().0 - 100.0 / 101.0 * 20.0).abs() < 1e-4);
+        a.reward_auto(0).unwrap();
+        a.step(&[1.0, 10.0]).unwrap();
+        assert_eq!(a.ambiguities().0, 100.0, "the sum restarts after a reward");
+    }
+
+    #[test]
+    fn decay_leak_bounds_the_charge_of_a_fast_neuron() {
+        let mut paper = with_rule(0, 2);
+        let mut decay = with_rule(bits::DECAY_LEAK, 2);
+        for _ in 0..20_000 {
+            paper.step(&[2000.0, 2000.0]).unwrap();
+            decay.step(&[2000.0, 2000.0]).unwrap();
+        }
+        // L1 subtracts 1 per step: a neuron firing above 33 Hz gains without bound; the
+        // multiplicative decay caps every charge at Cu / (0.001 * CL) = 30,000.
+        assert!(
+            paper.stats().peak_charge > 30_000.0,
+            "{}",
+            paper.stats().peak_charge
+        );
+        assert!(decay.stats().peak_charge <= 30_000.0);
     }
 }

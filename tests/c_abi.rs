@@ -46,7 +46,7 @@ fn bad_inputs_get_their_codes_and_change_nothing() {
     let summary = out.lines().last().unwrap_or_default();
     let n: usize = summary.split_whitespace().nth(1).unwrap().parse().unwrap();
     assert_eq!(out.lines().filter(|l| l.starts_with("ok ")).count(), n);
-    assert!(n >= 45, "{summary}");
+    assert!(n >= 47, "{summary}");
     assert_eq!(summary, format!("checks {n} failed 0"));
 }
 

@@ -75,6 +75,9 @@ int main(void)
     bad.eta = NAN;
     expect("init eta NaN", alsm_init(&net, &bad), ALSM_ERR_CONFIG);
     bad = cfg;
+    bad.rule = 1u << 30;
+    expect("init unknown rule bit", alsm_init(&net, &bad), ALSM_ERR_CONFIG);
+    bad = cfg;
     bad.input_gain = INFINITY;
     expect("init input gain inf", alsm_init(&net, &bad), ALSM_ERR_CONFIG);
 
