@@ -4,7 +4,7 @@
  *
  * Build (the trace directory holds trace.h):
  *   cc -std=c99 -Wall -Wextra -Wpedantic -Werror -Iinclude -ITRACE_DIR \
- *      c_examples/host/replay_trace.c libalsm.a -lpthread -ldl -lm -o replay_trace
+ *      c_examples/host/replay_trace.c libalsm.a -Wl,--gc-sections -lm -o replay_trace
  *
  * Output: one line per checkpoint,
  *   check <i> steps <n> spikes <n> pred <object> amb <bits> out <bits>... | <hex floats>...
@@ -55,6 +55,7 @@ int main(void)
     cfg.recurrent_gain = TRACE_RECURRENT_GAIN;
     cfg.input_gain = TRACE_INPUT_GAIN;
     cfg.readout_init = TRACE_READOUT_INIT;
+    cfg.rule = TRACE_RULE;
     rc = alsm_init(&net, &cfg);
     if (rc != ALSM_OK) {
         return fail("alsm_init", 0, rc);

@@ -2,7 +2,9 @@
 
 use alsm::{ClSetting, LrSetting};
 use alsm_sim::output::OutDir;
-use alsm_sim::protocol::{run, secs_to_steps, NoObserver, RunResult, RunSpec, Setting, LEARN_SECS, TEST_SECS};
+use alsm_sim::protocol::{
+    run, secs_to_steps, NoObserver, RunResult, RunSpec, Setting, LEARN_SECS, TEST_SECS,
+};
 use alsm_sim::rng::run_seed;
 use alsm_sim::sweep::{sweep, SweepSpec};
 use alsm_sim::{render, report, trace};
@@ -15,7 +17,11 @@ use std::time::Instant;
 const MAX_SECS: f64 = 3600.0;
 
 #[derive(Parser)]
-#[command(name = "alsm-sim", version, about = "The aLSM arm world and the experiments of Baraglia, Nagai & Asada")]
+#[command(
+    name = "alsm-sim",
+    version,
+    about = "The aLSM arm world and the experiments of Baraglia, Nagai & Asada"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -94,7 +100,13 @@ impl One {
             lr,
             cl,
             rep: self.rep as usize,
-            seed: run_seed(self.seed, self.setting.index(), self.lr as usize, self.cl as usize, self.rep as usize),
+            seed: run_seed(
+                self.seed,
+                self.setting.index(),
+                self.lr as usize,
+                self.cl as usize,
+                self.rep as usize,
+            ),
             learn_steps: secs_to_steps(self.durations.learn_secs),
             test_steps: secs_to_steps(self.durations.test_secs),
         }
@@ -151,7 +163,9 @@ fn parse_settings(s: &str) -> Result<SettingList, String> {
 }
 
 fn parse_secs(s: &str) -> Result<f64, String> {
-    let x: f64 = s.parse().map_err(|_| format!("'{s}' is not a number of seconds"))?;
+    let x: f64 = s
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number of seconds"))?;
     if x.is_finite() && x > 0.0 && x <= MAX_SECS {
         Ok(x)
     } else {
@@ -184,7 +198,11 @@ fn print_run(r: &RunResult) {
         "diagnostics: peak charge {:.4e}, constant answer {}, W_o mean {:.4} range [{:.4}, {:.4}], firing {:.2} Hz at rest, {:.2} Hz reaching",
         r.peak_charge, r.constant_answer, r.wo_mean, r.wo_min, r.wo_max, r.rate_rest_hz, r.rate_reach_hz
     );
-    let answers: Vec<String> = r.reaches.iter().map(|t| format!("{}->{}", t.object, t.predicted)).collect();
+    let answers: Vec<String> = r
+        .reaches
+        .iter()
+        .map(|t| format!("{}->{}", t.object, t.predicted))
+        .collect();
     println!("test reaches (object->predicted): {}", answers.join(" "));
 }
 
@@ -208,17 +226,22 @@ fn main_inner(cli: Cli) -> Result<(), String> {
             print!("{}", report::terminal_table(&analysis));
             println!(
                 "{runs} runs in {wall:.1} s on {} thread(s); {} files in {}",
-                a.threads.map_or(rayon::current_num_threads(), |t| t as usize),
+                a.threads
+                    .map_or(rayon::current_num_threads(), |t| t as usize),
                 files.len(),
                 a.out.display()
             );
             Ok(())
         }
         Cmd::Run(a) => {
-            let r = run(&a.one.spec(), &mut NoObserver).map_err(|e| format!("the core refused a step: {e:?}"))?;
+            let r = run(&a.one.spec(), &mut NoObserver)
+                .map_err(|e| format!("the core refused a step: {e:?}"))?;
             if a.json {
                 let v = serde_json::json!({ "run": &r, "test_reaches": &r.reaches });
-                println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
+                );
             } else {
                 print_run(&r);
             }
@@ -226,7 +249,8 @@ fn main_inner(cli: Cli) -> Result<(), String> {
         }
         Cmd::Trace(a) => {
             let mut out = OutDir::prepare(&a.out)?;
-            let t = trace::record(&a.one.spec()).map_err(|e| format!("the core refused a step: {e:?}"))?;
+            let t = trace::record(&a.one.spec())
+                .map_err(|e| format!("the core refused a step: {e:?}"))?;
             out.write("trace.csv", &trace::csv(&t)?)?;
             out.write("trace.h", trace::c_header(&t).as_bytes())?;
             out.commit()?;
@@ -265,7 +289,10 @@ fn main() -> ExitCode {
             }
             // One line: clap's first line names the bad option and why.
             let text = e.render().to_string();
-            let line = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments");
+            let line = text
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("invalid arguments");
             eprintln!("alsm-sim: {}", line.trim_start_matches("error: "));
             return ExitCode::from(2);
         }

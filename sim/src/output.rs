@@ -55,7 +55,8 @@ impl OutDir {
             }
         }
         for (tmp, dst) in pending {
-            fs::rename(&tmp, &dst).map_err(|e| format!("cannot rename into {}: {e}", dst.display()))?;
+            fs::rename(&tmp, &dst)
+                .map_err(|e| format!("cannot rename into {}: {e}", dst.display()))?;
             done.push(dst);
         }
         Ok(done)

@@ -27,8 +27,8 @@
 use crate::rng::{stream_seed, SimRng, STREAM_NETWORK, STREAM_WORLD};
 use crate::vision::{Sto, DT, MAX_OBJECTS};
 use crate::world::{
-    noisy_rest, place_fixed, place_random, Arm, Joints, Movement, Object, Point, FIXED_A,
-    FIXED_C, GOAL_NOISE_PX, REACH_MS, RETURN_MS,
+    noisy_rest, place_fixed, place_random, Arm, Joints, Movement, Object, Point, FIXED_A, FIXED_C,
+    GOAL_NOISE_PX, REACH_MS, RETURN_MS,
 };
 use alsm::{ClSetting, Config, DefaultNetwork, LrSetting, Reward};
 use serde::Serialize;
@@ -218,12 +218,27 @@ pub struct TestReach {
 /// observer costs nothing.
 pub trait Observer {
     /// After each step: the hand, the STO fed to the network, and the network after the step.
-    fn step(&mut self, _phase: Phase, _stage: Stage, _hand: Point, _sto: &[f32], _net: &DefaultNetwork) {}
+    fn step(
+        &mut self,
+        _phase: Phase,
+        _stage: Stage,
+        _hand: Point,
+        _sto: &[f32],
+        _net: &DefaultNetwork,
+    ) {
+    }
     /// Before the target changes.
     fn target(&mut self, _target: Option<usize>) {}
     /// Before a reward is applied; `auto` is true for the automatic end-of-reach reward
     /// (whose kind the core resolves to `kind`).
-    fn reward(&mut self, _kind: Reward, _object: Option<usize>, _auto: bool, _net: &DefaultNetwork) {}
+    fn reward(
+        &mut self,
+        _kind: Reward,
+        _object: Option<usize>,
+        _auto: bool,
+        _net: &DefaultNetwork,
+    ) {
+    }
     /// Before OUT is cleared.
     fn clear(&mut self, _net: &DefaultNetwork) {}
     /// When the scene changes: the arm in use and the visible objects.
@@ -336,10 +351,17 @@ impl<O: Observer> Sim<'_, O> {
         self.obs.scene(phase, &self.visible[..self.n]);
     }
 
-    fn advance(&mut self, arm: &Arm, q: Joints, phase: Phase, stage: Stage) -> Result<(), alsm::Error> {
+    fn advance(
+        &mut self,
+        arm: &Arm,
+        q: Joints,
+        phase: Phase,
+        stage: Stage,
+    ) -> Result<(), alsm::Error> {
         let hand = arm.fk(q);
         let n = self.n;
-        self.sto.observe(hand, &self.visible[..n], &mut self.buf[..n]);
+        self.sto
+            .observe(hand, &self.visible[..n], &mut self.buf[..n]);
         let before = self.net.stats().spikes;
         self.net.step(&self.buf[..n])?;
         let fired = self.net.stats().spikes - before;
@@ -374,7 +396,10 @@ impl<O: Observer> Sim<'_, O> {
 
 /// A joint-space movement from `start` to `goal` with motor noise.
 fn movement_between(rng: &mut SimRng, start: Joints, goal: Joints, nominal_ms: f64) -> Movement {
-    let jitter = rng.range(1.0 - crate::world::DURATION_JITTER, 1.0 + crate::world::DURATION_JITTER);
+    let jitter = rng.range(
+        1.0 - crate::world::DURATION_JITTER,
+        1.0 + crate::world::DURATION_JITTER,
+    );
     Movement {
         start,
         goal,
@@ -429,8 +454,14 @@ pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::
         let obj = picker.pick(&mut rng);
         let pause = if first { 0 } else { PAUSE_MS };
         first = false;
-        let Some(reach) = Movement::to_point(&robot, &mut rng, q, learn_objs[obj].pos, GOAL_NOISE_PX, REACH_MS)
-        else {
+        let Some(reach) = Movement::to_point(
+            &robot,
+            &mut rng,
+            q,
+            learn_objs[obj].pos,
+            GOAL_NOISE_PX,
+            REACH_MS,
+        ) else {
             break;
         };
         if elapsed + pause + reach.steps > spec.learn_steps {
@@ -484,7 +515,14 @@ pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::
             sim.set_scene(Phase::Test, &visible);
             shown = Some(visible);
         }
-        let Some(reach) = Movement::to_point(&exp, &mut rng, q, test_objs[obj].pos, GOAL_NOISE_PX, REACH_MS) else {
+        let Some(reach) = Movement::to_point(
+            &exp,
+            &mut rng,
+            q,
+            test_objs[obj].pos,
+            GOAL_NOISE_PX,
+            REACH_MS,
+        ) else {
             break;
         };
         if elapsed + PAUSE_MS + reach.steps > spec.test_steps {
@@ -540,7 +578,8 @@ pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::
     // ---- Metrics.
     let stats = *sim.net.stats();
     let tests = reaches.len().max(1) as f64;
-    let share = |f: &dyn Fn(&TestReach) -> bool| reaches.iter().filter(|r| f(r)).count() as f64 / tests;
+    let share =
+        |f: &dyn Fn(&TestReach) -> bool| reaches.iter().filter(|r| f(r)).count() as f64 / tests;
     let early: Vec<f64> = reaches.iter().filter_map(|r| r.early_fraction).collect();
     let w = sim.net.readout_weights();
     let mut wo_sum = 0.0f64;
@@ -577,7 +616,8 @@ pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::
         all_neg: stats.rewards[2],
         all_neg_initial,
         peak_charge: stats.peak_charge,
-        constant_answer: reaches.len() > 1 && reaches.iter().all(|r| r.predicted == reaches[0].predicted),
+        constant_answer: reaches.len() > 1
+            && reaches.iter().all(|r| r.predicted == reaches[0].predicted),
         wo_mean: wo_sum / (n as f64 * NEURONS),
         wo_min,
         wo_max,
@@ -673,6 +713,9 @@ mod tests {
         assert_eq!(a, b);
         assert!(a.learn_reaches >= 3, "{a:?}");
         assert!(a.test_reaches >= 2, "{a:?}");
-        assert_eq!(a.pos_known + a.neg_known + a.all_neg - a.all_neg_initial, a.learn_reaches);
+        assert_eq!(
+            a.pos_known + a.neg_known + a.all_neg - a.all_neg_initial,
+            a.learn_reaches
+        );
     }
 }

@@ -31,7 +31,14 @@ pub struct Recorder {
 }
 
 impl Observer for Recorder {
-    fn step(&mut self, phase: Phase, stage: Stage, hand: Point, _sto: &[f32], net: &DefaultNetwork) {
+    fn step(
+        &mut self,
+        phase: Phase,
+        stage: Stage,
+        hand: Point,
+        _sto: &[f32],
+        net: &DefaultNetwork,
+    ) {
         if phase == Phase::Test && stage == Stage::Reach {
             self.path.push(hand);
             self.outputs.push(net.outputs().to_vec());
@@ -69,18 +76,34 @@ fn rgb(m: (u8, u8, u8)) -> RGBColor {
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 /// An object's glyph: a mug is a square, a star a triangle, a ball a circle.
-fn draw_object<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, o: &Object, filled: bool) -> DrawResult<DB> {
+fn draw_object<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    o: &Object,
+    filled: bool,
+) -> DrawResult<DB> {
     let (x, y) = to_px(o.pos);
     let c = rgb(o.marker);
-    let style = if filled { c.filled() } else { c.stroke_width(2) };
+    let style = if filled {
+        c.filled()
+    } else {
+        c.stroke_width(2)
+    };
     match o.kind {
         Kind::Mug => root.draw(&Rectangle::new([(x - 9, y - 9), (x + 9, y + 9)], style)),
-        Kind::Star => root.draw(&Polygon::new(vec![(x, y - 11), (x - 10, y + 8), (x + 10, y + 8)], style)),
+        Kind::Star => root.draw(&Polygon::new(
+            vec![(x, y - 11), (x - 10, y + 8), (x + 10, y + 8)],
+            style,
+        )),
         Kind::Ball => root.draw(&Circle::new((x, y), 9, style)),
     }
 }
 
-fn draw_arm<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, arm: &Arm, hand: Point, colour: RGBColor) -> DrawResult<DB> {
+fn draw_arm<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    arm: &Arm,
+    hand: Point,
+    colour: RGBColor,
+) -> DrawResult<DB> {
     let q = arm.ik(hand).unwrap_or_else(|| arm.rest_joints());
     let pts = vec![to_px(arm.base), to_px(arm.elbow_pos(q)), to_px(arm.fk(q))];
     root.draw(&PathElement::new(pts.clone(), colour.stroke_width(6)))?;
@@ -107,7 +130,10 @@ fn draw_scene<DB: DrawingBackend>(
     for (i, r) in rec.reaches.iter().enumerate() {
         if i != chosen {
             let pts: Vec<(i32, i32)> = r.path.iter().map(|&p| to_px(p)).collect();
-            root.draw(&PathElement::new(pts, RGBColor(200, 200, 200).stroke_width(1)))?;
+            root.draw(&PathElement::new(
+                pts,
+                RGBColor(200, 200, 200).stroke_width(1),
+            ))?;
         }
     }
     if spec.setting.random() {
@@ -127,7 +153,12 @@ fn draw_scene<DB: DrawingBackend>(
     let pts: Vec<(i32, i32)> = r.path.iter().map(|&p| to_px(p)).collect();
     root.draw(&PathElement::new(pts, BLACK.stroke_width(2)))?;
     let end = r.path.last().copied().unwrap_or(Arm::experimenter().rest);
-    draw_arm(root, &Arm::robot(), Arm::robot().rest, RGBColor(90, 90, 160))?;
+    draw_arm(
+        root,
+        &Arm::robot(),
+        Arm::robot().rest,
+        RGBColor(90, 90, 160),
+    )?;
     draw_arm(root, &Arm::experimenter(), end, RGBColor(200, 120, 60))?;
     let font = ("sans-serif", 14).into_font();
     root.draw(&Text::new(
@@ -144,8 +175,16 @@ fn draw_scene<DB: DrawingBackend>(
         (10, 10),
         font.clone(),
     ))?;
-    root.draw(&Text::new("robot", to_px(Point::new(60.0, 230.0)), font.clone()))?;
-    root.draw(&Text::new("experimenter", to_px(Point::new(420.0, 230.0)), font.clone()))?;
+    root.draw(&Text::new(
+        "robot",
+        to_px(Point::new(60.0, 230.0)),
+        font.clone(),
+    ))?;
+    root.draw(&Text::new(
+        "experimenter",
+        to_px(Point::new(420.0, 230.0)),
+        font.clone(),
+    ))?;
     if spec.setting.random() {
         root.draw(&Text::new(
             "outlines: learning positions",
@@ -156,7 +195,11 @@ fn draw_scene<DB: DrawingBackend>(
     Ok(())
 }
 
-fn draw_outputs<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &ReachRecord, objects: &[Object]) -> DrawResult<DB> {
+fn draw_outputs<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    r: &ReachRecord,
+    objects: &[Object],
+) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let steps = r.outputs.len().max(1) as f64;
     let (mut lo, mut hi) = (0.0f64, 0.0f64);
@@ -173,7 +216,11 @@ fn draw_outputs<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &ReachReco
             format!(
                 "OUT during the test reach to object {} ({})",
                 r.reach.object,
-                if r.reach.success { "right at the end" } else { "wrong at the end" }
+                if r.reach.success {
+                    "right at the end"
+                } else {
+                    "wrong at the end"
+                }
             ),
             ("sans-serif", 16),
         )
@@ -191,7 +238,10 @@ fn draw_outputs<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &ReachReco
         let c = rgb(o.marker);
         chart
             .draw_series(LineSeries::new(
-                r.outputs.iter().enumerate().map(|(k, v)| (k as f64 + 1.0, v[i] as f64)),
+                r.outputs
+                    .iter()
+                    .enumerate()
+                    .map(|(k, v)| (k as f64 + 1.0, v[i] as f64)),
                 c.stroke_width(2),
             ))?
             .label(format!("object {i} ({:?})", o.kind))
@@ -204,7 +254,10 @@ fn draw_outputs<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &ReachReco
                 vec![(x, lo - pad), (x, hi + pad)],
                 BLACK.stroke_width(1),
             )))?
-            .label(format!("right for good from {:.0}% of the reach", 100.0 * f))
+            .label(format!(
+                "right for good from {:.0}% of the reach",
+                100.0 * f
+            ))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK.stroke_width(1)));
     }
     chart
@@ -220,11 +273,16 @@ fn draw_outputs<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, r: &ReachReco
 /// Runs `spec`, then draws scene.svg/png and outputs.svg/png for test reach `chosen` (or the
 /// first reach whose prediction became right for good, if None). Returns the run's result and
 /// the reach drawn.
-pub fn render(spec: &RunSpec, out: &mut OutDir, chosen: Option<usize>) -> Result<(RunResult, usize), String> {
+pub fn render(
+    spec: &RunSpec,
+    out: &mut OutDir,
+    chosen: Option<usize>,
+) -> Result<(RunResult, usize), String> {
     let mut rec = Recorder::default();
     let result = run(spec, &mut rec).map_err(|e| format!("the core refused a step: {e:?}"))?;
     // The scene objects, as the protocol placed them (same seed, same draws).
-    let mut rng = crate::rng::SimRng::new(crate::rng::stream_seed(spec.seed, crate::rng::STREAM_WORLD));
+    let mut rng =
+        crate::rng::SimRng::new(crate::rng::stream_seed(spec.seed, crate::rng::STREAM_WORLD));
     let learn = spec.setting.learning_scene(&mut rng);
     let test = spec.setting.test_scene(&mut rng, &learn);
     if rec.reaches.is_empty() {
@@ -234,7 +292,10 @@ pub fn render(spec: &RunSpec, out: &mut OutDir, chosen: Option<usize>) -> Result
         .or_else(|| rec.reaches.iter().position(|r| r.reach.success))
         .unwrap_or(0);
     if chosen >= rec.reaches.len() {
-        return Err(format!("--reach {chosen}: the run has {} test reaches", rec.reaches.len()));
+        return Err(format!(
+            "--reach {chosen}: the run has {} test reaches",
+            rec.reaches.len()
+        ));
     }
     plot_both(
         out,

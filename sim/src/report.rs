@@ -117,8 +117,16 @@ pub fn analyse(results: &[RunResult]) -> Analysis {
         let mut by_lr = [0.0; 7];
         let mut by_cl = [0.0; 7];
         for k in 0..7 {
-            by_lr[k] = mean(runs.iter().filter(|r| indices(r).0 == k).map(|r| 100.0 * r.success));
-            by_cl[k] = mean(runs.iter().filter(|r| indices(r).1 == k).map(|r| 100.0 * r.success));
+            by_lr[k] = mean(
+                runs.iter()
+                    .filter(|r| indices(r).0 == k)
+                    .map(|r| 100.0 * r.success),
+            );
+            by_cl[k] = mean(
+                runs.iter()
+                    .filter(|r| indices(r).1 == k)
+                    .map(|r| 100.0 * r.success),
+            );
         }
         settings.push(SettingSummary {
             setting: s,
@@ -126,7 +134,10 @@ pub fn analyse(results: &[RunResult]) -> Analysis {
             success_at_half: mean(runs.iter().map(|r| 100.0 * r.success_at_half)),
             early_fraction: mean(runs.iter().filter_map(|r| r.early_fraction)),
             mean_ambiguity: mean(runs.iter().map(|r| r.mean_ambiguity)),
-            constant_share: mean(runs.iter().map(|r| if r.constant_answer { 100.0 } else { 0.0 })),
+            constant_share: mean(
+                runs.iter()
+                    .map(|r| if r.constant_answer { 100.0 } else { 0.0 }),
+            ),
             mean_all_neg: mean(runs.iter().map(|r| r.all_neg as f64)),
             median_peak_charge: peaks[peaks.len() / 2],
             mean_wo: mean(runs.iter().map(|r| r.wo_mean)),
@@ -154,7 +165,10 @@ pub fn analyse(results: &[RunResult]) -> Analysis {
                     lr,
                     cl,
                     success: Estimate::of(&pct),
-                    constant_share: mean(c.iter().map(|r| if r.constant_answer { 100.0 } else { 0.0 })),
+                    constant_share: mean(
+                        c.iter()
+                            .map(|r| if r.constant_answer { 100.0 } else { 0.0 }),
+                    ),
                 });
             }
         }
@@ -321,7 +335,8 @@ pub fn terminal_table(a: &Analysis) -> String {
 /// One honest sentence on how a setting's mean differs from the paper's.
 fn success_sentence(s: &SettingSummary) -> String {
     let d = s.success.mean - s.setting.paper_success();
-    let covered = s.success.low() <= s.setting.paper_success() && s.setting.paper_success() <= s.success.high();
+    let covered = s.success.low() <= s.setting.paper_success()
+        && s.setting.paper_success() <= s.success.high();
     let mut out = if covered {
         format!(
             "{}: {:.1}% against the paper's {:.2}%; the paper's figure lies inside our 95% interval.",
@@ -365,7 +380,10 @@ fn success_sentence(s: &SettingSummary) -> String {
 }
 
 fn env_sentence(a: &Analysis, s: Setting) -> String {
-    let (Some(e1), Some(e2)) = (env_of(a, s, EnvReading::Either), env_of(a, s, EnvReading::Both)) else {
+    let (Some(e1), Some(e2)) = (
+        env_of(a, s, EnvReading::Either),
+        env_of(a, s, EnvReading::Both),
+    ) else {
         return String::new();
     };
     let p = s.paper_env_gain();
@@ -472,8 +490,18 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
     let _ = writeln!(m, "\n## Are R2 and L0 the worst? (Sec. IV: \"always\")\n");
     let _ = writeln!(m, "| setting | mean success per LR R0..R6 % | lowest | mean success per CL L0..L6 % | lowest |");
     let _ = writeln!(m, "|---|---|---|---|---|");
-    let fmt = |xs: &[f64; 7]| xs.iter().map(|x| format!("{x:.0}")).collect::<Vec<_>>().join(" / ");
-    let names = |ix: Vec<usize>, p: char| ix.iter().map(|i| format!("{p}{i}")).collect::<Vec<_>>().join(",");
+    let fmt = |xs: &[f64; 7]| {
+        xs.iter()
+            .map(|x| format!("{x:.0}"))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    let names = |ix: Vec<usize>, p: char| {
+        ix.iter()
+            .map(|i| format!("{p}{i}"))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
     for s in &a.settings {
         let _ = writeln!(
             m,
@@ -549,11 +577,19 @@ fn heat(p: f64) -> RGBColor {
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-fn draw_heatmap<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, a: &Analysis, s: Setting) -> DrawResult<DB> {
+fn draw_heatmap<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Analysis,
+    s: Setting,
+) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let font = ("sans-serif", 16).into_font();
     let small = ("sans-serif", 13).into_font();
-    let mean = a.settings.iter().find(|x| x.setting == s).map_or(f64::NAN, |x| x.success.mean);
+    let mean = a
+        .settings
+        .iter()
+        .find(|x| x.setting == s)
+        .map_or(f64::NAN, |x| x.success.mean);
     root.draw(&Text::new(
         format!(
             "Setting {}: success % per LR x CL (mean {:.1}%, paper {:.2}%)",
@@ -566,12 +602,20 @@ fn draw_heatmap<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, a: &Analysis,
     ))?;
     let (x0, y0, cw, ch) = (60i32, 60i32, 62i32, 44i32);
     for cl in 0..7 {
-        root.draw(&Text::new(format!("L{cl}"), (x0 + cl * cw + cw / 2 - 8, y0 - 20), font.clone()))?;
+        root.draw(&Text::new(
+            format!("L{cl}"),
+            (x0 + cl * cw + cw / 2 - 8, y0 - 20),
+            font.clone(),
+        ))?;
     }
     root.draw(&Text::new("CL", (x0 + 7 * cw + 10, y0 - 20), font.clone()))?;
     root.draw(&Text::new("LR", (15, y0 + 7 * ch + 8), font.clone()))?;
     for lr in 0..7 {
-        root.draw(&Text::new(format!("R{lr}"), (20, y0 + lr * ch + ch / 2 - 8), font.clone()))?;
+        root.draw(&Text::new(
+            format!("R{lr}"),
+            (20, y0 + lr * ch + ch / 2 - 8),
+            font.clone(),
+        ))?;
         for cl in 0..7 {
             let cell = a
                 .cells
@@ -579,8 +623,15 @@ fn draw_heatmap<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, a: &Analysis,
                 .find(|c| c.setting == s && c.lr == lr as usize && c.cl == cl as usize);
             let p = cell.map_or(f64::NAN, |c| c.success.mean);
             let (x, y) = (x0 + cl * cw, y0 + lr * ch);
-            let fill = if p.is_finite() { heat(p) } else { RGBColor(200, 200, 200) };
-            root.draw(&Rectangle::new([(x, y), (x + cw - 2, y + ch - 2)], fill.filled()))?;
+            let fill = if p.is_finite() {
+                heat(p)
+            } else {
+                RGBColor(200, 200, 200)
+            };
+            root.draw(&Rectangle::new(
+                [(x, y), (x + cw - 2, y + ch - 2)],
+                fill.filled(),
+            ))?;
             if p.is_finite() {
                 let colour = if p > 55.0 { WHITE } else { BLACK };
                 root.draw(&Text::new(
@@ -598,7 +649,10 @@ fn draw_fig10<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, a: &Analysis) -
     root.fill(&WHITE)?;
     let n = a.settings.len().max(1) as f64;
     let mut chart = ChartBuilder::on(root)
-        .caption("Success %: Env (either / both adaptive) vs !Env", ("sans-serif", 18))
+        .caption(
+            "Success %: Env (either / both adaptive) vs !Env",
+            ("sans-serif", 18),
+        )
         .margin(12)
         .x_label_area_size(30)
         .y_label_area_size(45)
@@ -611,7 +665,11 @@ fn draw_fig10<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, a: &Analysis) -
         .y_desc("success %")
         .label_style(("sans-serif", 13))
         .draw()?;
-    let colours = [RGBColor(38, 139, 210), RGBColor(42, 161, 152), RGBColor(160, 160, 160)];
+    let colours = [
+        RGBColor(38, 139, 210),
+        RGBColor(42, 161, 152),
+        RGBColor(160, 160, 160),
+    ];
     for (i, s) in a.settings.iter().enumerate() {
         let base = i as f64;
         let (Some(e1), Some(e2)) = (
@@ -639,7 +697,11 @@ fn draw_fig10<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, a: &Analysis) -
             }
         }
         chart.draw_series(std::iter::once(Text::new(
-            format!("{}  (paper +{:.0})", s.setting.name(), s.setting.paper_env_gain()),
+            format!(
+                "{}  (paper +{:.0})",
+                s.setting.name(),
+                s.setting.paper_env_gain()
+            ),
             (base + 0.2, 106.0),
             ("sans-serif", 14).into_font(),
         )))?;

@@ -52,13 +52,17 @@ pub fn grid(spec: &SweepSpec) -> Vec<RunSpec> {
 
 /// Runs every run of `spec` on `threads` threads (None: rayon's default, one per core),
 /// showing a progress bar if `progress`.
-pub fn sweep(spec: &SweepSpec, threads: Option<usize>, progress: bool) -> Result<Vec<RunResult>, String> {
+pub fn sweep(
+    spec: &SweepSpec,
+    threads: Option<usize>,
+    progress: bool,
+) -> Result<Vec<RunResult>, String> {
     let runs = grid(spec);
     let bar = if progress {
         let b = ProgressBar::new(runs.len() as u64);
-        if let Ok(style) =
-            ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed_precise} elapsed, ETA {eta}")
-        {
+        if let Ok(style) = ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} runs, {elapsed_precise} elapsed, ETA {eta}",
+        ) {
             b.set_style(style);
         }
         b
@@ -69,7 +73,9 @@ pub fn sweep(spec: &SweepSpec, threads: Option<usize>, progress: bool) -> Result
     if let Some(t) = threads {
         builder = builder.num_threads(t);
     }
-    let pool = builder.build().map_err(|e| format!("cannot start threads: {e}"))?;
+    let pool = builder
+        .build()
+        .map_err(|e| format!("cannot start threads: {e}"))?;
     let results: Result<Vec<RunResult>, alsm::Error> = pool.install(|| {
         runs.par_iter()
             .map(|r| {

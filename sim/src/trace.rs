@@ -84,7 +84,14 @@ impl Trace {
 }
 
 impl Observer for Trace {
-    fn step(&mut self, _phase: Phase, _stage: Stage, _hand: Point, sto: &[f32], net: &DefaultNetwork) {
+    fn step(
+        &mut self,
+        _phase: Phase,
+        _stage: Stage,
+        _hand: Point,
+        sto: &[f32],
+        net: &DefaultNetwork,
+    ) {
         self.sto.extend_from_slice(sto);
         match self.ops.last_mut() {
             Some(op) if op.op == OP_STEPS => op.a += 1,
@@ -187,7 +194,11 @@ pub fn replay_rust(t: &Trace, net: &mut DefaultNetwork) -> Result<usize, alsm::E
             OP_CLEAR => net.clear_outputs(),
             _ => {
                 let c = &t.checks[op.a as usize];
-                let same_out = c.outputs.iter().zip(net.outputs()).all(|(a, b)| a.to_bits() == b.to_bits());
+                let same_out = c
+                    .outputs
+                    .iter()
+                    .zip(net.outputs())
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
                 let p = net.predict();
                 if !same_out
                     || c.predicted as usize != p.object
@@ -239,6 +250,7 @@ pub fn c_header(t: &Trace) -> String {
     let _ = writeln!(h, "#define TRACE_LR {}u", c.lr.index());
     let _ = writeln!(h, "#define TRACE_CL {}u", c.cl.index());
     let _ = writeln!(h, "#define TRACE_TF {}u", c.tf);
+    let _ = writeln!(h, "#define TRACE_RULE {}u", c.rule.0);
     for (name, v) in [
         ("ETA", c.eta),
         ("CHARGE_UNIT", c.charge_unit),
@@ -277,12 +289,18 @@ pub fn c_header(t: &Trace) -> String {
     table(
         &mut h,
         "static const trace_op_t trace_ops[TRACE_N_OPS]",
-        &mut t.ops.iter().map(|o| format!("{{{}, {}, {}}}", o.op, o.a, o.b)),
+        &mut t
+            .ops
+            .iter()
+            .map(|o| format!("{{{}, {}, {}}}", o.op, o.a, o.b)),
     );
     table(
         &mut h,
         "static const float trace_check_out[TRACE_N_CHECKS * TRACE_N_OBJECTS]",
-        &mut t.checks.iter().flat_map(|c| c.outputs.iter().map(|&x| c_hex_f32(x))),
+        &mut t
+            .checks
+            .iter()
+            .flat_map(|c| c.outputs.iter().map(|&x| c_hex_f32(x))),
     );
     table(
         &mut h,
@@ -307,7 +325,10 @@ pub fn c_header(t: &Trace) -> String {
     table(
         &mut h,
         "static const uint32_t trace_check_rewards[TRACE_N_CHECKS * 3]",
-        &mut t.checks.iter().flat_map(|c| c.rewards.iter().map(|r| format!("{r}u"))),
+        &mut t
+            .checks
+            .iter()
+            .flat_map(|c| c.rewards.iter().map(|r| format!("{r}u"))),
     );
     h.push_str("#endif /* ALSM_TRACE_H */\n");
     h
@@ -320,26 +341,71 @@ pub fn c_header(t: &Trace) -> String {
 pub fn csv(t: &Trace) -> Result<Vec<u8>, String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let err = |e: csv::Error| format!("trace.csv: {e}");
-    w.write_record(["kind", "object", "reward", "steps", "spikes", "predicted", "ambiguity", "values"])
-        .map_err(err)?;
+    w.write_record([
+        "kind",
+        "object",
+        "reward",
+        "steps",
+        "spikes",
+        "predicted",
+        "ambiguity",
+        "values",
+    ])
+    .map_err(err)?;
     let n = t.n_objects;
-    let join = |xs: &[f32]| xs.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(";");
+    let join = |xs: &[f32]| {
+        xs.iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(";")
+    };
     let mut row = 0usize;
     let e = String::new;
     for op in &t.ops {
         match op.op {
             OP_STEPS => {
                 for _ in 0..op.a {
-                    w.write_record(["step".into(), e(), e(), e(), e(), e(), e(), join(&t.sto[row * n..(row + 1) * n])])
-                        .map_err(err)?;
+                    w.write_record([
+                        "step".into(),
+                        e(),
+                        e(),
+                        e(),
+                        e(),
+                        e(),
+                        e(),
+                        join(&t.sto[row * n..(row + 1) * n]),
+                    ])
+                    .map_err(err)?;
                     row += 1;
                 }
             }
-            OP_TARGET => w.write_record(["target".into(), op.a.to_string(), e(), e(), e(), e(), e(), e()]).map_err(err)?,
-            OP_REWARD => w
-                .write_record(["reward".into(), op.b.to_string(), op.a.to_string(), e(), e(), e(), e(), e()])
+            OP_TARGET => w
+                .write_record([
+                    "target".into(),
+                    op.a.to_string(),
+                    e(),
+                    e(),
+                    e(),
+                    e(),
+                    e(),
+                    e(),
+                ])
                 .map_err(err)?,
-            OP_CLEAR => w.write_record(["clear".into(), e(), e(), e(), e(), e(), e(), e()]).map_err(err)?,
+            OP_REWARD => w
+                .write_record([
+                    "reward".into(),
+                    op.b.to_string(),
+                    op.a.to_string(),
+                    e(),
+                    e(),
+                    e(),
+                    e(),
+                    e(),
+                ])
+                .map_err(err)?,
+            OP_CLEAR => w
+                .write_record(["clear".into(), e(), e(), e(), e(), e(), e(), e()])
+                .map_err(err)?,
             _ => {
                 let c = &t.checks[op.a as usize];
                 w.write_record([
@@ -386,7 +452,18 @@ mod tests {
 
     #[test]
     fn hex_floats_are_exact() {
-        for x in [0.0f32, -0.0, 1.0, -1.5, 0.1, 300.25, f32::MIN_POSITIVE, 1e-45, 3.4e38, -123.456] {
+        for x in [
+            0.0f32,
+            -0.0,
+            1.0,
+            -1.5,
+            0.1,
+            300.25,
+            f32::MIN_POSITIVE,
+            1e-45,
+            3.4e38,
+            -123.456,
+        ] {
             let s = c_hex_f32(x);
             assert_eq!(value_of_hex(&s) as f32, x, "{s}");
             assert_eq!((value_of_hex(&s) as f32).to_bits(), x.to_bits(), "{s}");
@@ -411,6 +488,9 @@ mod tests {
         let h = c_header(&t);
         assert!(h.contains("#define TRACE_N_ROWS 7000u"));
         let text = String::from_utf8(csv(&t).unwrap()).unwrap();
-        assert_eq!(text.lines().filter(|l| l.starts_with("step,")).count(), 7_000);
+        assert_eq!(
+            text.lines().filter(|l| l.starts_with("step,")).count(),
+            7_000
+        );
     }
 }

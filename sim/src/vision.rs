@@ -50,7 +50,12 @@ impl Sto {
     /// Writes STO of each object into `out` (one per slot of `objects`; None = not in the
     /// scene). The first sight of an object gives 0, since it has no derivative yet.
     pub fn observe(&mut self, hand: Point, objects: &[Option<Point>], out: &mut [f32]) {
-        for (i, (o, slot)) in objects.iter().zip(out.iter_mut()).enumerate().take(MAX_OBJECTS) {
+        for (i, (o, slot)) in objects
+            .iter()
+            .zip(out.iter_mut())
+            .enumerate()
+            .take(MAX_OBJECTS)
+        {
             *slot = match o {
                 Some(p) => {
                     let d = hand.dist(*p);
@@ -91,7 +96,11 @@ mod tests {
                 first = false;
                 continue;
             }
-            assert!((out[0] - 300.0).abs() < 1e-2, "closing on the target: {}", out[0]);
+            assert!(
+                (out[0] - 300.0).abs() < 1e-2,
+                "closing on the target: {}",
+                out[0]
+            );
             assert!((out[1] + 300.0).abs() < 1e-2, "moving away: {}", out[1]);
             assert_eq!(out[3], 0.0, "absent objects give 0");
             // Beside the path: the closing speed is the speed's component along the line of

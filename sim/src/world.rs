@@ -201,7 +201,8 @@ impl Arm {
         let base_angle = dy.atan2(dx);
         for sign in [1.0, -1.0] {
             let elbow = sign * c2.acos();
-            let shoulder = base_angle - (self.l2 * elbow.sin()).atan2(self.l1 + self.l2 * elbow.cos());
+            let shoulder =
+                base_angle - (self.l2 * elbow.sin()).atan2(self.l1 + self.l2 * elbow.cos());
             let q = Joints {
                 shoulder: wrap_from(shoulder, self.shoulder.0),
                 elbow,
@@ -217,7 +218,9 @@ impl Arm {
     /// singular poses, within the joint limits.
     pub fn reachable(&self, p: Point, margin: f64) -> bool {
         let d = p.dist(self.base);
-        d >= (self.l1 - self.l2).abs() + margin && d <= self.l1 + self.l2 - margin && self.ik(p).is_some()
+        d >= (self.l1 - self.l2).abs() + margin
+            && d <= self.l1 + self.l2 - margin
+            && self.ik(p).is_some()
     }
 
     /// The resting pose.
@@ -257,7 +260,10 @@ pub fn place_random(rng: &mut SimRng, n: usize, avoid: Option<&[Object]>) -> Vec
             if placed.len() == n {
                 break;
             }
-            let p = Point::new(rng.range(TABLE_X.0, TABLE_X.1), rng.range(TABLE_Y.0, TABLE_Y.1));
+            let p = Point::new(
+                rng.range(TABLE_X.0, TABLE_X.1),
+                rng.range(TABLE_Y.0, TABLE_Y.1),
+            );
             let i = placed.len();
             let spaced = placed.iter().all(|o| o.pos.dist(p) >= MIN_SPACING);
             let moved = avoid
@@ -326,7 +332,10 @@ impl Movement {
         goal_noise: f64,
         nominal_ms: f64,
     ) -> Option<Self> {
-        let goal_p = Point::new(to.x + goal_noise * rng.normal(), to.y + goal_noise * rng.normal());
+        let goal_p = Point::new(
+            to.x + goal_noise * rng.normal(),
+            to.y + goal_noise * rng.normal(),
+        );
         let goal = arm.ik(goal_p).or_else(|| arm.ik(to))?;
         let jitter = rng.range(1.0 - DURATION_JITTER, 1.0 + DURATION_JITTER);
         let via = Joints {
@@ -351,7 +360,9 @@ impl Movement {
             shoulder: self.start.shoulder
                 + (self.goal.shoulder - self.start.shoulder) * m
                 + self.via.shoulder * bump,
-            elbow: self.start.elbow + (self.goal.elbow - self.start.elbow) * m + self.via.elbow * bump,
+            elbow: self.start.elbow
+                + (self.goal.elbow - self.start.elbow) * m
+                + self.via.elbow * bump,
         }
     }
 }
@@ -382,8 +393,13 @@ mod tests {
                 continue;
             }
             let p = arm.fk(q);
-            let back = arm.ik(p).expect("a pose within the limits has an IK solution");
-            assert!((back.shoulder - q.shoulder).abs() < 1e-7, "{q:?} -> {back:?}");
+            let back = arm
+                .ik(p)
+                .expect("a pose within the limits has an IK solution");
+            assert!(
+                (back.shoulder - q.shoulder).abs() < 1e-7,
+                "{q:?} -> {back:?}"
+            );
             assert!((back.elbow - q.elbow).abs() < 1e-7, "{q:?} -> {back:?}");
             assert!(arm.fk(back).dist(p) < 1e-7);
             checked += 1;
@@ -466,7 +482,8 @@ mod tests {
         let arm = Arm::robot();
         let mut rng = SimRng::new(5);
         let start = arm.rest_joints();
-        let m = Movement::to_point(&arm, &mut rng, start, FIXED_A[0], GOAL_NOISE_PX, REACH_MS).unwrap();
+        let m =
+            Movement::to_point(&arm, &mut rng, start, FIXED_A[0], GOAL_NOISE_PX, REACH_MS).unwrap();
         assert_eq!(m.at(0), start);
         let end = arm.fk(m.at(m.steps));
         assert!(end.dist(FIXED_A[0]) < 5.0 * GOAL_NOISE_PX + 1.0);

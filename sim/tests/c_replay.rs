@@ -2,8 +2,9 @@
 //! c_examples/host/replay_trace.c through libalsm.a, gives the same outputs, predictions,
 //! ambiguities and counters as the Rust path, bit for bit.
 //!
-//! libalsm.a is built by a nested `cargo build -p alsm-capi --release` into this test's own
-//! target directory (kept between runs, so only the first run pays for it).
+//! libalsm.a is built by a nested `cargo build --release --manifest-path capi/Cargo.toml`
+//! (capi/ is a workspace of its own) into this test's own target directory, kept between
+//! runs so that only the first run pays for it; the same way as the root's tests/common.
 
 use alsm::{ClSetting, LrSetting};
 use alsm_sim::protocol::{RunSpec, Setting};
@@ -14,7 +15,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 fn host_triple() -> String {
@@ -33,10 +37,17 @@ fn build_staticlib(tmp: &Path) -> PathBuf {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let st = Command::new(cargo)
         .current_dir(workspace())
-        .args(["build", "-p", "alsm-capi", "--release", "--target-dir"])
+        .args([
+            "build",
+            "--quiet",
+            "--release",
+            "--manifest-path",
+            "capi/Cargo.toml",
+            "--target-dir",
+        ])
         .arg(&target_dir)
         .status()
-        .expect("cargo build -p alsm-capi");
+        .expect("cargo build for capi/");
     assert!(st.success(), "building libalsm.a failed");
     let lib = target_dir.join("release").join("libalsm.a");
     assert!(lib.exists(), "{} missing", lib.display());
@@ -61,7 +72,8 @@ fn compile_replay(tmp: &Path, trace_dir: &Path, lib: &Path) -> PathBuf {
         .arg(trace_dir)
         .arg(workspace().join("c_examples/host/replay_trace.c"))
         .arg(lib)
-        .args(["-lpthread", "-ldl", "-lm", "-o"])
+        // --gc-sections drops the unused unwinding glue a no_std staticlib carries.
+        .args(["-Wl,--gc-sections", "-lm", "-o"])
         .arg(&exe);
     let out = cmd.output().expect("the C compiler runs");
     assert!(
@@ -83,9 +95,17 @@ fn compare(t: &Trace, stdout: &str) {
         assert_eq!(f[3].parse::<u64>().unwrap(), c.steps, "{line}");
         assert_eq!(f[5].parse::<u64>().unwrap(), c.spikes, "{line}");
         assert_eq!(f[7].parse::<u32>().unwrap(), c.predicted, "{line}");
-        assert_eq!(u32::from_str_radix(f[9], 16).unwrap(), c.ambiguity.to_bits(), "{line}");
+        assert_eq!(
+            u32::from_str_radix(f[9], 16).unwrap(),
+            c.ambiguity.to_bits(),
+            "{line}"
+        );
         for (j, o) in c.outputs.iter().enumerate() {
-            assert_eq!(u32::from_str_radix(f[11 + j], 16).unwrap(), o.to_bits(), "{line}");
+            assert_eq!(
+                u32::from_str_radix(f[11 + j], 16).unwrap(),
+                o.to_bits(),
+                "{line}"
+            );
         }
     }
 }
@@ -102,7 +122,13 @@ fn c_replay_matches_the_rust_path_bit_for_bit() {
         (Setting::D, LrSetting::R3, ClSetting::L4),
     ];
     for (setting, lr, cl) in cases {
-        let seed = run_seed(1, setting.index(), lr.index() as usize, cl.index() as usize, 0);
+        let seed = run_seed(
+            1,
+            setting.index(),
+            lr.index() as usize,
+            cl.index() as usize,
+            0,
+        );
         let spec = RunSpec {
             learn_steps: 8_000,
             test_steps: 5_000,
@@ -123,7 +149,11 @@ fn c_replay_matches_the_rust_path_bit_for_bit() {
             String::from_utf8_lossy(&out.stderr),
             stdout.lines().last().unwrap_or("")
         );
-        assert!(stdout.contains(" 0 mismatches"), "{}", stdout.lines().last().unwrap_or(""));
+        assert!(
+            stdout.contains(" 0 mismatches"),
+            "{}",
+            stdout.lines().last().unwrap_or("")
+        );
         compare(&t, &stdout);
     }
 }

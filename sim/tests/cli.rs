@@ -11,7 +11,9 @@ fn bin() -> Command {
 
 /// A fresh, empty scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli").join(name);
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("cli")
+        .join(name);
     let _ = fs::remove_dir_all(&d);
     fs::create_dir_all(&d).unwrap();
     d
@@ -19,7 +21,17 @@ fn scratch(name: &str) -> PathBuf {
 
 fn sweep(out: &Path, threads: u32) -> Output {
     let o = bin()
-        .args(["reproduce", "--reps", "1", "--settings", "A", "--learn-secs", "3", "--test-secs", "3"])
+        .args([
+            "reproduce",
+            "--reps",
+            "1",
+            "--settings",
+            "A",
+            "--learn-secs",
+            "3",
+            "--test-secs",
+            "3",
+        ])
         .args(["--threads", &threads.to_string(), "--seed", "5", "--out"])
         .arg(out)
         .output()
@@ -56,16 +68,33 @@ fn short_sweep_files_parse_and_are_deterministic() {
     sweep(&two, 2);
     sweep(&again, 1);
     let table = String::from_utf8_lossy(&o.stdout);
-    assert!(table.contains("setting") && table.contains("75.50"), "{table}");
+    assert!(
+        table.contains("setting") && table.contains("75.50"),
+        "{table}"
+    );
 
     let mut expect: Vec<String> = SWEEP_FILES.iter().map(|s| s.to_string()).collect();
     expect.sort();
-    assert_eq!(names(&one), expect, "exactly the output files, no temporary ones");
+    assert_eq!(
+        names(&one),
+        expect,
+        "exactly the output files, no temporary ones"
+    );
 
     // runs.csv: one row per run, 49 for one setting and one rep.
     let mut r = csv::Reader::from_path(one.join("runs.csv")).unwrap();
     let headers = r.headers().unwrap().clone();
-    for col in ["setting", "lr", "cl", "rep", "seed", "success", "early_fraction", "learn_reaches", "test_reaches"] {
+    for col in [
+        "setting",
+        "lr",
+        "cl",
+        "rep",
+        "seed",
+        "success",
+        "early_fraction",
+        "learn_reaches",
+        "test_reaches",
+    ] {
         assert!(headers.iter().any(|h| h == col), "runs.csv lacks {col}");
     }
     let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
@@ -75,9 +104,15 @@ fn short_sweep_files_parse_and_are_deterministic() {
         let s: f64 = row[success].parse().unwrap();
         assert!((0.0..=1.0).contains(&s));
     }
-    let summary = csv::Reader::from_path(one.join("summary.csv")).unwrap().records().count();
+    let summary = csv::Reader::from_path(one.join("summary.csv"))
+        .unwrap()
+        .records()
+        .count();
     assert_eq!(summary, 1 + 49, "one setting row and 49 cells");
-    let env = csv::Reader::from_path(one.join("env.csv")).unwrap().records().count();
+    let env = csv::Reader::from_path(one.join("env.csv"))
+        .unwrap()
+        .records()
+        .count();
     assert_eq!(env, 2, "both readings of Env");
     let md = fs::read_to_string(one.join("REPORT.md")).unwrap();
     assert!(md.contains("75.50") && md.contains("Env minus !Env"));
@@ -87,13 +122,23 @@ fn short_sweep_files_parse_and_are_deterministic() {
     }
     for f in ["heatmap_A.svg", "fig10.svg"] {
         let s = fs::read_to_string(one.join(f)).unwrap();
-        assert!(s.contains("<svg") && s.trim_end().ends_with("</svg>"), "{f} is an SVG");
+        assert!(
+            s.contains("<svg") && s.trim_end().ends_with("</svg>"),
+            "{f} is an SVG"
+        );
     }
 
     // Same seed: identical runs.csv. Other thread count: identical files, byte for byte.
-    assert_eq!(fs::read(one.join("runs.csv")).unwrap(), fs::read(again.join("runs.csv")).unwrap());
+    assert_eq!(
+        fs::read(one.join("runs.csv")).unwrap(),
+        fs::read(again.join("runs.csv")).unwrap()
+    );
     for f in SWEEP_FILES {
-        assert_eq!(fs::read(one.join(f)).unwrap(), fs::read(two.join(f)).unwrap(), "{f} differs with 2 threads");
+        assert_eq!(
+            fs::read(one.join(f)).unwrap(),
+            fs::read(two.join(f)).unwrap(),
+            "{f} differs with 2 threads"
+        );
     }
 }
 
@@ -115,8 +160,13 @@ fn bad_options_give_one_line_and_no_files() {
     assert!(fails_in_one_line(&["run", "--setting", "A", "--lr", "7"]).contains("--lr"));
     assert!(fails_in_one_line(&["run", "--setting", "A", "--cl", "-1"]).contains("--cl"));
     assert!(fails_in_one_line(&["reproduce", "--reps", "0", "--out", out_s]).contains("--reps"));
-    assert!(fails_in_one_line(&["reproduce", "--settings", "A,X", "--out", out_s]).contains("unknown setting"));
-    assert!(fails_in_one_line(&["reproduce", "--learn-secs", "0", "--out", out_s]).contains("seconds"));
+    assert!(
+        fails_in_one_line(&["reproduce", "--settings", "A,X", "--out", out_s])
+            .contains("unknown setting")
+    );
+    assert!(
+        fails_in_one_line(&["reproduce", "--learn-secs", "0", "--out", out_s]).contains("seconds")
+    );
     assert!(!out.exists(), "a refused command creates nothing");
 
     // Unwritable: the parent is a file.
@@ -144,7 +194,22 @@ fn bad_options_give_one_line_and_no_files() {
 fn run_json_trace_and_render() {
     let d = scratch("one");
     let o = bin()
-        .args(["run", "--setting", "B", "--lr", "6", "--cl", "5", "--seed", "1", "--learn-secs", "3", "--test-secs", "3", "--json"])
+        .args([
+            "run",
+            "--setting",
+            "B",
+            "--lr",
+            "6",
+            "--cl",
+            "5",
+            "--seed",
+            "1",
+            "--learn-secs",
+            "3",
+            "--test-secs",
+            "3",
+            "--json",
+        ])
         .output()
         .unwrap();
     assert!(o.status.success());
@@ -156,24 +221,51 @@ fn run_json_trace_and_render() {
 
     let t = d.join("trace");
     let o = bin()
-        .args(["trace", "--setting", "A", "--seed", "1", "--learn-secs", "2", "--test-secs", "2", "--out"])
+        .args([
+            "trace",
+            "--setting",
+            "A",
+            "--seed",
+            "1",
+            "--learn-secs",
+            "2",
+            "--test-secs",
+            "2",
+            "--out",
+        ])
         .arg(&t)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(names(&t), vec!["trace.csv".to_string(), "trace.h".to_string()]);
+    assert_eq!(
+        names(&t),
+        vec!["trace.csv".to_string(), "trace.h".to_string()]
+    );
     let h = fs::read_to_string(t.join("trace.h")).unwrap();
     assert!(h.contains("#define TRACE_N_ROWS 4000u") && h.contains("trace_ops[TRACE_N_OPS]"));
 
     let r = d.join("render");
     let o = bin()
-        .args(["render", "--setting", "D", "--seed", "1", "--learn-secs", "3", "--test-secs", "4", "--out"])
+        .args([
+            "render",
+            "--setting",
+            "D",
+            "--seed",
+            "1",
+            "--learn-secs",
+            "3",
+            "--test-secs",
+            "4",
+            "--out",
+        ])
         .arg(&r)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(
         names(&r),
-        ["outputs.png", "outputs.svg", "scene.png", "scene.svg"].map(String::from).to_vec()
+        ["outputs.png", "outputs.svg", "scene.png", "scene.svg"]
+            .map(String::from)
+            .to_vec()
     );
 }
