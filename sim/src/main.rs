@@ -52,7 +52,7 @@ struct Durations {
 #[derive(Args)]
 struct ReproduceArgs {
     /// Repetitions per LR x CL cell and setting (paper: at least 3).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    #[arg(long, default_value_t = 3, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=1000))]
     reps: u32,
     /// Seed of the whole sweep; each run's seed derives from it and the run's coordinates.
     #[arg(long, default_value_t = 1)]
@@ -76,10 +76,10 @@ struct One {
     #[arg(long, value_parser = parse_setting)]
     setting: Setting,
     /// Learning-rate setting R0..R6 of Table I, as 0..6.
-    #[arg(long, default_value_t = 6, value_parser = clap::value_parser!(u32).range(0..=6))]
+    #[arg(long, default_value_t = 6, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(0..=6))]
     lr: u32,
     /// Charge-leak setting L0..L6 of Table I, as 0..6.
-    #[arg(long, default_value_t = 6, value_parser = clap::value_parser!(u32).range(0..=6))]
+    #[arg(long, default_value_t = 6, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(0..=6))]
     cl: u32,
     /// Sweep seed (the run is the one `reproduce --seed` would run at this cell and rep).
     #[arg(long, default_value_t = 1)]
