@@ -723,13 +723,18 @@ fn draw_fig10<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, a: &Analysis) -
     Ok(())
 }
 
+/// Draws a picture on an SVG canvas.
+pub type SvgPainter<'p> = dyn Fn(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), String> + 'p;
+/// Draws the same picture on a bitmap canvas (saved as PNG).
+pub type PngPainter<'p> = dyn Fn(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String> + 'p;
+
 /// Draws with `f` into `name`.svg and `name`.png in `out`.
 pub fn plot_both(
     out: &mut OutDir,
     name: &str,
     size: (u32, u32),
-    f: &dyn Fn(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), String>,
-    g: &dyn Fn(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
+    f: &SvgPainter,
+    g: &PngPainter,
 ) -> Result<(), String> {
     ensure_font();
     let svg = out.temp_path(&format!("{name}.svg"));
