@@ -135,6 +135,11 @@
 #define ALSM_RULE_REACH_AMBIGUITY (1 << 4)
 
 /**
+ * Rule option: each STO input has the mean over the objects subtracted (lateral inhibition).
+ */
+#define ALSM_RULE_CONTRAST_INPUT (1 << 5)
+
+/**
  * `alsm_set_target` object meaning "unknown" (testing).
  */
 #define ALSM_TARGET_UNKNOWN -1

@@ -77,6 +77,17 @@ pub fn centre(cr: &mut [f32], n: usize) {
     cr[..n].iter_mut().for_each(|c| *c -= mean);
 }
 
+/// `out[k] = input[k] - mean(input)` (`bits::CONTRAST_INPUT`).
+pub fn contrast(input: &[f32], out: &mut [f32]) {
+    if input.is_empty() {
+        return;
+    }
+    let mean = input.iter().sum::<f32>() / input.len() as f32;
+    for (o, &x) in out.iter_mut().zip(input) {
+        *o = x - mean;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -105,6 +116,13 @@ mod tests {
         for (c, w) in cr.iter().zip(want) {
             assert!((c - w).abs() < 1e-7);
         }
+    }
+
+    #[test]
+    fn contrast_subtracts_the_mean() {
+        let mut out = [0.0; 3];
+        contrast(&[300.0, 100.0, -100.0], &mut out);
+        assert_eq!(out, [200.0, 0.0, -200.0]);
     }
 
     #[test]
