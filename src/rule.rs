@@ -30,9 +30,18 @@ pub mod bits {
     /// step's STO: at the end of a smooth reach the hand has almost stopped and the
     /// instantaneous Omega(IN) is a ratio of two vanishing speeds (PAPER-NOTES).
     pub const REACH_AMBIGUITY: u32 = 1 << 4;
+    /// Each STO input has the mean over the objects in use subtracted before it becomes
+    /// current (lateral inhibition between the input channels): the channel of the object
+    /// the hand closes on fastest is driven and the others are held back, whatever the
+    /// common speed. Omega(IN) is still measured on the raw STO.
+    pub const CONTRAST_INPUT: u32 = 1 << 5;
     /// Every option.
-    pub const ALL: u32 =
-        DECAY_LEAK | RESET_CHARGE | NORMALISED_UPDATE | CENTRED_READOUT | REACH_AMBIGUITY;
+    pub const ALL: u32 = DECAY_LEAK
+        | RESET_CHARGE
+        | NORMALISED_UPDATE
+        | CENTRED_READOUT
+        | REACH_AMBIGUITY
+        | CONTRAST_INPUT;
 }
 
 /// Charge lost per step per unit of CL under `bits::DECAY_LEAK`: 0.1 % per unit.
