@@ -305,8 +305,15 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         }
 
         let mut current = [0.0f32; N];
-        self.reservoir
-            .currents(&self.recurrent, input, &mut current);
+        if self.rule().has(bits::CONTRAST_INPUT) {
+            let mut contrast = [0.0f32; M];
+            rule::contrast(input, &mut contrast[..n]);
+            self.reservoir
+                .currents(&self.recurrent, &contrast[..n], &mut current);
+        } else {
+            self.reservoir
+                .currents(&self.recurrent, input, &mut current);
+        }
 
         let mut fired = heapless::Vec::<u16, N>::new();
         let mut spiked = [0.0f32; N];
@@ -728,6 +735,19 @@ mod tests {
         a.reward_auto(0).unwrap();
         a.step(&[1.0, 10.0]).unwrap();
         assert_eq!(a.ambiguities().0, 100.0, "the sum restarts after a reward");
+    }
+
+    #[test]
+    fn contrast_input_changes_what_the_reservoir_sees() {
+        let mut plain = with_rule(0, 2);
+        let mut contrast = with_rule(bits::CONTRAST_INPUT, 2);
+        // The same speed toward both objects: no contrast, so the reservoir stays silent.
+        for _ in 0..1000 {
+            plain.step(&[300.0, 300.0]).unwrap();
+            contrast.step(&[300.0, 300.0]).unwrap();
+        }
+        assert!(plain.stats().spikes > 0);
+        assert_eq!(contrast.stats().spikes, 0);
     }
 
     #[test]
