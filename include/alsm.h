@@ -135,9 +135,9 @@
 #define ALSM_RULE_REACH_AMBIGUITY (1 << 4)
 
 /**
- * Rule option: each STO input has the mean over the objects subtracted (lateral inhibition).
+ * Rule option: OUT leaks 0.5 % per step (a 200 ms time constant) instead of summing forever.
  */
-#define ALSM_RULE_CONTRAST_INPUT (1 << 5)
+#define ALSM_RULE_LEAKY_OUTPUT (1 << 6)
 
 /**
  * `alsm_set_target` object meaning "unknown" (testing).

@@ -78,8 +78,8 @@ pub const ALSM_RULE_NORMALISED_UPDATE: u32 = 1 << 2;
 pub const ALSM_RULE_CENTRED_READOUT: u32 = 1 << 3;
 /// Rule option: Omega(IN) is measured on the STO summed since the last reward.
 pub const ALSM_RULE_REACH_AMBIGUITY: u32 = 1 << 4;
-/// Rule option: each STO input has the mean over the objects subtracted (lateral inhibition).
-pub const ALSM_RULE_CONTRAST_INPUT: u32 = 1 << 5;
+/// Rule option: OUT leaks 0.5 % per step (a 200 ms time constant) instead of summing forever.
+pub const ALSM_RULE_LEAKY_OUTPUT: u32 = 1 << 6;
 
 // The C names are literals so that cbindgen can print them; they must be the core's bits.
 const _: () = assert!(
@@ -88,7 +88,7 @@ const _: () = assert!(
         && ALSM_RULE_NORMALISED_UPDATE == rule::bits::NORMALISED_UPDATE
         && ALSM_RULE_CENTRED_READOUT == rule::bits::CENTRED_READOUT
         && ALSM_RULE_REACH_AMBIGUITY == rule::bits::REACH_AMBIGUITY
-        && ALSM_RULE_CONTRAST_INPUT == rule::bits::CONTRAST_INPUT
+        && ALSM_RULE_LEAKY_OUTPUT == rule::bits::LEAKY_OUTPUT
 );
 
 /// `alsm_set_target` object meaning "unknown" (testing).

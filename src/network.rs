@@ -305,15 +305,8 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         }
 
         let mut current = [0.0f32; N];
-        if self.rule().has(bits::CONTRAST_INPUT) {
-            let mut contrast = [0.0f32; M];
-            rule::contrast(input, &mut contrast[..n]);
-            self.reservoir
-                .currents(&self.recurrent, &contrast[..n], &mut current);
-        } else {
-            self.reservoir
-                .currents(&self.recurrent, input, &mut current);
-        }
+        self.reservoir
+            .currents(&self.recurrent, input, &mut current);
 
         let mut fired = heapless::Vec::<u16, N>::new();
         let mut spiked = [0.0f32; N];
@@ -341,6 +334,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         } else {
             crate::charge::update_all(&mut self.charges, &spiked, unit, leak)
         };
+        if self.rule().has(bits::LEAKY_OUTPUT) {
+            self.readout.decay(1.0 - rule::OUTPUT_DECAY);
+        }
         self.readout.accumulate(&fired);
         self.reservoir.propagate(&fired, &mut self.recurrent);
 
@@ -738,16 +734,22 @@ mod tests {
     }
 
     #[test]
-    fn contrast_input_changes_what_the_reservoir_sees() {
-        let mut plain = with_rule(0, 2);
-        let mut contrast = with_rule(bits::CONTRAST_INPUT, 2);
-        // The same speed toward both objects: no contrast, so the reservoir stays silent.
-        for _ in 0..1000 {
-            plain.step(&[300.0, 300.0]).unwrap();
-            contrast.step(&[300.0, 300.0]).unwrap();
+    fn leaky_output_forgets_the_start_of_a_reach() {
+        // Drive object 0's inputs first, then object 1's: with the paper's sum OUT keeps
+        // both phases; the leaky sum keeps mostly the recent one.
+        let mut paper = with_rule(0, 2);
+        let mut leaky = with_rule(bits::LEAKY_OUTPUT, 2);
+        for net in [&mut paper, &mut leaky] {
+            for s in 0..1000 {
+                net.step(&[bell(s), 0.0]).unwrap();
+            }
         }
-        assert!(plain.stats().spikes > 0);
-        assert_eq!(contrast.stats().spikes, 0);
+        let (p, l) = (paper.outputs().to_vec(), leaky.outputs().to_vec());
+        assert!(l.iter().zip(&p).all(|(l, p)| l.abs() <= p.abs() + 1e-6));
+        assert!(
+            l.iter().zip(&p).any(|(l, p)| l.abs() < 0.5 * p.abs()),
+            "{l:?} vs {p:?}"
+        );
     }
 
     #[test]

@@ -61,6 +61,11 @@ impl<const N: usize, const M: usize> Readout<N, M> {
             .for_each(|o| *o = o.clamp(-bounds::OUTPUT, bounds::OUTPUT));
     }
 
+    /// Scales OUT by `keep` (`rule::bits::LEAKY_OUTPUT`).
+    pub fn decay(&mut self, keep: f32) {
+        self.out.iter_mut().for_each(|o| *o *= keep);
+    }
+
     /// Eq. 4: W_o += rate * Cr * ACh^T, where rate = eta * LR; then OUT is reset to 0
     /// (Sec. III.B: "OUT is initialized at 0 when the reward function is activated").
     pub fn learn(&mut self, cr: &SVector<f32, M>, rate: f32, charges: &[f32; N]) {

@@ -30,24 +30,28 @@ pub mod bits {
     /// step's STO: at the end of a smooth reach the hand has almost stopped and the
     /// instantaneous Omega(IN) is a ratio of two vanishing speeds (PAPER-NOTES).
     pub const REACH_AMBIGUITY: u32 = 1 << 4;
-    /// Each STO input has the mean over the objects in use subtracted before it becomes
-    /// current (lateral inhibition between the input channels): the channel of the object
-    /// the hand closes on fastest is driven and the others are held back, whatever the
-    /// common speed. Omega(IN) is still measured on the raw STO.
-    pub const CONTRAST_INPUT: u32 = 1 << 5;
+    /// OUT leaks: each step it keeps (1 - OUTPUT_DECAY) of itself before the spikes are
+    /// added (eq. 8 becomes a leaky sum), so that the prediction follows the recent part of a
+    /// reach. A hand that passes near another object on its way no longer leaves that
+    /// object's output ahead for the rest of the reach.
+    pub const LEAKY_OUTPUT: u32 = 1 << 6;
     /// Every option.
-    pub const ALL: u32 = DECAY_LEAK
+    pub const ALL: u32 = LEAKY_OUTPUT
+        | DECAY_LEAK
         | RESET_CHARGE
         | NORMALISED_UPDATE
         | CENTRED_READOUT
-        | REACH_AMBIGUITY
-        | CONTRAST_INPUT;
+        | REACH_AMBIGUITY;
 }
 
 /// Charge lost per step per unit of CL under `bits::DECAY_LEAK`: 0.1 % per unit.
 /// Chosen so that CL's range [0, 3] spans time constants from a whole 1 s reach down to
 /// a third of one.
 pub const DECAY_PER_UNIT_LEAK: f32 = 0.001;
+
+/// Share of OUT lost per step under `bits::LEAKY_OUTPUT`: a 200 ms time constant, a fifth
+/// of a 1 s reach.
+pub const OUTPUT_DECAY: f32 = 0.005;
 
 /// The options of a network, as a bit set that any `u32` can hold (unknown bits are
 /// refused by `Config::validate`).
@@ -86,17 +90,6 @@ pub fn centre(cr: &mut [f32], n: usize) {
     cr[..n].iter_mut().for_each(|c| *c -= mean);
 }
 
-/// `out[k] = input[k] - mean(input)` (`bits::CONTRAST_INPUT`).
-pub fn contrast(input: &[f32], out: &mut [f32]) {
-    if input.is_empty() {
-        return;
-    }
-    let mean = input.iter().sum::<f32>() / input.len() as f32;
-    for (o, &x) in out.iter_mut().zip(input) {
-        *o = x - mean;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,13 +118,6 @@ mod tests {
         for (c, w) in cr.iter().zip(want) {
             assert!((c - w).abs() < 1e-7);
         }
-    }
-
-    #[test]
-    fn contrast_subtracts_the_mean() {
-        let mut out = [0.0; 3];
-        contrast(&[300.0, 100.0, -100.0], &mut out);
-        assert_eq!(out, [200.0, 0.0, -200.0]);
     }
 
     #[test]
