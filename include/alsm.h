@@ -135,6 +135,11 @@
 #define ALSM_RULE_REACH_AMBIGUITY (1 << 4)
 
 /**
+ * Rule option: OUT leaks 0.5 % per step (a 200 ms time constant) instead of summing forever.
+ */
+#define ALSM_RULE_LEAKY_OUTPUT (1 << 6)
+
+/**
  * `alsm_set_target` object meaning "unknown" (testing).
  */
 #define ALSM_TARGET_UNKNOWN -1

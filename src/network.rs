@@ -334,6 +334,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         } else {
             crate::charge::update_all(&mut self.charges, &spiked, unit, leak)
         };
+        if self.rule().has(bits::LEAKY_OUTPUT) {
+            self.readout.decay(1.0 - rule::OUTPUT_DECAY);
+        }
         self.readout.accumulate(&fired);
         self.reservoir.propagate(&fired, &mut self.recurrent);
 
@@ -728,6 +731,25 @@ mod tests {
         a.reward_auto(0).unwrap();
         a.step(&[1.0, 10.0]).unwrap();
         assert_eq!(a.ambiguities().0, 100.0, "the sum restarts after a reward");
+    }
+
+    #[test]
+    fn leaky_output_forgets_the_start_of_a_reach() {
+        // Drive object 0's inputs first, then object 1's: with the paper's sum OUT keeps
+        // both phases; the leaky sum keeps mostly the recent one.
+        let mut paper = with_rule(0, 2);
+        let mut leaky = with_rule(bits::LEAKY_OUTPUT, 2);
+        for net in [&mut paper, &mut leaky] {
+            for s in 0..1000 {
+                net.step(&[bell(s), 0.0]).unwrap();
+            }
+        }
+        let (p, l) = (paper.outputs().to_vec(), leaky.outputs().to_vec());
+        assert!(l.iter().zip(&p).all(|(l, p)| l.abs() <= p.abs() + 1e-6));
+        assert!(
+            l.iter().zip(&p).any(|(l, p)| l.abs() < 0.5 * p.abs()),
+            "{l:?} vs {p:?}"
+        );
     }
 
     #[test]

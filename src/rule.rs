@@ -30,15 +30,28 @@ pub mod bits {
     /// step's STO: at the end of a smooth reach the hand has almost stopped and the
     /// instantaneous Omega(IN) is a ratio of two vanishing speeds (PAPER-NOTES).
     pub const REACH_AMBIGUITY: u32 = 1 << 4;
+    /// OUT leaks: each step it keeps (1 - OUTPUT_DECAY) of itself before the spikes are
+    /// added (eq. 8 becomes a leaky sum), so that the prediction follows the recent part of a
+    /// reach. A hand that passes near another object on its way no longer leaves that
+    /// object's output ahead for the rest of the reach.
+    pub const LEAKY_OUTPUT: u32 = 1 << 6;
     /// Every option.
-    pub const ALL: u32 =
-        DECAY_LEAK | RESET_CHARGE | NORMALISED_UPDATE | CENTRED_READOUT | REACH_AMBIGUITY;
+    pub const ALL: u32 = LEAKY_OUTPUT
+        | DECAY_LEAK
+        | RESET_CHARGE
+        | NORMALISED_UPDATE
+        | CENTRED_READOUT
+        | REACH_AMBIGUITY;
 }
 
 /// Charge lost per step per unit of CL under `bits::DECAY_LEAK`: 0.1 % per unit.
 /// Chosen so that CL's range [0, 3] spans time constants from a whole 1 s reach down to
 /// a third of one.
 pub const DECAY_PER_UNIT_LEAK: f32 = 0.001;
+
+/// Share of OUT lost per step under `bits::LEAKY_OUTPUT`: a 200 ms time constant, a fifth
+/// of a 1 s reach.
+pub const OUTPUT_DECAY: f32 = 0.005;
 
 /// The options of a network, as a bit set that any `u32` can hold (unknown bits are
 /// refused by `Config::validate`).
