@@ -38,9 +38,10 @@
 #define ALSM_MAX_OBJECTS 8
 
 /**
- * Size in bytes of `alsm_t`.
+ * Size in bytes of `alsm_t` (12 KiB). The reservoir's fixed synapses are not in it: they are
+ * a const table in the library (flash), built for the seed ALSM_RESERVOIR_SEED.
  */
-#define ALSM_STATE_SIZE 18432
+#define ALSM_STATE_SIZE 12288
 
 /**
  * `ALSM_STATE_SIZE` in 8-byte words.
@@ -109,6 +110,25 @@
 #define ALSM_REWARD_AUTO 3
 
 /**
+ * The seed of the reservoir table compiled into this library. `alsm_config_t.seed` must
+ * equal it (ALSM_ERR_CONFIG otherwise); a different seed needs a rebuild (see build.rs).
+ */
+#define ALSM_RESERVOIR_SEED 1
+
+/**
+ * `alsm_config_t.arithmetic`: IEEE f32, bit-identical to the Rust `alsm::Network` (default).
+ */
+#define ALSM_ARITHMETIC_F32 0
+
+/**
+ * `alsm_config_t.arithmetic`: integer fixed point (Q16.16 neurons, Q24.8 charge, Q31.32
+ * readout), for cores without an FPU: `alsm_step` and `alsm_reward` then use integer
+ * instructions only (no soft-float calls on Cortex-M0). Not bit-identical to the f32 step;
+ * identical on every target. The float arguments of the API are converted exactly.
+ */
+#define ALSM_ARITHMETIC_FIXED 1
+
+/**
  * `alsm_set_target` object meaning "unknown" (testing).
  */
 #define ALSM_TARGET_UNKNOWN -1
@@ -165,6 +185,10 @@ typedef struct alsm_config_t {
    * Initial readout weights are uniform in [-readout_init, readout_init] (chosen: 0.1).
    */
   float readout_init;
+  /**
+   * ALSM_ARITHMETIC_F32 (0, the default) or ALSM_ARITHMETIC_FIXED (1).
+   */
+  uint32_t arithmetic;
 } alsm_config_t;
 
 /**
@@ -248,7 +272,8 @@ int32_t alsm_config_default(struct alsm_config_t *cfg);
  *
  * @param[out] net  the state to initialise, ALSM_STATE_SIZE bytes.
  * @param[in]  cfg  the configuration.
- * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_CONFIG (a value out of range; `net` unchanged).
+ * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_CONFIG (a value out of range, an unknown
+ *         arithmetic, or a seed other than ALSM_RESERVOIR_SEED; `net` unchanged).
  */
 int32_t alsm_init(struct alsm_t *net, const struct alsm_config_t *cfg);
 
@@ -322,6 +347,19 @@ int32_t alsm_predict(const struct alsm_t *net, int32_t *object, float *ambiguity
  * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
  */
 int32_t alsm_stats(const struct alsm_t *net, struct alsm_stats_t *stats);
+
+/**
+ * A checksum (32-bit FNV-1a) of the network's dynamic and learned values: membrane
+ * potentials, recovery variables, recurrent drive, charges, readout weights, outputs,
+ * learning clock, leak, ambiguities and counters, by bit pattern in a fixed order. Two
+ * states of the same arithmetic have the same checksum on every target exactly when those
+ * values are equal (up to hash collisions): use it to check a port against a host run.
+ *
+ * @param[in]  net       the state.
+ * @param[out] checksum  the checksum.
+ * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+ */
+int32_t alsm_checksum(const struct alsm_t *net, uint32_t *checksum);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -15,10 +15,12 @@
 // NULL and lengths, and their documented contract (valid pointers) is C's, as in rustls-ffi.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
+use crate::fixed::FixedNetwork;
+use crate::flash::FlashNetwork;
 use crate::readout::Reward;
 use crate::schedule::{ClSetting, LrSetting};
-use crate::{config, Config, DefaultNetwork, Error};
-use core::mem::{align_of, size_of};
+use crate::{config, Config, Error};
+use core::mem::{align_of, size_of, ManuallyDrop};
 
 /// Library version: major.
 pub const ALSM_VERSION_MAJOR: u32 = 0;
@@ -34,8 +36,9 @@ pub const ALSM_VERSION: u32 =
 pub const ALSM_NEURONS: u32 = 150;
 /// Most objects (inputs = outputs) a network of this build can be configured with.
 pub const ALSM_MAX_OBJECTS: u32 = 8;
-/// Size in bytes of `alsm_t`.
-pub const ALSM_STATE_SIZE: usize = 18432;
+/// Size in bytes of `alsm_t` (12 KiB). The reservoir's fixed synapses are not in it: they are
+/// a const table in the library (flash), built for the seed ALSM_RESERVOIR_SEED.
+pub const ALSM_STATE_SIZE: usize = 12288;
 /// `ALSM_STATE_SIZE` in 8-byte words.
 pub const ALSM_STATE_WORDS: usize = ALSM_STATE_SIZE / 8;
 
@@ -65,6 +68,18 @@ pub const ALSM_REWARD_ALL_NEG: i32 = 2;
 /// Reward kind: the automatic end-of-reach reward: ALL_NEG if every output is negative,
 /// else POS_KNOWN if argmax(OUT) is the object, else NEG_KNOWN.
 pub const ALSM_REWARD_AUTO: i32 = 3;
+
+/// The seed of the reservoir table compiled into this library. `alsm_config_t.seed` must
+/// equal it (ALSM_ERR_CONFIG otherwise); a different seed needs a rebuild (see build.rs).
+pub const ALSM_RESERVOIR_SEED: u64 = 1;
+
+/// `alsm_config_t.arithmetic`: IEEE f32, bit-identical to the Rust `alsm::Network` (default).
+pub const ALSM_ARITHMETIC_F32: u32 = 0;
+/// `alsm_config_t.arithmetic`: integer fixed point (Q16.16 neurons, Q24.8 charge, Q31.32
+/// readout), for cores without an FPU: `alsm_step` and `alsm_reward` then use integer
+/// instructions only (no soft-float calls on Cortex-M0). Not bit-identical to the f32 step;
+/// identical on every target. The float arguments of the API are converted exactly.
+pub const ALSM_ARITHMETIC_FIXED: u32 = 1;
 
 /// `alsm_set_target` object meaning "unknown" (testing).
 pub const ALSM_TARGET_UNKNOWN: i32 = -1;
@@ -108,6 +123,8 @@ pub struct alsm_config_t {
     pub input_gain: f32,
     /// Initial readout weights are uniform in [-readout_init, readout_init] (chosen: 0.1).
     pub readout_init: f32,
+    /// ALSM_ARITHMETIC_F32 (0, the default) or ALSM_ARITHMETIC_FIXED (1).
+    pub arithmetic: u32,
 }
 
 /// Counters and adaptive values, for diagnostics.
@@ -138,11 +155,62 @@ pub struct alsm_stats_t {
     pub omega_out: f32,
 }
 
-/// What `alsm_t` holds.
+/// What `alsm_t` holds: the tag says which network the body is.
 #[repr(C)]
 struct State {
     magic: u32,
-    net: DefaultNetwork,
+    arithmetic: u32,
+    body: Body,
+}
+
+/// The network of either arithmetic. Both are plain integers and floats, valid for any bit
+/// pattern, so reading either field is sound whatever was written; `State::arithmetic`
+/// says which one `alsm_init` built.
+#[repr(C)]
+union Body {
+    float: ManuallyDrop<FlashNetwork>,
+    fixed: ManuallyDrop<FixedNetwork>,
+}
+
+/// The network behind a state, by arithmetic.
+enum Net<'a> {
+    Float(&'a FlashNetwork),
+    Fixed(&'a FixedNetwork),
+}
+
+enum NetMut<'a> {
+    Float(&'a mut FlashNetwork),
+    Fixed(&'a mut FixedNetwork),
+}
+
+impl State {
+    fn net(&self) -> Net<'_> {
+        if self.arithmetic == ALSM_ARITHMETIC_FIXED {
+            // SAFETY: every bit pattern is a valid FixedNetwork (plain integers), and the body
+            // is large enough and aligned for it (it is a union member).
+            Net::Fixed(unsafe { &self.body.fixed })
+        } else {
+            // SAFETY: as above, for FlashNetwork (plain integers and floats).
+            Net::Float(unsafe { &self.body.float })
+        }
+    }
+
+    fn net_mut(&mut self) -> NetMut<'_> {
+        if self.arithmetic == ALSM_ARITHMETIC_FIXED {
+            // SAFETY: as in `net`; the exclusive borrow of self makes this one exclusive.
+            NetMut::Fixed(unsafe { &mut self.body.fixed })
+        } else {
+            // SAFETY: as in `net`; the exclusive borrow of self makes this one exclusive.
+            NetMut::Float(unsafe { &mut self.body.float })
+        }
+    }
+
+    fn n_objects(&self) -> usize {
+        match self.net() {
+            Net::Float(n) => n.n_objects(),
+            Net::Fixed(n) => n.n_objects(),
+        }
+    }
 }
 
 const _: () = assert!(
@@ -182,6 +250,7 @@ impl From<&Config> for alsm_config_t {
             recurrent_gain: c.recurrent_gain,
             input_gain: c.input_gain,
             readout_init: c.readout_init,
+            arithmetic: ALSM_ARITHMETIC_F32,
         }
     }
 }
@@ -270,7 +339,8 @@ pub extern "C" fn alsm_config_default(cfg: *mut alsm_config_t) -> i32 {
 ///
 /// @param[out] net  the state to initialise, ALSM_STATE_SIZE bytes.
 /// @param[in]  cfg  the configuration.
-/// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_CONFIG (a value out of range; `net` unchanged).
+/// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_CONFIG (a value out of range, an unknown
+///         arithmetic, or a seed other than ALSM_RESERVOIR_SEED; `net` unchanged).
 #[no_mangle]
 pub extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) -> i32 {
     run(|| {
@@ -279,7 +349,13 @@ pub extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) -> i32 
         }
         // SAFETY: `cfg` is non-null and points to an alsm_config_t by the API contract; its
         // fields are plain integers and floats, valid for any bit pattern.
-        let config = unsafe { *cfg }.to_config().map_err(code)?;
+        let raw = unsafe { *cfg };
+        let config = raw.to_config().map_err(code)?;
+        let arithmetic = raw.arithmetic;
+        if arithmetic != ALSM_ARITHMETIC_F32 && arithmetic != ALSM_ARITHMETIC_FIXED {
+            return Err(ALSM_ERR_CONFIG);
+        }
+        crate::flash::check_config(&config).map_err(code)?;
         // SAFETY: `net` is non-null and points to ALSM_STATE_SIZE writable bytes. Zeroing
         // them makes every byte initialised, and an all-zero State is a valid value (plain
         // integers and floats), so the reference below refers to a valid State.
@@ -288,7 +364,25 @@ pub extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) -> i32 
             &mut *net.cast::<State>()
         };
         // The config is validated, so init cannot fail; the magic word is written last.
-        state.net.init(&config).map_err(code)?;
+        // SAFETY (of the union writes below): writing a union field is safe; the field
+        // written is the one the tag then names.
+        match arithmetic {
+            ALSM_ARITHMETIC_FIXED => {
+                state.arithmetic = ALSM_ARITHMETIC_FIXED;
+                // SAFETY: the bytes are zeroed, a valid FixedNetwork; init fills it in place
+                // (it is 12 KiB: no copy through the stack).
+                unsafe { &mut state.body.fixed }
+                    .init(&config)
+                    .map_err(code)?;
+            }
+            _ => {
+                state.arithmetic = ALSM_ARITHMETIC_F32;
+                // SAFETY: the bytes are zeroed, a valid FlashNetwork; init fills it in place.
+                unsafe { &mut state.body.float }
+                    .init(&config)
+                    .map_err(code)?;
+            }
+        }
         state.magic = MAGIC;
         Ok(())
     })
@@ -308,7 +402,11 @@ pub extern "C" fn alsm_set_target(net: *mut alsm_t, object: i32) -> i32 {
             ALSM_TARGET_UNKNOWN => None,
             o => Some(usize::try_from(o).map_err(|_| ALSM_ERR_OBJECT_RANGE)?),
         };
-        s.net.set_target(object).map_err(code)
+        match s.net_mut() {
+            NetMut::Float(n) => n.set_target(object),
+            NetMut::Fixed(n) => n.set_target(object),
+        }
+        .map_err(code)
     })
 }
 
@@ -326,13 +424,17 @@ pub extern "C" fn alsm_step(net: *mut alsm_t, sto: *const f32, n: usize) -> i32 
         if sto.is_null() {
             return Err(ALSM_ERR_NULL);
         }
-        if n != s.net.n_objects() {
+        if n != s.n_objects() {
             return Err(ALSM_ERR_LENGTH);
         }
         // SAFETY: `sto` is non-null and points to `n` floats by the API contract, and n is at
         // most ALSM_MAX_OBJECTS (checked against the configuration above).
         let sto = unsafe { core::slice::from_raw_parts(sto, n) };
-        s.net.step(sto).map_err(code)
+        match s.net_mut() {
+            NetMut::Float(n) => n.step(sto),
+            NetMut::Fixed(n) => n.step(sto),
+        }
+        .map_err(code)
     })
 }
 
@@ -347,7 +449,7 @@ pub extern "C" fn alsm_step(net: *mut alsm_t, sto: *const f32, n: usize) -> i32 
 pub extern "C" fn alsm_reward(net: *mut alsm_t, kind: i32, object: i32) -> i32 {
     run(|| {
         let s = state_mut(net)?;
-        let n = s.net.n_objects();
+        let n = s.n_objects();
         let correct = match object {
             -1 if kind == ALSM_REWARD_ALL_NEG => None,
             o => match usize::try_from(o) {
@@ -359,13 +461,18 @@ pub extern "C" fn alsm_reward(net: *mut alsm_t, kind: i32, object: i32) -> i32 {
             ALSM_REWARD_POS_KNOWN => Reward::PosKnown,
             ALSM_REWARD_NEG_KNOWN => Reward::NegKnown,
             ALSM_REWARD_ALL_NEG => Reward::AllNeg,
-            ALSM_REWARD_AUTO => match correct {
-                Some(i) => s.net.auto_reward(i),
-                None => return Err(ALSM_ERR_OBJECT_RANGE),
+            ALSM_REWARD_AUTO => match (correct, s.net()) {
+                (Some(i), Net::Float(n)) => n.auto_reward(i),
+                (Some(i), Net::Fixed(n)) => n.auto_reward(i),
+                (None, _) => return Err(ALSM_ERR_OBJECT_RANGE),
             },
             _ => return Err(ALSM_ERR_INVALID_ARG),
         };
-        s.net.reward(kind, correct).map_err(code)
+        match s.net_mut() {
+            NetMut::Float(n) => n.reward(kind, correct),
+            NetMut::Fixed(n) => n.reward(kind, correct),
+        }
+        .map_err(code)
     })
 }
 
@@ -377,7 +484,10 @@ pub extern "C" fn alsm_reward(net: *mut alsm_t, kind: i32, object: i32) -> i32 {
 #[no_mangle]
 pub extern "C" fn alsm_clear_outputs(net: *mut alsm_t) -> i32 {
     run(|| {
-        state_mut(net)?.net.clear_outputs();
+        match state_mut(net)?.net_mut() {
+            NetMut::Float(n) => n.clear_outputs(),
+            NetMut::Fixed(n) => n.clear_outputs(),
+        }
         Ok(())
     })
 }
@@ -395,14 +505,16 @@ pub extern "C" fn alsm_outputs(net: *const alsm_t, out: *mut f32, n: usize) -> i
         if out.is_null() {
             return Err(ALSM_ERR_NULL);
         }
-        let values = s.net.outputs();
-        if n != values.len() {
+        if n != s.n_objects() {
             return Err(ALSM_ERR_LENGTH);
         }
         // SAFETY: `out` is non-null and points to `n` writable floats by the API contract;
-        // n equals values.len(), and a caller's buffer cannot overlap the state it reads.
+        // n equals the number of outputs, and a caller's buffer cannot overlap the state.
         let out = unsafe { core::slice::from_raw_parts_mut(out, n) };
-        out.copy_from_slice(values);
+        match s.net() {
+            Net::Float(net) => out.copy_from_slice(net.outputs()),
+            Net::Fixed(net) => net.outputs_f32(out),
+        }
         Ok(())
     })
 }
@@ -421,7 +533,10 @@ pub extern "C" fn alsm_predict(net: *const alsm_t, object: *mut i32, ambiguity: 
         if object.is_null() || ambiguity.is_null() {
             return Err(ALSM_ERR_NULL);
         }
-        let p = s.net.predict();
+        let p = match s.net() {
+            Net::Float(n) => n.predict(),
+            Net::Fixed(n) => n.predict(),
+        };
         write_out(object, p.object as i32)?;
         write_out(ambiguity, p.ambiguity)
     })
@@ -436,24 +551,64 @@ pub extern "C" fn alsm_predict(net: *const alsm_t, object: *mut i32, ambiguity: 
 pub extern "C" fn alsm_stats(net: *const alsm_t, stats: *mut alsm_stats_t) -> i32 {
     run(|| {
         let s = state_ref(net)?;
-        let st = s.net.stats();
-        let (omega_in, omega_out) = s.net.ambiguities();
-        write_out(
-            stats,
-            alsm_stats_t {
-                steps: st.steps,
-                spikes: st.spikes,
-                learning_step: s.net.learning_step(),
-                rewards_pos_known: st.rewards[0],
-                rewards_neg_known: st.rewards[1],
-                rewards_all_neg: st.rewards[2],
-                peak_charge: st.peak_charge,
-                leak: s.net.leak(),
-                learning_rate: s.net.learning_rate(),
-                omega_in,
-                omega_out,
-            },
-        )
+        let value = match s.net() {
+            Net::Float(n) => {
+                let st = n.stats();
+                let (omega_in, omega_out) = n.ambiguities();
+                alsm_stats_t {
+                    steps: st.steps,
+                    spikes: st.spikes,
+                    learning_step: n.learning_step(),
+                    rewards_pos_known: st.rewards[0],
+                    rewards_neg_known: st.rewards[1],
+                    rewards_all_neg: st.rewards[2],
+                    peak_charge: st.peak_charge,
+                    leak: n.leak(),
+                    learning_rate: n.learning_rate(),
+                    omega_in,
+                    omega_out,
+                }
+            }
+            Net::Fixed(n) => {
+                let st = n.stats();
+                let (omega_in, omega_out) = n.ambiguities_q16();
+                alsm_stats_t {
+                    steps: st.steps,
+                    spikes: st.spikes,
+                    learning_step: n.learning_step(),
+                    rewards_pos_known: st.rewards[0],
+                    rewards_neg_known: st.rewards[1],
+                    rewards_all_neg: st.rewards[2],
+                    peak_charge: st.peak_charge as f32 / 256.0,
+                    leak: n.leak_q8() as f32 / 256.0,
+                    learning_rate: n.learning_rate_q32() as f32 / 4_294_967_296.0,
+                    omega_in: omega_in as f32 / 65536.0,
+                    omega_out: omega_out as f32 / 65536.0,
+                }
+            }
+        };
+        write_out(stats, value)
+    })
+}
+
+/// A checksum (32-bit FNV-1a) of the network's dynamic and learned values: membrane
+/// potentials, recovery variables, recurrent drive, charges, readout weights, outputs,
+/// learning clock, leak, ambiguities and counters, by bit pattern in a fixed order. Two
+/// states of the same arithmetic have the same checksum on every target exactly when those
+/// values are equal (up to hash collisions): use it to check a port against a host run.
+///
+/// @param[in]  net       the state.
+/// @param[out] checksum  the checksum.
+/// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+#[no_mangle]
+pub extern "C" fn alsm_checksum(net: *const alsm_t, checksum: *mut u32) -> i32 {
+    run(|| {
+        let s = state_ref(net)?;
+        let value = match s.net() {
+            Net::Float(n) => n.checksum(),
+            Net::Fixed(n) => n.checksum(),
+        };
+        write_out(checksum, value)
     })
 }
 

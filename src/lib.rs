@@ -38,6 +38,8 @@ pub mod ambiguity;
 pub mod charge;
 pub mod config;
 pub mod ffi;
+pub mod fixed;
+pub mod flash;
 pub mod network;
 pub mod neuron;
 pub mod readout;
