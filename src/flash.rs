@@ -394,6 +394,9 @@ impl FlashNetwork {
         Ok(())
     }
 
+    /// Not inlined, so that the f32 code stays out of the C entry points' own code (the
+    /// firmware test checks the fixed-point path of `alsm_reward` for soft float).
+    #[inline(never)]
     pub fn auto_reward(&self, correct: usize) -> Reward {
         let out = self.outputs();
         if out.iter().all(|&o| o < 0.0) {

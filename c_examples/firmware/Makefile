@@ -27,7 +27,7 @@ M0_FLAGS    := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
 
 CFLAGS      := -std=c99 -O2 -g -Wall -Wextra -Wpedantic -Werror -ffreestanding \
                -ffunction-sections -fdata-sections -I$(ROOT)/include -I$(dir $(TRACE)) -I.
-LDFLAGS     := -nostdlib -Wl,--gc-sections -Wl,-z,noexecstack
+LDFLAGS     := -nostdlib -Wl,--gc-sections -Wl,-z,noexecstack -L.
 LIBS        := -lgcc
 
 LIB_M4F     := $(CARGO_TARGET_DIR)/$(M4F_RUST)/release/libalsm.a
@@ -51,17 +51,17 @@ $(LIB_M4F) $(LIB_M0): FORCE
 	  --target $(if $(findstring $(M0_RUST),$@),$(M0_RUST),$(M4F_RUST)) --target-dir $(CARGO_TARGET_DIR)
 
 # Cortex-M4F, f32 step. SysTick runs at 25 MHz: 40 instructions per tick under -icount 0.
-$(BUILD)/mps2-an386-f32.elf: $(SOURCES) $(TRACE) $(LIB_M4F) mps2-an386.ld sections.ld
+$(BUILD)/mps2-an386-f32.elf: $(SOURCES) $(TRACE) $(LIB_M4F) mps2-an386.ld sections.ld | $(BUILD)
 	$(CC) $(M4F_FLAGS) $(CFLAGS) -DFW_ARITHMETIC=ALSM_ARITHMETIC_F32 -DINSTRUCTIONS_PER_TICK_X2=80 \
 	  firmware.c startup.c $(LIB_M4F) $(LIBS) $(LDFLAGS) -Tmps2-an386.ld -Wl,-Map=$@.map -o $@
 
 # Cortex-M4F, fixed-point step.
-$(BUILD)/mps2-an386-fixed.elf: $(SOURCES) $(TRACE) $(LIB_M4F) mps2-an386.ld sections.ld
+$(BUILD)/mps2-an386-fixed.elf: $(SOURCES) $(TRACE) $(LIB_M4F) mps2-an386.ld sections.ld | $(BUILD)
 	$(CC) $(M4F_FLAGS) $(CFLAGS) -DFW_ARITHMETIC=ALSM_ARITHMETIC_FIXED -DINSTRUCTIONS_PER_TICK_X2=80 \
 	  firmware.c startup.c $(LIB_M4F) $(LIBS) $(LDFLAGS) -Tmps2-an386.ld -Wl,-Map=$@.map -o $@
 
 # Cortex-M0, fixed-point step. SysTick runs at 16 MHz: 62.5 instructions per tick.
-$(BUILD)/microbit-fixed.elf: $(SOURCES) $(TRACE) $(LIB_M0) microbit.ld sections.ld
+$(BUILD)/microbit-fixed.elf: $(SOURCES) $(TRACE) $(LIB_M0) microbit.ld sections.ld | $(BUILD)
 	$(CC) $(M0_FLAGS) $(CFLAGS) -DFW_ARITHMETIC=ALSM_ARITHMETIC_FIXED -DINSTRUCTIONS_PER_TICK_X2=125 \
 	  firmware.c startup.c $(LIB_M0) $(LIBS) $(LDFLAGS) -Tmicrobit.ld -Wl,-Map=$@.map -o $@
 

@@ -1,0 +1,330 @@
+//! The firmware examples under QEMU against the host library, bit for bit.
+//!
+//! Builds `c_examples/firmware` (libalsm.a for thumbv7em-none-eabihf and thumbv6m-none-eabi
+//! in a nested target dir, then the three images), runs each in QEMU with a timeout, and
+//! compares every output line except the `bench` line with the same trace run through the
+//! library on the host: the Cortex-M4F f32 image with the host f32 network, both
+//! fixed-point images (M4F and M0) with the host fixed-point network. It also checks that
+//! the M0 image's fixed-point step and reward reach no soft-float routine.
+//!
+//! Without the ARM tools the test says so and passes, except under CI (`CI` set), where the
+//! tools are installed and their absence is a failure.
+
+#[path = "../c_examples/firmware/synthetic_trace.rs"]
+#[allow(dead_code)]
+mod synthetic_trace;
+
+use alsm::ffi::*;
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const QEMU_TIMEOUT: Duration = Duration::from_secs(300);
+
+fn have(tool: &str) -> bool {
+    Command::new(tool)
+        .arg("--version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+fn tools_present() -> bool {
+    let tools = [
+        "arm-none-eabi-gcc",
+        "arm-none-eabi-objdump",
+        "qemu-system-arm",
+        "make",
+    ];
+    let missing: Vec<_> = tools.iter().filter(|t| !have(t)).collect();
+    if missing.is_empty() {
+        return true;
+    }
+    if std::env::var_os("CI").is_some() {
+        panic!("CI must install the ARM tools (scripts/setup.sh); missing: {missing:?}");
+    }
+    eprintln!("SKIPPED: firmware test needs {missing:?} (see scripts/setup.sh)");
+    false
+}
+
+fn f32_hex(x: f32) -> String {
+    format!(" {:08x}", x.to_bits())
+}
+
+/// The firmware's main loop (c_examples/firmware/firmware.c), on the host, through the C ABI.
+fn host_run(trace: &synthetic_trace::Trace, arithmetic: u32) -> String {
+    let mut text = String::new();
+    let mut state = Box::new(std::mem::MaybeUninit::<alsm_t>::zeroed());
+    let net = state.as_mut_ptr();
+    let mut cfg = std::mem::MaybeUninit::<alsm_config_t>::zeroed();
+    assert_eq!(alsm_config_default(cfg.as_mut_ptr()), ALSM_OK);
+    // SAFETY (test): alsm_config_default returned OK, so it wrote the whole struct.
+    let mut cfg = unsafe { cfg.assume_init() };
+    cfg.n_objects = trace.objects as u32;
+    cfg.lr_setting = trace.lr_setting;
+    cfg.cl_setting = trace.cl_setting;
+    cfg.seed = ALSM_RESERVOIR_SEED;
+    cfg.arithmetic = arithmetic;
+    assert_eq!(alsm_init(net, &cfg), ALSM_OK);
+    let checksum = |phase: &str, text: &mut String| {
+        let mut sum = 0u32;
+        assert_eq!(alsm_checksum(net, &mut sum), ALSM_OK);
+        writeln!(text, "checksum {phase} {sum:08x}").unwrap();
+    };
+    checksum("init", &mut text);
+    let n = trace.objects;
+    for (r, reach) in trace.reaches.iter().enumerate() {
+        let target = reach.target as i32;
+        if reach.learning {
+            assert_eq!(alsm_set_target(net, target), ALSM_OK);
+        } else {
+            assert_eq!(alsm_set_target(net, ALSM_TARGET_UNKNOWN), ALSM_OK);
+            assert_eq!(alsm_clear_outputs(net), ALSM_OK);
+        }
+        for sto in &reach.sto {
+            assert_eq!(alsm_step(net, sto.as_ptr(), n), ALSM_OK);
+        }
+        if reach.learning {
+            assert_eq!(alsm_reward(net, ALSM_REWARD_AUTO, target), ALSM_OK);
+        } else {
+            let (mut object, mut ambiguity) = (-1, 0.0f32);
+            let mut out = vec![0.0f32; n];
+            assert_eq!(alsm_predict(net, &mut object, &mut ambiguity), ALSM_OK);
+            assert_eq!(alsm_outputs(net, out.as_mut_ptr(), n), ALSM_OK);
+            write!(
+                text,
+                "test {r} target {target} predict {object} ambiguity{} out",
+                f32_hex(ambiguity)
+            )
+            .unwrap();
+            out.iter().for_each(|&x| text.push_str(&f32_hex(x)));
+            text.push('\n');
+        }
+    }
+    let mut st = alsm_stats_t::default();
+    assert_eq!(alsm_stats(net, &mut st), ALSM_OK);
+    writeln!(
+        text,
+        "stats steps {} spikes {} rewards {} {} {}",
+        st.steps, st.spikes, st.rewards_pos_known, st.rewards_neg_known, st.rewards_all_neg
+    )
+    .unwrap();
+    checksum("final", &mut text);
+    text
+}
+
+fn run_qemu(machine: &str, elf: &Path) -> String {
+    let mut cmd = Command::new("qemu-system-arm");
+    cmd.args(["-machine", machine]);
+    if machine.starts_with("mps2") {
+        cmd.args(["-cpu", "cortex-m4"]);
+    }
+    cmd.args([
+        "-nographic",
+        "-semihosting-config",
+        "enable=on,target=native",
+        "-icount",
+        "shift=0",
+        "-kernel",
+    ])
+    .arg(elf)
+    .stdin(Stdio::null())
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped());
+    let mut child = cmd.spawn().expect("spawn qemu");
+    let deadline = Instant::now() + QEMU_TIMEOUT;
+    loop {
+        if child.try_wait().expect("wait").is_some() {
+            break;
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            panic!(
+                "{machine} {}: QEMU did not exit within {QEMU_TIMEOUT:?}",
+                elf.display()
+            );
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().expect("qemu output");
+    // QEMU writes semihosting output (SYS_WRITE0) to its stderr.
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.status.success(),
+        "{machine} {}: exit {:?}\n{text}",
+        elf.display(),
+        out.status
+    );
+    text
+}
+
+/// The output without the `bench` line (instruction counts and sizes).
+fn exact_part(s: &str) -> String {
+    s.lines()
+        .filter(|l| !l.starts_with("bench "))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+fn is_soft_float(name: &str) -> bool {
+    let n = name.trim_start_matches('_');
+    let aeabi = name.starts_with("__aeabi_")
+        && (name.starts_with("__aeabi_f")
+            || name.starts_with("__aeabi_d")
+            || name.ends_with("2f")
+            || name.ends_with("2d"));
+    let libgcc = name.starts_with("__")
+        && [
+            "sf3", "df3", "sf2", "df2", "sfsi", "sisf", "sfdi", "disf", "dfsi", "sidf", "dfdi",
+            "didf", "sfdf", "dfsf",
+        ]
+        .iter()
+        .any(|s| n.contains(s));
+    aeabi || libgcc
+}
+
+/// Function -> functions it branches to (bl, b, b.w: calls and tail calls), from objdump.
+fn call_graph(elf: &Path) -> BTreeMap<String, BTreeSet<String>> {
+    let out = Command::new("arm-none-eabi-objdump")
+        .args(["-d", "--no-show-raw-insn"])
+        .arg(elf)
+        .output()
+        .expect("objdump");
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let mut current = String::new();
+    for line in text.lines() {
+        if let Some(name) = line
+            .strip_suffix(">:")
+            .and_then(|l| l.split_once(" <"))
+            .map(|(_, n)| n.to_string())
+        {
+            current = name;
+            graph.entry(current.clone()).or_default();
+            continue;
+        }
+        let fields: Vec<&str> = line.split('\t').collect();
+        if fields.len() < 3 || !fields[1].trim().starts_with('b') {
+            continue;
+        }
+        let ops = fields[2];
+        if let Some((_, target)) = ops.split_once('<') {
+            let target = target.trim_end_matches('>');
+            if !target.contains('+') && target != current {
+                graph
+                    .entry(current.clone())
+                    .or_default()
+                    .insert(target.to_string());
+            }
+        }
+    }
+    graph
+}
+
+/// Every function reachable from `root`, not descending into functions matching `prune`.
+fn reachable(
+    graph: &BTreeMap<String, BTreeSet<String>>,
+    root: &str,
+    prune: &dyn Fn(&str) -> bool,
+) -> BTreeSet<String> {
+    let mut seen = BTreeSet::new();
+    let mut todo = vec![root.to_string()];
+    while let Some(f) = todo.pop() {
+        if !seen.insert(f.clone()) || (f != root && prune(&f)) {
+            continue;
+        }
+        for g in graph.get(&f).into_iter().flatten() {
+            todo.push(g.clone());
+        }
+    }
+    seen
+}
+
+fn find(graph: &BTreeMap<String, BTreeSet<String>>, part: &str) -> String {
+    let hits: Vec<_> = graph.keys().filter(|k| k.contains(part)).collect();
+    assert_eq!(hits.len(), 1, "functions containing {part}: {hits:?}");
+    hits[0].clone()
+}
+
+fn check_no_soft_float(elf: &Path) {
+    let graph = call_graph(elf);
+    for part in ["FixedNetwork4step", "FixedNetwork6reward"] {
+        let root = find(&graph, part);
+        let bad: Vec<_> = reachable(&graph, &root, &|_| false)
+            .into_iter()
+            .filter(|f| is_soft_float(f))
+            .collect();
+        assert!(bad.is_empty(), "{root} reaches soft float: {bad:?}");
+    }
+    // The C entry points, up to the f32 network: alsm_step's fixed path calls no soft float.
+    for root in ["alsm_step", "alsm_reward"] {
+        let seen = reachable(&graph, root, &|f| f.contains("FlashNetwork"));
+        assert!(
+            seen.iter().any(|f| f.contains("FixedNetwork")),
+            "{root} -> fixed"
+        );
+        let bad: Vec<_> = seen.iter().filter(|f| is_soft_float(f)).collect();
+        assert!(
+            bad.is_empty(),
+            "{root} (fixed path) reaches soft float: {bad:?}"
+        );
+    }
+    // The check can see soft float: the f32 step in the same image does reach it.
+    let f32_step = find(&graph, "FlashNetwork4step");
+    assert!(
+        reachable(&graph, &f32_step, &|_| false)
+            .iter()
+            .any(|f| is_soft_float(f)),
+        "the f32 step on Cortex-M0 should call soft-float routines"
+    );
+}
+
+#[test]
+#[cfg_attr(miri, ignore)]
+fn firmware_matches_host_bit_for_bit() {
+    if !tools_present() {
+        return;
+    }
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("firmware");
+    std::fs::create_dir_all(&tmp).unwrap();
+    // The same trace as the firmware's default build (examples/firmware_trace.rs, seed 7).
+    let trace = synthetic_trace::generate(7, 4, 16, 8, 300);
+    let trace_h = tmp.join("trace.h");
+    std::fs::write(&trace_h, synthetic_trace::to_c_header(&trace)).unwrap();
+    let build = tmp.join("build");
+    let status = Command::new("make")
+        .arg("-C")
+        .arg(root.join("c_examples/firmware"))
+        .arg(format!("BUILD={}", build.display()))
+        .arg(format!("TRACE={}", trace_h.display()))
+        .arg(format!("CARGO_TARGET_DIR={}", tmp.join("cargo").display()))
+        .arg(format!("CARGO={}", env!("CARGO")))
+        .status()
+        .expect("make");
+    assert!(status.success(), "building the firmware failed");
+
+    let host_f32 = host_run(&trace, ALSM_ARITHMETIC_F32);
+    let host_fixed = host_run(&trace, ALSM_ARITHMETIC_FIXED);
+    assert!(host_f32.contains("test 23 "), "{host_f32}");
+    let runs = [
+        ("mps2-an386", "mps2-an386-f32.elf", &host_f32),
+        ("mps2-an386", "mps2-an386-fixed.elf", &host_fixed),
+        ("microbit", "microbit-fixed.elf", &host_fixed),
+    ];
+    for (machine, image, expected) in runs {
+        let got = run_qemu(machine, &build.join(image));
+        println!("{image}:\n{got}");
+        assert!(got.lines().any(|l| l.starts_with("bench ")), "{got}");
+        assert_eq!(&exact_part(&got), expected, "{image} differs from the host");
+    }
+    check_no_soft_float(&build.join("microbit-fixed.elf"));
+}
