@@ -327,4 +327,49 @@ fn firmware_matches_host_bit_for_bit() {
         assert_eq!(&exact_part(&got), expected, "{image} differs from the host");
     }
     check_no_soft_float(&build.join("microbit-fixed.elf"));
+    compile_docs_snippet(&root, &tmp);
+}
+
+/// The C snippet of docs/firmware.md ("Using alsm in firmware") compiles for both cores.
+fn compile_docs_snippet(root: &Path, tmp: &Path) {
+    let doc = std::fs::read_to_string(root.join("docs/firmware.md")).unwrap();
+    let snippet = doc
+        .split("```c\n")
+        .nth(1)
+        .and_then(|s| s.split("```").next())
+        .expect("a ```c block in docs/firmware.md");
+    let src = tmp.join("snippet.c");
+    std::fs::write(&src, snippet).unwrap();
+    for flags in [
+        &[
+            "-mcpu=cortex-m4",
+            "-mthumb",
+            "-mfloat-abi=hard",
+            "-mfpu=fpv4-sp-d16",
+        ][..],
+        &["-mcpu=cortex-m0", "-mthumb", "-mfloat-abi=soft"][..],
+    ] {
+        let status = Command::new("arm-none-eabi-gcc")
+            .args(flags)
+            .args([
+                "-std=c99",
+                "-Wall",
+                "-Wextra",
+                "-Wpedantic",
+                "-Werror",
+                "-ffreestanding",
+                "-c",
+            ])
+            .arg("-I")
+            .arg(root.join("include"))
+            .arg(&src)
+            .arg("-o")
+            .arg(tmp.join("snippet.o"))
+            .status()
+            .expect("arm-none-eabi-gcc");
+        assert!(
+            status.success(),
+            "docs/firmware.md snippet does not compile with {flags:?}"
+        );
+    }
 }
