@@ -18,6 +18,7 @@
 use crate::fixed::FixedNetwork;
 use crate::flash::FlashNetwork;
 use crate::readout::Reward;
+use crate::rule::{self, Rule};
 use crate::schedule::{ClSetting, LrSetting};
 use crate::{config, Config, Error};
 use core::mem::{align_of, size_of, ManuallyDrop};
@@ -80,6 +81,26 @@ pub const ALSM_ARITHMETIC_F32: u32 = 0;
 /// instructions only (no soft-float calls on Cortex-M0). Not bit-identical to the f32 step;
 /// identical on every target. The float arguments of the API are converted exactly.
 pub const ALSM_ARITHMETIC_FIXED: u32 = 1;
+/// Rule option: multiplicative charge decay, ACh = ACh * (1 - 0.001 CL) + Cu * spike,
+/// instead of the paper's subtractive leak.
+pub const ALSM_RULE_DECAY_LEAK: u32 = 1 << 0;
+/// Rule option: every charge is set to 0 after each reward.
+pub const ALSM_RULE_RESET_CHARGE: u32 = 1 << 1;
+/// Rule option: the update uses ACh / max(ACh).
+pub const ALSM_RULE_NORMALISED_UPDATE: u32 = 1 << 2;
+/// Rule option: PosKnown/NegKnown corrections are centred on their mean over the objects.
+pub const ALSM_RULE_CENTRED_READOUT: u32 = 1 << 3;
+/// Rule option: Omega(IN) is measured on the STO summed since the last reward.
+pub const ALSM_RULE_REACH_AMBIGUITY: u32 = 1 << 4;
+
+// The C names are literals so that cbindgen can print them; they must be the core's bits.
+const _: () = assert!(
+    ALSM_RULE_DECAY_LEAK == rule::bits::DECAY_LEAK
+        && ALSM_RULE_RESET_CHARGE == rule::bits::RESET_CHARGE
+        && ALSM_RULE_NORMALISED_UPDATE == rule::bits::NORMALISED_UPDATE
+        && ALSM_RULE_CENTRED_READOUT == rule::bits::CENTRED_READOUT
+        && ALSM_RULE_REACH_AMBIGUITY == rule::bits::REACH_AMBIGUITY
+);
 
 /// `alsm_set_target` object meaning "unknown" (testing).
 pub const ALSM_TARGET_UNKNOWN: i32 = -1;
@@ -125,6 +146,9 @@ pub struct alsm_config_t {
     pub readout_init: f32,
     /// ALSM_ARITHMETIC_F32 (0, the default) or ALSM_ARITHMETIC_FIXED (1).
     pub arithmetic: u32,
+    /// Learning-rule options beyond the paper: a bitwise OR of ALSM_RULE_* (default 0, the
+    /// paper's rule). Unknown bits are refused with ALSM_ERR_CONFIG.
+    pub rule: u32,
 }
 
 /// Counters and adaptive values, for diagnostics.
@@ -251,6 +275,7 @@ impl From<&Config> for alsm_config_t {
             input_gain: c.input_gain,
             readout_init: c.readout_init,
             arithmetic: ALSM_ARITHMETIC_F32,
+            rule: c.rule.0,
         }
     }
 }
@@ -271,6 +296,7 @@ impl alsm_config_t {
             recurrent_gain: self.recurrent_gain,
             input_gain: self.input_gain,
             readout_init: self.readout_init,
+            rule: Rule(self.rule),
         };
         config.validate(ALSM_MAX_OBJECTS as usize)?;
         Ok(config)
@@ -617,6 +643,7 @@ const _: () = assert!(config::FINAL_LEARNING_STEP == 180_000);
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
     use core::mem::MaybeUninit;
 
@@ -638,6 +665,13 @@ mod tests {
         let mut c = unsafe { c.assume_init() };
         c.n_objects = n;
         c
+    }
+
+    #[test]
+    fn state_fits_with_little_waste() {
+        let used = state_bytes_used();
+        std::println!("State uses {used} of ALSM_STATE_SIZE = {ALSM_STATE_SIZE} bytes");
+        assert!(used <= ALSM_STATE_SIZE && ALSM_STATE_SIZE - used < 1024);
     }
 
     #[test]

@@ -155,6 +155,7 @@ pub(crate) struct Stored {
     pub recurrent_gain: f32,
     pub input_gain: f32,
     pub readout_init: f32,
+    pub rule: u32,
 }
 
 impl Stored {
@@ -172,6 +173,7 @@ impl Stored {
             recurrent_gain: c.recurrent_gain,
             input_gain: c.input_gain,
             readout_init: c.readout_init,
+            rule: c.rule.0,
         }
     }
 
@@ -189,6 +191,7 @@ impl Stored {
             recurrent_gain: self.recurrent_gain,
             input_gain: self.input_gain,
             readout_init: self.readout_init,
+            rule: crate::rule::Rule(self.rule),
         }
     }
 
@@ -204,7 +207,8 @@ impl Stored {
 /// Checks `config` for a flash network: valid, and built on the flash reservoir's seed.
 pub(crate) fn check_config(config: &Config) -> Result<(), Error> {
     config.validate(M)?;
-    if config.seed != SEED {
+    // The learning-rule options of `rule.rs` are not implemented here yet: paper rule only.
+    if config.seed != SEED || config.rule != crate::rule::Rule::PAPER {
         return Err(Error::Config);
     }
     Ok(())

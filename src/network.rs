@@ -21,6 +21,7 @@ use crate::config::{bounds, Config, EXCITATORY, FAN_OUT, INHIBITORY, INPUT_FAN_O
 use crate::neuron::Population;
 use crate::readout::{correction, Readout, Reward};
 use crate::reservoir::Reservoir;
+use crate::rule::{self, bits, Rule};
 use crate::schedule::{ClSetting, LrSetting};
 use crate::Error;
 use nalgebra::{SMatrix, SVector};
@@ -71,6 +72,7 @@ struct Stored {
     recurrent_gain: f32,
     input_gain: f32,
     readout_init: f32,
+    rule: u32,
 }
 
 /// An aLSM of N reservoir neurons and up to M objects, with F recurrent synapses per neuron
@@ -99,6 +101,8 @@ pub struct Network<
     leak: f32,
     omega_in: f32,
     omega_out: f32,
+    /// STO summed since the last reward (used by `bits::REACH_AMBIGUITY`).
+    input_sum: [f32; M],
 }
 
 impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N, M, F, FI> {
@@ -146,12 +150,14 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
                 recurrent_gain: 0.0,
                 input_gain: 0.0,
                 readout_init: 0.0,
+                rule: 0,
             },
             t: 0,
             target: NO_TARGET,
             leak: 0.0,
             omega_in: 0.0,
             omega_out: 0.0,
+            input_sum: [0.0; M],
         }
     }
 
@@ -196,7 +202,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             recurrent_gain: config.recurrent_gain,
             input_gain: config.input_gain,
             readout_init: config.readout_init,
+            rule: config.rule.0,
         };
+        self.input_sum = [0.0; M];
         self.t = 0;
         self.target = NO_TARGET;
         // Before any learning step nothing is known: Omega is at its maximum.
@@ -222,7 +230,13 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             recurrent_gain: c.recurrent_gain,
             input_gain: c.input_gain,
             readout_init: c.readout_init,
+            rule: self.rule(),
         }
+    }
+
+    /// The learning-rule options in force.
+    pub fn rule(&self) -> Rule {
+        Rule(self.config.rule)
     }
 
     fn lr_setting(&self) -> LrSetting {
@@ -271,9 +285,19 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         }
         let input = &input[..n];
 
+        let reach_ambiguity = self.rule().has(bits::REACH_AMBIGUITY);
+        if reach_ambiguity {
+            for (sum, &x) in self.input_sum.iter_mut().zip(input) {
+                *sum = (*sum + x).clamp(-bounds::OUTPUT, bounds::OUTPUT);
+            }
+        }
         if let Some(target) = self.target() {
             self.t = self.t.saturating_add(1);
-            self.omega_in = ambiguity::omega(input, target);
+            self.omega_in = if reach_ambiguity {
+                ambiguity::omega(&self.input_sum[..n], target)
+            } else {
+                ambiguity::omega(input, target)
+            };
             self.omega_out = ambiguity::omega(self.outputs(), target);
             self.leak =
                 self.cl_setting()
@@ -299,12 +323,17 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             },
         );
 
-        let peak = crate::charge::update_all(
-            &mut self.charges,
-            &spiked,
-            self.config.charge_unit,
-            self.leak,
-        );
+        let (unit, leak) = (self.config.charge_unit, self.leak);
+        let peak = if self.rule().has(bits::DECAY_LEAK) {
+            let mut peak = 0.0f32;
+            for (c, &sp) in self.charges.iter_mut().zip(&spiked) {
+                *c = rule::decay_update(*c, sp, unit, leak);
+                peak = peak.max(*c);
+            }
+            peak
+        } else {
+            crate::charge::update_all(&mut self.charges, &spiked, unit, leak)
+        };
         self.readout.accumulate(&fired);
         self.reservoir.propagate(&fired, &mut self.recurrent);
 
@@ -340,8 +369,28 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         let lr = self
             .lr_setting()
             .value(self.t, self.config.tf, self.omega_in, self.omega_out);
-        let cr = correction::<M>(kind, correct, n);
-        self.readout.learn(&cr, self.config.eta * lr, &self.charges);
+        let options = self.rule();
+        let mut cr = correction::<M>(kind, correct, n);
+        if options.has(bits::CENTRED_READOUT) && kind != Reward::AllNeg {
+            rule::centre(cr.as_mut_slice(), n);
+        }
+        let rate = self.config.eta * lr;
+        if options.has(bits::NORMALISED_UPDATE) {
+            let peak = self.charges.iter().fold(0.0f32, |m, &c| m.max(c));
+            let mut unit_charges = [0.0f32; N];
+            if peak > 0.0 {
+                for (u, &c) in unit_charges.iter_mut().zip(&self.charges) {
+                    *u = c / peak;
+                }
+            }
+            self.readout.learn(&cr, rate, &unit_charges);
+        } else {
+            self.readout.learn(&cr, rate, &self.charges);
+        }
+        if options.has(bits::RESET_CHARGE) {
+            self.charges = [0.0; N];
+        }
+        self.input_sum = [0.0; M];
         let slot = match kind {
             Reward::PosKnown => 0,
             Reward::NegKnown => 1,
@@ -428,5 +477,274 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
     /// The last learning step's Omega(IN) and Omega(OUT).
     pub fn ambiguities(&self) -> (f32, f32) {
         (self.omega_in, self.omega_out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type Net = Network<150, 8>;
+
+    fn net(lr: LrSetting, cl: ClSetting, n: usize) -> Net {
+        Net::new(&Config {
+            n_objects: n,
+            seed: 11,
+            lr,
+            cl,
+            ..Config::default()
+        })
+        .unwrap()
+    }
+
+    /// Closing speed of a 1 s reach at step s: a bell peaking at 300 px/s.
+    fn bell(s: usize) -> f32 {
+        let x = s as f32 / 1000.0;
+        300.0 * 16.0 * x * x * (1.0 - x) * (1.0 - x)
+    }
+
+    #[test]
+    fn refused_steps_change_nothing() {
+        let mut a = net(LrSetting::R6, ClSetting::L6, 2);
+        a.set_target(Some(1)).unwrap();
+        for s in 0..300 {
+            a.step(&[-0.3 * bell(s), bell(s)]).unwrap();
+        }
+        let before = a.clone();
+        assert_eq!(a.step(&[1.0]), Err(Error::Length));
+        assert_eq!(a.step(&[1.0, 2.0, 3.0]), Err(Error::Length));
+        assert_eq!(a.step(&[f32::NAN, 0.0]), Err(Error::NonFinite));
+        assert_eq!(a.step(&[0.0, f32::NEG_INFINITY]), Err(Error::NonFinite));
+        assert_eq!(a.set_target(Some(2)), Err(Error::ObjectRange));
+        assert_eq!(a.reward(Reward::PosKnown, Some(2)), Err(Error::ObjectRange));
+        assert_eq!(a.reward(Reward::NegKnown, None), Err(Error::ObjectRange));
+        assert_eq!(a.reward_auto(5), Err(Error::ObjectRange));
+        assert_eq!(a, before);
+    }
+
+    #[test]
+    fn bad_config_is_refused() {
+        let mut a = net(LrSetting::R0, ClSetting::L0, 2);
+        let before = a.clone();
+        for c in [
+            Config {
+                n_objects: 0,
+                ..Config::default()
+            },
+            Config {
+                n_objects: 9,
+                ..Config::default()
+            },
+            Config {
+                tf: 0,
+                ..Config::default()
+            },
+            Config {
+                eta: f32::NAN,
+                ..Config::default()
+            },
+            Config {
+                spectral_radius: -1.0,
+                ..Config::default()
+            },
+        ] {
+            assert_eq!(a.init(&c), Err(Error::Config));
+        }
+        assert_eq!(a, before);
+    }
+
+    #[test]
+    fn same_seed_same_run() {
+        let run = || {
+            let mut a = net(LrSetting::R3, ClSetting::L5, 3);
+            a.set_target(Some(2)).unwrap();
+            for s in 0..2000 {
+                let b = bell(s % 1000);
+                a.step(&[0.1 * b, -0.2 * b, b]).unwrap();
+                if s % 1000 == 999 {
+                    a.reward_auto(2).unwrap();
+                }
+            }
+            a
+        };
+        let (x, y) = (run(), run());
+        assert_eq!(x, y);
+        assert!(x.stats().spikes > 0, "the reservoir responds to a reach");
+    }
+
+    #[test]
+    fn learning_clock_and_leak_freeze_without_a_target() {
+        let mut a = net(LrSetting::R3, ClSetting::L4, 2);
+        a.step(&[100.0, 0.0]).unwrap();
+        assert_eq!(a.learning_step(), 0, "no target: t does not advance");
+        a.set_target(Some(0)).unwrap();
+        for _ in 0..10 {
+            a.step(&[100.0, 0.0]).unwrap();
+        }
+        assert_eq!(a.learning_step(), 10);
+        // L4 at t = 10, tf = 180,000: 1 - exp(-0.0001 * 179,990).
+        let expect = 1.0 - libm::expf(-0.0001 * 179_990.0);
+        assert_eq!(a.leak(), expect);
+        let (leak, omegas) = (a.leak(), a.ambiguities());
+        a.set_target(None).unwrap();
+        for _ in 0..10 {
+            a.step(&[0.0, 100.0]).unwrap();
+        }
+        assert_eq!(
+            (a.learning_step(), a.leak(), a.ambiguities()),
+            (10, leak, omegas)
+        );
+    }
+
+    #[test]
+    fn omega_in_drives_l5_during_learning() {
+        let mut a = net(LrSetting::R5, ClSetting::L5, 2);
+        a.set_target(Some(0)).unwrap();
+        a.step(&[200.0, 50.0]).unwrap();
+        // Omega(IN) = 100 / 200 * 50 = 25: L5 = 0.03 * 25 = 0.75, R5 = 1 - 0.25 = 0.75.
+        assert_eq!(a.ambiguities().0, 25.0);
+        assert!((a.leak() - 0.75).abs() < 1e-6);
+        assert!((a.learning_rate() - 0.75).abs() < 1e-6);
+    }
+
+    #[test]
+    fn automatic_reward_picks_the_paper_kind() {
+        let mut a = net(LrSetting::R0, ClSetting::L1, 2);
+        a.readout.out = SVector::from_column_slice(&[-1.0, -2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(a.auto_reward(0), Reward::AllNeg);
+        a.readout.out[0] = 3.0;
+        assert_eq!(a.auto_reward(0), Reward::PosKnown);
+        assert_eq!(a.auto_reward(1), Reward::NegKnown);
+        assert_eq!(a.reward_auto(1), Ok(Reward::NegKnown));
+        assert_eq!(a.outputs(), &[0.0, 0.0], "a reward resets OUT");
+        assert_eq!(a.stats().rewards, [0, 1, 0]);
+    }
+
+    #[test]
+    fn reward_applies_eq4_to_the_charges() {
+        let mut a = net(LrSetting::R1, ClSetting::L1, 2);
+        a.charges[3] = 60.0;
+        let before = *a.readout_weights();
+        a.reward(Reward::PosKnown, Some(1)).unwrap();
+        let after = a.readout_weights();
+        // eta * LR * Cr * ACh = 0.01 * 0.02 * (+-0.1) * 60 = +-0.0012, only in column 3.
+        assert!((after[(1, 3)] - before[(1, 3)] - 0.0012).abs() < 1e-7);
+        assert!((after[(0, 3)] - before[(0, 3)] + 0.0012).abs() < 1e-7);
+        assert_eq!(
+            after[(2, 3)],
+            before[(2, 3)],
+            "rows past n_objects never change"
+        );
+        for j in (0..150).filter(|&j| j != 3 && a.charges[j] == 0.0) {
+            assert_eq!(after.column(j), before.column(j));
+        }
+    }
+
+    #[test]
+    fn prediction_and_confidence() {
+        let mut a = net(LrSetting::R0, ClSetting::L1, 3);
+        a.readout.out = SVector::from_column_slice(&[1.0, 4.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let p = a.predict();
+        assert_eq!(p.object, 1);
+        assert_eq!(p.ambiguity, 50.0, "100 / 4 * 2");
+        a.clear_outputs();
+        assert_eq!(a.predict().ambiguity, 100.0, "all zero: fully ambiguous");
+    }
+
+    fn with_rule(rule: u32, n: usize) -> Net {
+        Net::new(&Config {
+            n_objects: n,
+            seed: 5,
+            lr: LrSetting::R0,
+            cl: ClSetting::L1,
+            rule: Rule(rule),
+            ..Config::default()
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn unknown_rule_bits_are_refused() {
+        let c = Config {
+            rule: Rule(1 << 20),
+            ..Config::default()
+        };
+        assert_eq!(Net::new(&c), Err(Error::Config));
+    }
+
+    #[test]
+    fn reset_charge_clears_after_a_reward() {
+        let mut a = with_rule(bits::RESET_CHARGE, 2);
+        a.set_target(Some(0)).unwrap();
+        for s in 0..500 {
+            a.step(&[bell(s), 0.0]).unwrap();
+        }
+        assert!(a.charges().iter().any(|&c| c > 0.0));
+        a.reward_auto(0).unwrap();
+        assert!(a.charges().iter().all(|&c| c == 0.0));
+    }
+
+    #[test]
+    fn centred_readout_keeps_column_sums() {
+        let mut a = with_rule(bits::CENTRED_READOUT, 4);
+        a.charges = [50.0; 150];
+        let sums = |n: &Net| -> [f32; 150] {
+            core::array::from_fn(|j| (0..4).map(|k| n.readout_weights()[(k, j)]).sum())
+        };
+        let before = sums(&a);
+        a.reward(Reward::PosKnown, Some(2)).unwrap();
+        a.reward(Reward::NegKnown, Some(1)).unwrap();
+        for (x, y) in sums(&a).iter().zip(before) {
+            assert!((x - y).abs() < 1e-5, "{x} vs {y}");
+        }
+        // Without the option PosKnown for 4 objects pulls every column sum down.
+        let mut b = with_rule(0, 4);
+        b.charges = [50.0; 150];
+        let before = sums(&b);
+        b.reward(Reward::PosKnown, Some(2)).unwrap();
+        assert!(sums(&b).iter().zip(before).all(|(x, y)| *x < y));
+    }
+
+    #[test]
+    fn normalised_update_is_bounded_by_eta_lr_cr() {
+        let mut a = with_rule(bits::NORMALISED_UPDATE, 2);
+        a.charges[0] = 1.0e6;
+        a.charges[1] = 5.0e5;
+        let before = *a.readout_weights();
+        a.reward(Reward::PosKnown, Some(0)).unwrap();
+        // eta * LR * Cr * ACh / max = 0.01 * 1 * 0.1 * (1, 0.5).
+        assert!((a.readout_weights()[(0, 0)] - before[(0, 0)] - 0.001).abs() < 1e-6);
+        assert!((a.readout_weights()[(0, 1)] - before[(0, 1)] - 0.0005).abs() < 1e-6);
+    }
+
+    #[test]
+    fn reach_ambiguity_uses_the_summed_inputs() {
+        let mut a = with_rule(bits::REACH_AMBIGUITY, 2);
+        a.set_target(Some(0)).unwrap();
+        a.step(&[100.0, 10.0]).unwrap();
+        a.step(&[1.0, 10.0]).unwrap();
+        // Summed: (101, 20): Omega = 100 / 101 * 20; the last step alone would give 100.
+        assert!((a.ambiguities().0 - 100.0 / 101.0 * 20.0).abs() < 1e-4);
+        a.reward_auto(0).unwrap();
+        a.step(&[1.0, 10.0]).unwrap();
+        assert_eq!(a.ambiguities().0, 100.0, "the sum restarts after a reward");
+    }
+
+    #[test]
+    fn decay_leak_bounds_the_charge_of_a_fast_neuron() {
+        let mut paper = with_rule(0, 2);
+        let mut decay = with_rule(bits::DECAY_LEAK, 2);
+        for _ in 0..20_000 {
+            paper.step(&[2000.0, 2000.0]).unwrap();
+            decay.step(&[2000.0, 2000.0]).unwrap();
+        }
+        // L1 subtracts 1 per step: a neuron firing above 33 Hz gains without bound; the
+        // multiplicative decay caps every charge at Cu / (0.001 * CL) = 30,000.
+        assert!(
+            paper.stats().peak_charge > 30_000.0,
+            "{}",
+            paper.stats().peak_charge
+        );
+        assert!(decay.stats().peak_charge <= 30_000.0);
     }
 }

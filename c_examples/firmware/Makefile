@@ -6,7 +6,7 @@
 #   make TRACE=path/to/trace.h   use another STO trace (e.g. from `alsm-sim trace`)
 #
 # Copying this into your project: you need the header (include/alsm.h), libalsm.a built
-# for your core (cargo build -p alsm-capi --release --target <rust target>), the compiler
+# for your core (cargo build --manifest-path capi/Cargo.toml --release --target <rust target>), the compiler
 # flags of your core below, and --gc-sections. startup.c and the .ld files are an example
 # only; your vendor's startup code and linker script do the same job.
 
@@ -47,7 +47,7 @@ $(BUILD)/trace.h: synthetic_trace.rs $(ROOT)/examples/firmware_trace.rs | $(BUIL
 
 # libalsm.a for each core (cargo decides whether it is up to date).
 $(LIB_M4F) $(LIB_M0): FORCE
-	$(CARGO) build --quiet --manifest-path $(ROOT)/Cargo.toml -p alsm-capi --release \
+	$(CARGO) build --quiet --manifest-path $(ROOT)/capi/Cargo.toml --release \
 	  --target $(if $(findstring $(M0_RUST),$@),$(M0_RUST),$(M4F_RUST)) --target-dir $(CARGO_TARGET_DIR)
 
 # Cortex-M4F, f32 step. SysTick runs at 25 MHz: 40 instructions per tick under -icount 0.
