@@ -22,3 +22,14 @@ if [ ${#missing[@]} -gt 0 ]; then
   as_root apt-get update -q
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
 fi
+
+# ---- BEGIN firmware (issue 4): the firmware Makefile and bench/embedded.sh also need make
+# and python3 (map-file parsing); the ARM tools and targets are installed above. ----
+need=()
+command -v make >/dev/null || need+=(make)
+command -v python3 >/dev/null || need+=(python3)
+if [ ${#need[@]} -gt 0 ]; then
+  as_root apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${need[@]}"
+fi
+# ---- END firmware ----
