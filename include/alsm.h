@@ -288,6 +288,8 @@ typedef struct alsm_stats_t {
 
 
 
+
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus

@@ -143,6 +143,19 @@ impl Default for Config {
 }
 
 impl Config {
+    /// The `improved` profile for `n_objects` objects: LR = R0 (1), CL = L6 (from
+    /// Omega(OUT)) and `Rule::IMPROVED`, one configuration for every setting, chosen on
+    /// validation seeds (see `Rule::IMPROVED`). Everything else is the paper's default.
+    pub fn improved(n_objects: usize) -> Self {
+        Config {
+            n_objects,
+            lr: LrSetting::R0,
+            cl: ClSetting::L6,
+            rule: Rule::IMPROVED,
+            ..Config::default()
+        }
+    }
+
     /// Checks every field; `max_objects` is the capacity of the network being built.
     pub fn validate(&self, max_objects: usize) -> Result<(), crate::Error> {
         let finite_in = |x: f32, lo: f32, hi: f32| x.is_finite() && x >= lo && x <= hi;

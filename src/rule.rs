@@ -61,6 +61,11 @@ pub struct Rule(pub u32);
 impl Rule {
     /// The paper-faithful rule: no option.
     pub const PAPER: Rule = Rule(0);
+    /// The options of the `improved` profile (`Config::improved`): multiplicative decay,
+    /// charge reset, centred readout and leaky output. Chosen on the simulator's validation
+    /// seeds 101-106 over all four settings (results/IMPROVED.md); reported on fresh seeds.
+    pub const IMPROVED: Rule =
+        Rule(bits::DECAY_LEAK | bits::RESET_CHARGE | bits::CENTRED_READOUT | bits::LEAKY_OUTPUT);
 
     pub fn has(self, bit: u32) -> bool {
         self.0 & bit != 0
