@@ -87,6 +87,10 @@ struct One {
     /// Repetition index within the cell.
     #[arg(long, default_value_t = 0)]
     rep: u32,
+    /// The network's seed, instead of one derived from --seed (the world still derives
+    /// from --seed). `trace` defaults to the C library's reservoir seed.
+    #[arg(long)]
+    network_seed: Option<u64>,
     #[command(flatten)]
     durations: Durations,
 }
@@ -109,6 +113,7 @@ impl One {
             ),
             learn_steps: secs_to_steps(self.durations.learn_secs),
             test_steps: secs_to_steps(self.durations.test_secs),
+            network_seed: self.network_seed,
         }
     }
 }

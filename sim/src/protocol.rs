@@ -146,6 +146,10 @@ pub struct RunSpec {
     pub seed: u64,
     pub learn_steps: u32,
     pub test_steps: u32,
+    /// The network's seed, if not derived from `seed`. The C library's reservoir is a flash
+    /// table built for one seed (`alsm::ffi::ALSM_RESERVOIR_SEED`), so a run meant for the C
+    /// replay uses that one; the world's draws still derive from `seed`.
+    pub network_seed: Option<u64>,
 }
 
 /// Seconds to steps (1 ms each), at least 1.
@@ -164,6 +168,7 @@ impl RunSpec {
             seed,
             learn_steps: secs_to_steps(LEARN_SECS),
             test_steps: secs_to_steps(TEST_SECS),
+            network_seed: None,
         }
     }
 
@@ -176,7 +181,9 @@ impl RunSpec {
     pub fn config(&self) -> Config {
         Config {
             n_objects: self.setting.n_objects(),
-            seed: stream_seed(self.seed, STREAM_NETWORK),
+            seed: self
+                .network_seed
+                .unwrap_or_else(|| stream_seed(self.seed, STREAM_NETWORK)),
             lr: self.lr,
             cl: self.cl,
             tf: self.tf(),

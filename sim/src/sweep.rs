@@ -42,6 +42,7 @@ pub fn grid(spec: &SweepSpec) -> Vec<RunSpec> {
                         seed,
                         learn_steps: spec.learn_steps,
                         test_steps: spec.test_steps,
+                        network_seed: None,
                     });
                 }
             }
