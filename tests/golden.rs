@@ -81,7 +81,7 @@ fn paper_size_four_objects_adaptive() {
     let c = config(4, 11, LrSetting::R6, ClSetting::L6);
     assert_eq!(
         run::<150, 4, 16, 32>(&c, 12_000, 3_000),
-        (12010218078730445128, 10261),
+        (16502384850423285937, 15113),
         "behaviour changed"
     );
 }
@@ -91,7 +91,7 @@ fn paper_size_default_capacity_exponential_schedules() {
     let c = config(2, 3, LrSetting::R4, ClSetting::L3);
     assert_eq!(
         run::<150, 8, 16, 32>(&c, 10_000, 2_000),
-        (17277055116272406917, 2735)
+        (9167596916327931366, 5550)
     );
 }
 
@@ -100,12 +100,12 @@ fn paper_size_input_ambiguity_and_constant_leak() {
     let c = config(3, 5, LrSetting::R5, ClSetting::L2);
     assert_eq!(
         run::<150, 4, 16, 32>(&c, 8_000, 2_000),
-        (15124060232016838586, 5100)
+        (15230645239498971970, 7768)
     );
     let c = config(4, 6, LrSetting::R0, ClSetting::L5);
     assert_eq!(
         run::<150, 4, 16, 32>(&c, 8_000, 2_000),
-        (3601647122517862349, 7110)
+        (6628442508021527592, 9304)
     );
 }
 
@@ -114,14 +114,14 @@ fn other_sizes() {
     let c = config(4, 7, LrSetting::R6, ClSetting::L1);
     assert_eq!(
         run::<50, 4, 16, 32>(&c, 6_000, 1_000),
-        (4906452799627597011, 3333)
+        (4885503210868706899, 4004)
     );
     assert_eq!(
         run::<300, 4, 8, 32>(&c, 4_000, 1_000),
-        (17856325076474157453, 3700)
+        (15642731490362382780, 4807)
     );
     assert_eq!(
         run::<1000, 4, 16, 64>(&c, 2_000, 500),
-        (7080890273549299283, 5462)
+        (17071905079352825981, 6011)
     );
 }

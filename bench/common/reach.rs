@@ -57,9 +57,9 @@ impl<const M: usize> Reaches<M> {
     pub fn new(seed: u64, n_objects: usize) -> Self {
         let n_objects = n_objects.clamp(1, M);
         let mut objects = [(0.0, 0.0); M];
-        // Objects on an arc 250 px from the hand's rest position, 100 px or more apart.
+        // Objects on an arc 250 px from the hand's start, about 220 px apart.
         for (i, o) in objects.iter_mut().enumerate().take(n_objects) {
-            let a = 0.4 + 0.5 * i as f64;
+            let a = 0.4 + 0.9 * i as f64;
             *o = (250.0 * libm::cos(a), 250.0 * libm::sin(a));
         }
         let mut r = Reaches {
