@@ -17,13 +17,42 @@ pub fn update(charge: f32, spiked: f32, charge_unit: f32, leak: f32) -> f32 {
 
 /// Applies eq. 1 to every neuron; `spiked[i]` is 1.0 for the neurons that fired this step.
 /// Returns the highest charge after the update.
+///
+/// The peak is kept in `LANES` running maxima, one per lane, combined at the end, so that
+/// the compiler can vectorise the loop (one serial chain of maxima prevents it). Each
+/// running maximum starts at +0.0 and takes a charge only when the charge is strictly
+/// greater, so a NaN is never taken and a -0.0 never replaces +0.0: the result is the
+/// largest charge (or +0.0) whatever the grouping, bit for bit the value of the serial
+/// `peak = peak.max(c)` loop, on every target.
 pub fn update_all(charges: &mut [f32], spiked: &[f32], charge_unit: f32, leak: f32) -> f32 {
-    let mut peak = 0.0f32;
-    for (c, &s) in charges.iter_mut().zip(spiked) {
-        *c = update(*c, s, charge_unit, leak);
-        peak = peak.max(*c);
+    const LANES: usize = 8;
+    let n = charges.len().min(spiked.len());
+    let (charges, spiked) = (&mut charges[..n], &spiked[..n]);
+    let (c_blocks, c_rest) = charges.as_chunks_mut::<LANES>();
+    let (s_blocks, s_rest) = spiked.as_chunks::<LANES>();
+    let mut lanes = [0.0f32; LANES];
+    for (c, s) in c_blocks.iter_mut().zip(s_blocks) {
+        for l in 0..LANES {
+            c[l] = update(c[l], s[l], charge_unit, leak);
+            lanes[l] = greater(c[l], lanes[l]);
+        }
     }
-    peak
+    let mut peak = 0.0f32;
+    for (c, &s) in c_rest.iter_mut().zip(s_rest) {
+        *c = update(*c, s, charge_unit, leak);
+        peak = greater(*c, peak);
+    }
+    lanes.iter().fold(peak, |p, &x| greater(x, p))
+}
+
+/// `x` if it is strictly greater than the running maximum `m`, else `m` (one `maxps`).
+#[inline(always)]
+fn greater(x: f32, m: f32) -> f32 {
+    if x > m {
+        x
+    } else {
+        m
+    }
 }
 
 #[cfg(test)]

@@ -43,6 +43,12 @@ impl<const N: usize> Population<N> {
     /// Advances every neuron by one step with input currents `current`. Writes 1.0 into
     /// `spiked[i]` for each neuron that fired (0.0 otherwise) and calls `on_spike(i)` for
     /// each, in index order.
+    ///
+    /// The neurons are processed in blocks of `LANES`: each lane of a block does exactly the
+    /// scalar arithmetic of [`izhikevich`], in the same order, and the neuron type is chosen
+    /// per lane with a select, so the compiler turns a block into vector instructions of
+    /// whatever width the target has. IEEE-754 add, multiply, compare and select are exact
+    /// per lane, so the results are bit-identical to the scalar loop on every target.
     pub fn step(
         &mut self,
         current: &[f32; N],
@@ -53,22 +59,85 @@ impl<const N: usize> Population<N> {
         mut on_spike: impl FnMut(usize),
     ) {
         let n_exc = n_exc.min(N);
-        for i in 0..N {
-            // The split at n_exc is a compile-time-free branch the predictor always gets right.
-            let p = if i < n_exc { exc } else { inh };
-            let (fired, v, u) = izhikevich(self.v[i], self.u[i], current[i], p);
-            self.v[i] = v;
-            self.u[i] = u;
-            spiked[i] = if fired { 1.0 } else { 0.0 };
+        let (v_blocks, v_rest) = self.v.as_chunks_mut::<LANES>();
+        let (u_blocks, u_rest) = self.u.as_chunks_mut::<LANES>();
+        let (i_blocks, i_rest) = current.as_chunks::<LANES>();
+        let (s_blocks, s_rest) = spiked.as_chunks_mut::<LANES>();
+        let blocks = v_blocks
+            .iter_mut()
+            .zip(u_blocks)
+            .zip(i_blocks)
+            .zip(s_blocks);
+        for (k, (((v, u), i), s)) in blocks.enumerate() {
+            let base = k * LANES;
+            // A block is all excitatory, all inhibitory, or (once) the boundary between them:
+            // the first two run with their parameters broadcast, the last selects per lane.
+            let mut mask = if base + LANES <= n_exc {
+                block(v, u, i, s, |_| *exc)
+            } else if base >= n_exc {
+                block(v, u, i, s, |_| *inh)
+            } else {
+                block(v, u, i, s, |l| params(base + l < n_exc, exc, inh))
+            };
+            // Spikes are rare (a few per step): visit only the lanes that fired.
+            while mask != 0 {
+                on_spike(base + mask.trailing_zeros() as usize);
+                mask &= mask - 1;
+            }
+        }
+        let base = N - v_rest.len();
+        let rest = v_rest.iter_mut().zip(u_rest).zip(i_rest).zip(s_rest);
+        for (l, (((v, u), &i), s)) in rest.enumerate() {
+            let p = params(base + l < n_exc, exc, inh);
+            let (fired, nv, nu) = izhikevich(*v, *u, i, &p);
+            *v = nv;
+            *u = nu;
+            *s = if fired { 1.0 } else { 0.0 };
             if fired {
-                on_spike(i);
+                on_spike(base + l);
             }
         }
     }
 }
 
+/// Neurons per block of [`Population::step`]: 8 f32 lanes fill a 256-bit vector, two
+/// 128-bit ones, or a quarter of a 512-bit one; on a scalar FPU it is just an unrolled loop.
+const LANES: usize = 8;
+
+/// One block of [`Population::step`], lane by lane; `param(l)` gives lane l's parameters.
+/// Returns the lanes that fired as a bit mask.
+#[inline(always)]
+fn block(
+    v: &mut [f32; LANES],
+    u: &mut [f32; LANES],
+    i: &[f32; LANES],
+    s: &mut [f32; LANES],
+    param: impl Fn(usize) -> NeuronParams,
+) -> u32 {
+    let mut mask = 0u32;
+    for l in 0..LANES {
+        let (fired, nv, nu) = izhikevich(v[l], u[l], i[l], &param(l));
+        v[l] = nv;
+        u[l] = nu;
+        s[l] = if fired { 1.0 } else { 0.0 };
+        mask |= (fired as u32) << l;
+    }
+    mask
+}
+
+/// The parameters of a lane, selected field by field (a blend, not a branch).
+#[inline(always)]
+fn params(excitatory: bool, exc: &NeuronParams, inh: &NeuronParams) -> NeuronParams {
+    NeuronParams {
+        a: if excitatory { exc.a } else { inh.a },
+        b: if excitatory { exc.b } else { inh.b },
+        c: if excitatory { exc.c } else { inh.c },
+        d: if excitatory { exc.d } else { inh.d },
+    }
+}
+
 /// One step of one neuron: returns (fired, v, u).
-#[inline]
+#[inline(always)]
 pub fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (bool, f32, f32) {
     let i = current.clamp(-bounds::CURRENT, bounds::CURRENT);
     let mut v = v;
@@ -80,11 +149,15 @@ pub fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (bool, f32,
         v = p.c;
         u += p.d;
     }
-    (
-        fired,
-        v.max(bounds::V_FLOOR),
-        u.clamp(-bounds::U, bounds::U),
-    )
+    // `v >= floor ? v : floor` is `v.max(floor)` exactly (a NaN v gives the floor, and
+    // v == floor gives the same value either way), written as the one-instruction select
+    // that `max`'s NaN handling otherwise costs several instructions for.
+    let v = if v >= bounds::V_FLOOR {
+        v
+    } else {
+        bounds::V_FLOOR
+    };
+    (fired, v, u.clamp(-bounds::U, bounds::U))
 }
 
 #[cfg(test)]

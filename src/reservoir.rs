@@ -193,14 +193,30 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<
 
     /// Input currents of this step: the recurrent drive plus each input channel's STO value
     /// through its synapses. `sto` holds one value per object in use.
+    ///
+    /// Each input synapse adds `q * (sto * input_scale)` to its target, channel after
+    /// channel and synapse after synapse, as a plain loop would. The products of a run of
+    /// synapses are formed together first (a vector conversion and multiply); the
+    /// additions, the only place where order matters, stay in that order.
     pub fn currents(&self, acc: &[i32; N], sto: &[f32], current: &mut [f32; N]) {
+        const RUN: usize = 8;
         for (c, &a) in current.iter_mut().zip(acc) {
             *c = a as f32 * self.recurrent_scale;
         }
         for ((&s, targets), weights) in sto.iter().zip(&self.input_targets).zip(&self.input_weights)
         {
             let per_level = s * self.input_scale;
-            for (&t, &q) in targets.iter().zip(weights) {
+            let (t_runs, t_rest) = targets.as_chunks::<RUN>();
+            let (q_runs, q_rest) = weights.as_chunks::<RUN>();
+            for (t, q) in t_runs.iter().zip(q_runs) {
+                let add: [f32; RUN] = core::array::from_fn(|k| q[k] as f32 * per_level);
+                for (&t, &x) in t.iter().zip(&add) {
+                    if let Some(c) = current.get_mut(t as usize) {
+                        *c += x;
+                    }
+                }
+            }
+            for (&t, &q) in t_rest.iter().zip(q_rest) {
                 if let Some(c) = current.get_mut(t as usize) {
                     *c += q as f32 * per_level;
                 }
