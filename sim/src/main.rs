@@ -1,6 +1,8 @@
 //! `alsm-sim`: reproduce the paper's sweep, run one run, export a trace, draw a run.
 
+use alsm::Rule;
 use alsm::{ClSetting, LrSetting};
+use alsm_sim::improve::{self, CompareSpec, Profile};
 use alsm_sim::output::OutDir;
 use alsm_sim::protocol::{
     run, secs_to_steps, NoObserver, RunResult, RunSpec, Setting, LEARN_SECS, TEST_SECS,
@@ -37,6 +39,42 @@ enum Cmd {
     Trace(TraceArgs),
     /// Draw one run: the scene and the outputs over a test reach.
     Render(RenderArgs),
+    /// Beyond the paper: the improved profile, its ablation and the paper-faithful rule on
+    /// the same reach streams and seeds.
+    Compare(CompareArgs),
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    /// Sweep seeds to run, comma-separated (validation: 101-106; fresh: 201-206).
+    #[arg(long, default_value = "201,202,203,204,205,206", value_parser = parse_seeds)]
+    seeds: SeedList,
+    /// Settings to run, comma-separated.
+    #[arg(long, default_value = "A,B,C,D", value_parser = parse_settings)]
+    settings: SettingList,
+    /// Output directory.
+    #[arg(long, default_value = "results/improved")]
+    out: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    threads: Option<u32>,
+    #[command(flatten)]
+    durations: Durations,
+}
+
+#[derive(Clone, Debug)]
+struct SeedList(Vec<u64>);
+
+fn parse_seeds(s: &str) -> Result<SeedList, String> {
+    let seeds = s
+        .split(',')
+        .map(|p| {
+            p.trim()
+                .parse::<u64>()
+                .map_err(|_| format!("'{p}' is not a seed"))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(SeedList(seeds))
 }
 
 #[derive(Args, Clone, Copy)]
@@ -66,6 +104,9 @@ struct ReproduceArgs {
     /// Worker threads (default: one per core).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
+    /// Learning rule: the paper's, or the improved profile's options in every cell.
+    #[arg(long, value_enum, default_value_t = Profile::Paper)]
+    profile: Profile,
     #[command(flatten)]
     durations: Durations,
 }
@@ -75,12 +116,18 @@ struct One {
     /// Object setting: A, B, C or D.
     #[arg(long, value_parser = parse_setting)]
     setting: Setting,
-    /// Learning-rate setting R0..R6 of Table I, as 0..6.
-    #[arg(long, default_value_t = 6, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(0..=6))]
-    lr: u32,
-    /// Charge-leak setting L0..L6 of Table I, as 0..6.
-    #[arg(long, default_value_t = 6, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(0..=6))]
-    cl: u32,
+    /// Learning-rate setting R0..R6 of Table I, as 0..6 [default: the profile's, 6 or 0].
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(0..=6))]
+    lr: Option<u32>,
+    /// Charge-leak setting L0..L6 of Table I, as 0..6 [default: the profile's, 6].
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(0..=6))]
+    cl: Option<u32>,
+    /// paper: R6/L6 and the paper's rule; improved: R0/L6 and the improved rule options.
+    #[arg(long, value_enum, default_value_t = Profile::Paper)]
+    profile: Profile,
+    /// Rule options as a bit set (alsm::rule::bits), instead of the profile's.
+    #[arg(long)]
+    rule: Option<u32>,
     /// Sweep seed (the run is the one `reproduce --seed` would run at this cell and rep).
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -97,8 +144,15 @@ struct One {
 
 impl One {
     fn spec(&self) -> RunSpec {
-        let lr = LrSetting::from_index(self.lr).unwrap_or(LrSetting::R6);
-        let cl = ClSetting::from_index(self.cl).unwrap_or(ClSetting::L6);
+        let (default_lr, default_cl) = self.profile.settings();
+        let lr = self
+            .lr
+            .and_then(LrSetting::from_index)
+            .unwrap_or(default_lr);
+        let cl = self
+            .cl
+            .and_then(ClSetting::from_index)
+            .unwrap_or(default_cl);
         RunSpec {
             setting: self.setting,
             lr,
@@ -107,13 +161,14 @@ impl One {
             seed: run_seed(
                 self.seed,
                 self.setting.index(),
-                self.lr as usize,
-                self.cl as usize,
+                lr.index() as usize,
+                cl.index() as usize,
                 self.rep as usize,
             ),
             learn_steps: secs_to_steps(self.durations.learn_secs),
             test_steps: secs_to_steps(self.durations.test_secs),
             network_seed: self.network_seed,
+            rule: self.rule.map_or(self.profile.rule(), Rule),
         }
     }
 }
@@ -221,6 +276,7 @@ fn main_inner(cli: Cli) -> Result<(), String> {
                 seed: a.seed,
                 learn_steps: secs_to_steps(a.durations.learn_secs),
                 test_steps: secs_to_steps(a.durations.test_secs),
+                rule: a.profile.rule(),
             };
             let runs = spec.settings.len() * 49 * spec.reps;
             let start = Instant::now();
@@ -280,7 +336,34 @@ fn main_inner(cli: Cli) -> Result<(), String> {
             );
             Ok(())
         }
+        Cmd::Compare(a) => compare_cmd(a),
     }
+}
+
+fn compare_cmd(a: CompareArgs) -> Result<(), String> {
+    let mut out = OutDir::prepare(&a.out)?;
+    let spec = CompareSpec {
+        settings: a.settings.0.clone(),
+        seeds: a.seeds.0.clone(),
+        learn_steps: secs_to_steps(a.durations.learn_secs),
+        test_steps: secs_to_steps(a.durations.test_secs),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads.unwrap_or(0) as usize)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let start = Instant::now();
+    let rows = pool.install(|| improve::compare(&spec, true))?;
+    let md = improve::write_all(&mut out, &spec, &rows)?;
+    out.commit()?;
+    print!("{md}");
+    println!(
+        "{} runs in {:.1} s; files in {}",
+        rows.len(),
+        start.elapsed().as_secs_f64(),
+        a.out.display()
+    );
+    Ok(())
 }
 
 fn main() -> ExitCode {

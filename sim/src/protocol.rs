@@ -30,7 +30,7 @@ use crate::world::{
     noisy_rest, place_fixed, place_random, Arm, Joints, Movement, Object, Point, FIXED_A, FIXED_C,
     GOAL_NOISE_PX, REACH_MS, RETURN_MS,
 };
-use alsm::{ClSetting, Config, DefaultNetwork, LrSetting, Reward};
+use alsm::{ClSetting, Config, DefaultNetwork, LrSetting, Reward, Rule};
 use serde::Serialize;
 
 /// Paper, Sec. IV: learning lasts about 3 minutes.
@@ -150,6 +150,8 @@ pub struct RunSpec {
     /// table built for one seed (`alsm::ffi::ALSM_RESERVOIR_SEED`), so a run meant for the C
     /// replay uses that one; the world's draws still derive from `seed`.
     pub network_seed: Option<u64>,
+    /// The learning-rule options (`alsm::rule`); `Rule::PAPER` for the paper-faithful model.
+    pub rule: Rule,
 }
 
 /// Seconds to steps (1 ms each), at least 1.
@@ -169,6 +171,7 @@ impl RunSpec {
             learn_steps: secs_to_steps(LEARN_SECS),
             test_steps: secs_to_steps(TEST_SECS),
             network_seed: None,
+            rule: Rule::PAPER,
         }
     }
 
@@ -187,6 +190,7 @@ impl RunSpec {
             lr: self.lr,
             cl: self.cl,
             tf: self.tf(),
+            rule: self.rule,
             ..Config::default()
         }
     }

@@ -425,6 +425,13 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
         spec.learn_steps as f64 / 1000.0,
         spec.test_steps as f64 / 1000.0,
     );
+    if spec.rule != alsm::Rule::PAPER {
+        let _ = writeln!(
+            m,
+            "Learning rule: NOT the paper's. Every cell runs with the rule options 0x{:x} (`alsm::rule::bits`), so this is not a reproduction but the options' effect across Table I.\n",
+            spec.rule.0
+        );
+    }
     let _ = writeln!(
         m,
         "Success is strict: a test reach succeeds when argmax(OUT) at its end is the reached object and no other output ties with it. Intervals are 95% t-intervals over runs; the runs of a setting differ in LR and CL, so a setting's interval describes the spread of the grid, not only noise.\n"

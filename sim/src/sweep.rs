@@ -6,7 +6,7 @@
 
 use crate::protocol::{run, NoObserver, RunResult, RunSpec, Setting};
 use crate::rng::run_seed;
-use alsm::{ClSetting, LrSetting};
+use alsm::{ClSetting, LrSetting, Rule};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
@@ -18,6 +18,8 @@ pub struct SweepSpec {
     pub seed: u64,
     pub learn_steps: u32,
     pub test_steps: u32,
+    /// The learning-rule options of every run (`Rule::PAPER` for the paper's sweep).
+    pub rule: Rule,
 }
 
 /// The runs of the grid, in order: setting, LR, CL, repetition.
@@ -43,6 +45,7 @@ pub fn grid(spec: &SweepSpec) -> Vec<RunSpec> {
                         learn_steps: spec.learn_steps,
                         test_steps: spec.test_steps,
                         network_seed: None,
+                        rule: spec.rule,
                     });
                 }
             }
