@@ -12,9 +12,12 @@
 //! 5. [`sweep`]: the 7 LR x 7 CL x settings x reps grid, in parallel and deterministic.
 //! 6. [`report`]: CSV files, REPORT.md, plots and the terminal table.
 //! 7. [`trace`] and [`render`]: one run exported for the C replay, and drawn.
+//! 8. [`baselines`]: ridge on the reservoir's charges, an echo-state network and chance, on
+//!    the same reach streams and seeds.
 //!
 //! Every value the paper leaves open is a named constant in the module that uses it.
 
+pub mod baselines;
 pub mod metrics;
 pub mod output;
 pub mod protocol;

@@ -37,6 +37,9 @@ enum Cmd {
     Trace(TraceArgs),
     /// Draw one run: the scene and the outputs over a test reach.
     Render(RenderArgs),
+    /// Ridge on the reservoir's charges, an echo-state network and chance, on the same
+    /// reach streams as `run --seed S` (R6, L6, rep 0).
+    Baselines(BaselinesArgs),
 }
 
 #[derive(Args, Clone, Copy)]
@@ -141,6 +144,53 @@ struct RenderArgs {
     /// Which test reach to draw (default: the first one predicted right).
     #[arg(long)]
     reach: Option<usize>,
+}
+
+#[derive(Args)]
+struct BaselinesArgs {
+    /// Settings to run, comma-separated.
+    #[arg(long, default_value = "A,B,C,D", value_parser = parse_settings)]
+    settings: SettingList,
+    /// The `run --seed` values, comma-separated (a range a-b is accepted too).
+    #[arg(long, default_value = "201,202,203", value_parser = parse_seeds)]
+    seeds: SeedList,
+    /// Output directory for baselines.csv (or tuning.csv with --tune).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Score the whole validation grid instead of the chosen hyperparameters.
+    #[arg(long)]
+    tune: bool,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    threads: Option<u32>,
+    #[command(flatten)]
+    durations: Durations,
+}
+
+#[derive(Clone, Debug)]
+struct SeedList(Vec<u64>);
+
+fn parse_seeds(s: &str) -> Result<SeedList, String> {
+    let num = |x: &str| {
+        x.trim()
+            .parse::<u64>()
+            .map_err(|_| format!("'{x}' is not a seed"))
+    };
+    let mut v = Vec::new();
+    for part in s.split(',') {
+        match part.split_once('-') {
+            Some((a, b)) => {
+                let (a, b) = (num(a)?, num(b)?);
+                if b < a || b - a > 10_000 {
+                    return Err(format!("bad seed range '{part}'"));
+                }
+                v.extend(a..=b);
+            }
+            None => v.push(num(part)?),
+        }
+    }
+    v.dedup();
+    Ok(SeedList(v))
 }
 
 #[derive(Clone, Debug)]
@@ -263,6 +313,7 @@ fn main_inner(cli: Cli) -> Result<(), String> {
             );
             Ok(())
         }
+        Cmd::Baselines(a) => baselines_cmd(&a),
         Cmd::Render(a) => {
             let mut out = OutDir::prepare(&a.out)?;
             let (r, chosen) = render::render(&a.one.spec(), &mut out, a.reach)?;
@@ -276,6 +327,80 @@ fn main_inner(cli: Cli) -> Result<(), String> {
             Ok(())
         }
     }
+}
+
+fn baselines_cmd(a: &BaselinesArgs) -> Result<(), String> {
+    use alsm_sim::baselines;
+    use indicatif::{ProgressBar, ProgressStyle};
+    use rayon::prelude::*;
+    let out = a.out.as_deref().map(OutDir::prepare).transpose()?;
+    let (learn, test) = (
+        secs_to_steps(a.durations.learn_secs),
+        secs_to_steps(a.durations.test_secs),
+    );
+    let runs: Vec<(Setting, u64)> = a
+        .settings
+        .0
+        .iter()
+        .flat_map(|&s| a.seeds.0.iter().map(move |&seed| (s, seed)))
+        .collect();
+    let bar = ProgressBar::new(runs.len() as u64);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} runs, {elapsed_precise} elapsed, ETA {eta}",
+    ) {
+        bar.set_style(style);
+    }
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = a.threads {
+        builder = builder.num_threads(t as usize);
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| format!("cannot start threads: {e}"))?;
+    let core = |e: alsm::Error| format!("a run failed in the core: {e:?}");
+    if a.tune {
+        let rows: Result<Vec<Vec<baselines::TuneRow>>, alsm::Error> = pool.install(|| {
+            runs.par_iter()
+                .map(|&(s, seed)| {
+                    let r = baselines::tune_one(s, seed, learn, test);
+                    bar.inc(1);
+                    r
+                })
+                .collect()
+        });
+        bar.finish_and_clear();
+        let rows: Vec<baselines::TuneRow> = rows.map_err(core)?.into_iter().flatten().collect();
+        let summary = baselines::tune_summary(&rows);
+        for b in ["ridge_charge", "esn"] {
+            println!("{b}: best 8 of the grid (mean success over every setting and seed)");
+            for (_, p, m, h) in summary.iter().filter(|x| x.0 == b).take(8) {
+                println!("  {:5.1}%  at half {:5.1}%  {p}", 100.0 * m, 100.0 * h);
+            }
+        }
+        if let Some(mut out) = out {
+            out.write("tuning.csv", &baselines::tune_csv(&rows)?)?;
+            out.commit()?;
+        }
+        return Ok(());
+    }
+    let scores: Result<Vec<Vec<baselines::Score>>, alsm::Error> = pool.install(|| {
+        runs.par_iter()
+            .map(|&(s, seed)| {
+                let r = baselines::evaluate(s, seed, learn, test);
+                bar.inc(1);
+                r
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let scores: Vec<baselines::Score> = scores.map_err(core)?.into_iter().flatten().collect();
+    print!("{}", baselines::table(&scores));
+    if let Some(mut out) = out {
+        out.write("baselines.csv", &baselines::csv(&scores)?)?;
+        let files = out.commit()?;
+        println!("{} file(s) written", files.len());
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {
