@@ -85,12 +85,12 @@ pub struct EsnParams {
 pub const CHOSEN_CHARGE_FEATURE: ChargeFeature = ChargeFeature::Delta;
 pub const CHOSEN_CHARGE_LAMBDA: f64 = 1.0;
 pub const CHOSEN_ESN: EsnParams = EsnParams {
-    spectral_radius: 0.9,
-    leak: 0.03,
-    input_scaling: 1.0,
+    spectral_radius: 0.99,
+    leak: 0.003,
+    input_scaling: 0.3,
 };
 pub const CHOSEN_ESN_FEATURE: EsnFeature = EsnFeature::Mean;
-pub const CHOSEN_ESN_LAMBDA: f64 = 1.0;
+pub const CHOSEN_ESN_LAMBDA: f64 = 0.1;
 
 /// The validation grid (`--tune`).
 pub const TUNE_LAMBDAS: [f64; 7] = [1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0, 1000.0];
