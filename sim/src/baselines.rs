@@ -44,6 +44,8 @@ pub const UNITS: usize = 150;
 /// The ESN's weights come from a stream of the run seed of their own, so that they are
 /// fixed per run and share nothing with the world's or the network's draws.
 pub const STREAM_ESN: u64 = 3;
+const _: () =
+    assert!(STREAM_ESN != crate::rng::STREAM_NETWORK && STREAM_ESN != crate::rng::STREAM_WORLD);
 
 /// ReservoirPy's default recurrent connectivity.
 pub const ESN_CONNECTIVITY: f64 = 0.1;
@@ -900,14 +902,11 @@ mod tests {
     }
 
     #[test]
-    fn esn_stream_is_its_own() {
-        use crate::rng::{STREAM_NETWORK, STREAM_WORLD};
-        assert!(STREAM_ESN != STREAM_NETWORK && STREAM_ESN != STREAM_WORLD);
-    }
-
-    #[test]
     fn short_run_end_to_end() {
-        let (learn, test) = (secs_to_steps(20.0), secs_to_steps(5.0));
+        // 20 s + 5 s gave ridge_charge 50% = chance (1 of 2 test reaches, from about 10
+        // learning reaches for 150 features), so the check uses 40 s + 10 s, fixed before
+        // it was run once.
+        let (learn, test) = (secs_to_steps(40.0), secs_to_steps(10.0));
         let scores = evaluate(Setting::A, 201, learn, test).unwrap();
         for s in &scores {
             assert!((0.0..=1.0).contains(&s.success), "{s:?}");
@@ -915,7 +914,7 @@ mod tests {
         }
         let get = |b: &str| scores.iter().find(|s| s.baseline == b).unwrap().success;
         assert_eq!(get("chance"), 0.5);
-        // Observed: see results/BASELINES.md.
+        // Observed: ridge_charge 100% of 5 test reaches (80% at half), chance 50%.
         assert!(get("ridge_charge") > get("chance"), "{scores:?}");
         // The recording matches the aLSM run of the same spec.
         let spec = spec_for(Setting::A, 201, learn, test);
