@@ -3,8 +3,9 @@
 //!
 //! Every contender of one (setting, seed) runs on the same `RunSpec` seed, so the world,
 //! the scenes, the robot's reaches and the experimenter's test reaches are identical; only
-//! the network's LR, CL and rule options differ. The seed is the one `alsm-sim run
-//! --lr 0 --cl 6 --seed S` uses (the improved profile's own cell).
+//! the network's LR, CL and rule options differ. The seed is the one `alsm-sim run --seed
+//! S` uses for its default cell (R6/L6, rep 0), as `alsm-sim baselines` does, so the
+//! baselines see the same streams too.
 //!
 //! The profile was chosen on validation seeds 101-106 (`results/DIAGNOSIS.md`); the
 //! report is meant for fresh seeds that took no part in the choice.
@@ -13,7 +14,6 @@ use crate::metrics::Estimate;
 use crate::output::OutDir;
 use crate::protocol::{run, NoObserver, RunResult, RunSpec, Setting};
 use crate::report::plot_both;
-use crate::rng::run_seed;
 use alsm::rule::bits;
 use alsm::{ClSetting, LrSetting, Rule};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -111,18 +111,11 @@ pub struct CompareSpec {
 
 /// The run of `c` on (setting, seed).
 pub fn spec_for(c: &Contender, setting: Setting, seed: u64, learn: u32, test: u32) -> RunSpec {
-    let cell_seed = run_seed(
-        seed,
-        setting.index(),
-        IMPROVED.lr.index() as usize,
-        IMPROVED.cl.index() as usize,
-        0,
-    );
     RunSpec {
-        learn_steps: learn,
-        test_steps: test,
+        lr: c.lr,
+        cl: c.cl,
         rule: c.rule,
-        ..RunSpec::paper(setting, c.lr, c.cl, 0, cell_seed)
+        ..crate::baselines::spec_for(setting, seed, learn, test)
     }
 }
 

@@ -12,11 +12,14 @@
 //! 5. [`sweep`]: the 7 LR x 7 CL x settings x reps grid, in parallel and deterministic.
 //! 6. [`report`]: CSV files, REPORT.md, plots and the terminal table.
 //! 7. [`trace`] and [`render`]: one run exported for the C replay, and drawn.
-//! 8. [`improve`]: beyond the paper: the `improved` profile, its ablation, on the same
+//! 8. [`improve`]: beyond the paper: the `improved` profile and its ablation, on the same
 //!    reach streams as the paper-faithful rule.
+//! 9. [`baselines`]: ridge on the reservoir's charges, an echo-state network and chance, on
+//!    the same reach streams and seeds.
 //!
 //! Every value the paper leaves open is a named constant in the module that uses it.
 
+pub mod baselines;
 pub mod improve;
 pub mod metrics;
 pub mod output;
