@@ -39,7 +39,7 @@
 
 /**
  * Size in bytes of `alsm_t` (12 KiB). The reservoir's fixed synapses are not in it: they are
- * a const table in the library (flash), built for the seed ALSM_RESERVOIR_SEED.
+ * a const table in the library (flash), built for the seed `alsm_reservoir_seed()`.
  */
 #define ALSM_STATE_SIZE 12288
 
@@ -110,8 +110,12 @@
 #define ALSM_REWARD_AUTO 3
 
 /**
- * The seed of the reservoir table compiled into this library. `alsm_config_t.seed` must
- * equal it (ALSM_ERR_CONFIG otherwise); a different seed needs a rebuild (see build.rs).
+ * The seed of the reservoir table compiled into a default build of this library.
+ * `alsm_init` checks `alsm_config_t.seed` against the seed the library was really built
+ * with (ALSM_ERR_CONFIG otherwise): this value, unless the library was built with the
+ * environment variable ALSM_RESERVOIR_SEED set to another (`ALSM_RESERVOIR_SEED=5 cargo
+ * build ...`). `alsm_reservoir_seed()` returns the library's seed, and `alsm_config_default`
+ * fills it in.
  */
 #define ALSM_RESERVOIR_SEED 1
 
@@ -186,6 +190,8 @@ typedef struct alsm_config_t {
   uint32_t tf;
   /**
    * Seed of every random draw at init. The same seed gives the same network on every target.
+   * Must be the library's reservoir seed, `alsm_reservoir_seed()` (ALSM_RESERVOIR_SEED in
+   * a default build); `alsm_config_default` sets it.
    */
   uint64_t seed;
   /**
@@ -222,7 +228,9 @@ typedef struct alsm_config_t {
   uint32_t arithmetic;
   /**
    * Learning-rule options beyond the paper: a bitwise OR of ALSM_RULE_* (default 0, the
-   * paper's rule). Unknown bits are refused with ALSM_ERR_CONFIG.
+   * paper's rule), in both arithmetics. With ALSM_ARITHMETIC_F32 they are bit-identical to
+   * the Rust `alsm::Network`'s; with ALSM_ARITHMETIC_FIXED they are the same rules in
+   * integer arithmetic. Unknown bits are refused with ALSM_ERR_CONFIG.
    */
   uint32_t rule;
 } alsm_config_t;
@@ -298,7 +306,18 @@ extern "C" {
 uint32_t alsm_version(void);
 
 /**
- * Fills `cfg` with the defaults: the paper's constants, 2 objects, R6/L6, seed 1.
+ * The seed of the reservoir table compiled into this library: ALSM_RESERVOIR_SEED, unless
+ * the library was built with the environment variable ALSM_RESERVOIR_SEED set to another.
+ * `alsm_init` accepts this seed only.
+ *
+ * @return the seed (`alsm_config_t.seed` must equal it).
+ */
+uint64_t alsm_reservoir_seed(void);
+
+/**
+ * Fills `cfg` with the defaults: the paper's constants, 2 objects, R6/L6, the paper's rule,
+ * f32 arithmetic, and the library's reservoir seed (`alsm_reservoir_seed()`: 1 in a default
+ * build).
  *
  * @param[out] cfg  the configuration to fill.
  * @return ALSM_OK, or ALSM_ERR_NULL.
@@ -311,7 +330,8 @@ int32_t alsm_config_default(struct alsm_config_t *cfg);
  * @param[out] net  the state to initialise, ALSM_STATE_SIZE bytes.
  * @param[in]  cfg  the configuration.
  * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_CONFIG (a value out of range, an unknown
- *         arithmetic, or a seed other than ALSM_RESERVOIR_SEED; `net` unchanged).
+ *         arithmetic or rule bit, or a seed other than the library's reservoir seed,
+ *         `alsm_reservoir_seed()`; `net` unchanged).
  */
 int32_t alsm_init(struct alsm_t *net, const struct alsm_config_t *cfg);
 

@@ -38,7 +38,7 @@ pub const ALSM_NEURONS: u32 = 150;
 /// Most objects (inputs = outputs) a network of this build can be configured with.
 pub const ALSM_MAX_OBJECTS: u32 = 8;
 /// Size in bytes of `alsm_t` (12 KiB). The reservoir's fixed synapses are not in it: they are
-/// a const table in the library (flash), built for the seed ALSM_RESERVOIR_SEED.
+/// a const table in the library (flash), built for the seed `alsm_reservoir_seed()`.
 pub const ALSM_STATE_SIZE: usize = 12288;
 /// `ALSM_STATE_SIZE` in 8-byte words.
 pub const ALSM_STATE_WORDS: usize = ALSM_STATE_SIZE / 8;
@@ -70,8 +70,12 @@ pub const ALSM_REWARD_ALL_NEG: i32 = 2;
 /// else POS_KNOWN if argmax(OUT) is the object, else NEG_KNOWN.
 pub const ALSM_REWARD_AUTO: i32 = 3;
 
-/// The seed of the reservoir table compiled into this library. `alsm_config_t.seed` must
-/// equal it (ALSM_ERR_CONFIG otherwise); a different seed needs a rebuild (see build.rs).
+/// The seed of the reservoir table compiled into a default build of this library.
+/// `alsm_init` checks `alsm_config_t.seed` against the seed the library was really built
+/// with (ALSM_ERR_CONFIG otherwise): this value, unless the library was built with the
+/// environment variable ALSM_RESERVOIR_SEED set to another (`ALSM_RESERVOIR_SEED=5 cargo
+/// build ...`). `alsm_reservoir_seed()` returns the library's seed, and `alsm_config_default`
+/// fills it in.
 pub const ALSM_RESERVOIR_SEED: u64 = 1;
 
 /// `alsm_config_t.arithmetic`: IEEE f32, bit-identical to the Rust `alsm::Network` (default).
@@ -132,6 +136,8 @@ pub struct alsm_config_t {
     /// tf of Table I: the final learning step (>= 1). Default 180000 (3 minutes of 1 ms steps).
     pub tf: u32,
     /// Seed of every random draw at init. The same seed gives the same network on every target.
+    /// Must be the library's reservoir seed, `alsm_reservoir_seed()` (ALSM_RESERVOIR_SEED in
+    /// a default build); `alsm_config_default` sets it.
     pub seed: u64,
     /// eta of eq. 4 (paper: 0.01).
     pub eta: f32,
@@ -150,7 +156,9 @@ pub struct alsm_config_t {
     /// ALSM_ARITHMETIC_F32 (0, the default) or ALSM_ARITHMETIC_FIXED (1).
     pub arithmetic: u32,
     /// Learning-rule options beyond the paper: a bitwise OR of ALSM_RULE_* (default 0, the
-    /// paper's rule). Unknown bits are refused with ALSM_ERR_CONFIG.
+    /// paper's rule), in both arithmetics. With ALSM_ARITHMETIC_F32 they are bit-identical to
+    /// the Rust `alsm::Network`'s; with ALSM_ARITHMETIC_FIXED they are the same rules in
+    /// integer arithmetic. Unknown bits are refused with ALSM_ERR_CONFIG.
     pub rule: u32,
 }
 
@@ -349,19 +357,59 @@ fn run(f: impl FnOnce() -> Result<(), i32>) -> i32 {
     }
 }
 
+/// The f32 network's step and reward, out of line: the f32 code then stays out of the C entry
+/// points' own code, so that their fixed-point paths call no soft-float routine on a core
+/// without an FPU (tests/firmware.rs checks the call graph of the Cortex-M0 image).
+mod float {
+    use super::{Error, FlashNetwork, Reward};
+
+    #[inline(never)]
+    pub(super) fn step(net: &mut FlashNetwork, sto: &[f32]) -> Result<(), Error> {
+        net.step(sto)
+    }
+
+    #[inline(never)]
+    pub(super) fn auto_reward(net: &FlashNetwork, correct: usize) -> Reward {
+        net.auto_reward(correct)
+    }
+
+    #[inline(never)]
+    pub(super) fn reward(
+        net: &mut FlashNetwork,
+        kind: Reward,
+        correct: Option<usize>,
+    ) -> Result<(), Error> {
+        net.reward(kind, correct)
+    }
+}
+
 /// The library version, packed as `ALSM_VERSION`.
 #[no_mangle]
 pub extern "C" fn alsm_version() -> u32 {
     ALSM_VERSION
 }
 
-/// Fills `cfg` with the defaults: the paper's constants, 2 objects, R6/L6, seed 1.
+/// The seed of the reservoir table compiled into this library: ALSM_RESERVOIR_SEED, unless
+/// the library was built with the environment variable ALSM_RESERVOIR_SEED set to another.
+/// `alsm_init` accepts this seed only.
+///
+/// @return the seed (`alsm_config_t.seed` must equal it).
+#[no_mangle]
+pub extern "C" fn alsm_reservoir_seed() -> u64 {
+    crate::flash::SEED
+}
+
+/// Fills `cfg` with the defaults: the paper's constants, 2 objects, R6/L6, the paper's rule,
+/// f32 arithmetic, and the library's reservoir seed (`alsm_reservoir_seed()`: 1 in a default
+/// build).
 ///
 /// @param[out] cfg  the configuration to fill.
 /// @return ALSM_OK, or ALSM_ERR_NULL.
 #[no_mangle]
 pub extern "C" fn alsm_config_default(cfg: *mut alsm_config_t) -> i32 {
-    run(|| write_out(cfg, alsm_config_t::from(&Config::default())))
+    let mut value = alsm_config_t::from(&Config::default());
+    value.seed = crate::flash::SEED;
+    run(|| write_out(cfg, value))
 }
 
 /// Builds the network described by `cfg` in `net` (any previous contents are replaced).
@@ -369,7 +417,8 @@ pub extern "C" fn alsm_config_default(cfg: *mut alsm_config_t) -> i32 {
 /// @param[out] net  the state to initialise, ALSM_STATE_SIZE bytes.
 /// @param[in]  cfg  the configuration.
 /// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_CONFIG (a value out of range, an unknown
-///         arithmetic, or a seed other than ALSM_RESERVOIR_SEED; `net` unchanged).
+///         arithmetic or rule bit, or a seed other than the library's reservoir seed,
+///         `alsm_reservoir_seed()`; `net` unchanged).
 #[no_mangle]
 pub extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) -> i32 {
     run(|| {
@@ -384,7 +433,11 @@ pub extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) -> i32 
         if arithmetic != ALSM_ARITHMETIC_F32 && arithmetic != ALSM_ARITHMETIC_FIXED {
             return Err(ALSM_ERR_CONFIG);
         }
-        crate::flash::check_config(&config).map_err(code)?;
+        // Both arithmetics run on the flash tables, which are those of one seed: refuse
+        // another before the state is touched.
+        if config.seed != crate::flash::SEED {
+            return Err(ALSM_ERR_CONFIG);
+        }
         // SAFETY: `net` is non-null and points to ALSM_STATE_SIZE writable bytes. Zeroing
         // them makes every byte initialised, and an all-zero State is a valid value (plain
         // integers and floats), so the reference below refers to a valid State.
@@ -406,7 +459,8 @@ pub extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) -> i32 
             }
             _ => {
                 state.arithmetic = ALSM_ARITHMETIC_F32;
-                // SAFETY: the bytes are zeroed, a valid FlashNetwork; init fills it in place.
+                // SAFETY: the bytes are zeroed, a valid FlashNetwork (plain integers and
+                // floats; its tables type is zero-sized); init fills it in place.
                 unsafe { &mut state.body.float }
                     .init(&config)
                     .map_err(code)?;
@@ -460,7 +514,7 @@ pub extern "C" fn alsm_step(net: *mut alsm_t, sto: *const f32, n: usize) -> i32 
         // most ALSM_MAX_OBJECTS (checked against the configuration above).
         let sto = unsafe { core::slice::from_raw_parts(sto, n) };
         match s.net_mut() {
-            NetMut::Float(n) => n.step(sto),
+            NetMut::Float(n) => float::step(n, sto),
             NetMut::Fixed(n) => n.step(sto),
         }
         .map_err(code)
@@ -491,14 +545,14 @@ pub extern "C" fn alsm_reward(net: *mut alsm_t, kind: i32, object: i32) -> i32 {
             ALSM_REWARD_NEG_KNOWN => Reward::NegKnown,
             ALSM_REWARD_ALL_NEG => Reward::AllNeg,
             ALSM_REWARD_AUTO => match (correct, s.net()) {
-                (Some(i), Net::Float(n)) => n.auto_reward(i),
+                (Some(i), Net::Float(n)) => float::auto_reward(n, i),
                 (Some(i), Net::Fixed(n)) => n.auto_reward(i),
                 (None, _) => return Err(ALSM_ERR_OBJECT_RANGE),
             },
             _ => return Err(ALSM_ERR_INVALID_ARG),
         };
         match s.net_mut() {
-            NetMut::Float(n) => n.reward(kind, correct),
+            NetMut::Float(n) => float::reward(n, kind, correct),
             NetMut::Fixed(n) => n.reward(kind, correct),
         }
         .map_err(code)

@@ -42,15 +42,17 @@
 
 use crate::ambiguity::OMEGA_MAX;
 use crate::config::{bounds, Config, NeuronParams, EXCITATORY, INHIBITORY, V_PEAK, V_REST};
-use crate::flash::{
-    self, check_config, excitatory_count, Fnv, Stored, EXP_BITS, INPUT_TARGETS, INPUT_WEIGHTS, M,
-    N, NO_TARGET,
-};
-use crate::network::Prediction;
+use crate::flash::{FlashTables, EXP_BITS, F, FI, M, N};
+use crate::network::{Fnv, Prediction, Stored};
 use crate::readout::Reward;
+use crate::reservoir::{Reservoir, Tables};
+use crate::rule::{bits, Rule, DECAY_PER_UNIT_LEAK, OUTPUT_DECAY};
 use crate::schedule::{ClSetting, LrSetting};
 use crate::Error;
 use rand_core::Rng;
+
+/// `target` value meaning "the correct object is unknown".
+const NO_TARGET: i32 = -1;
 
 /// Fraction bits of v, u and the current.
 pub const V_FRAC: u32 = 16;
@@ -74,6 +76,15 @@ const READOUT_Q: i64 = (bounds::READOUT as i64) << W_FRAC;
 const OMEGA_MAX_Q: u32 = (OMEGA_MAX as u32) << OMEGA_FRAC;
 /// 140 mV/ms of the Izhikevich equation, in Q16.16.
 const C140: i64 = 140 << V_FRAC;
+/// Cr of Sec. II.B in Q0.32: 0.1 and 0.05.
+const TENTH_Q32: i64 = q32(0.1);
+const TWENTIETH_Q32: i64 = q32(0.05);
+/// `rule::DECAY_PER_UNIT_LEAK` in Q0.32 (`bits::DECAY_LEAK`).
+const DECAY_PER_UNIT_LEAK_Q32: u64 = q32(DECAY_PER_UNIT_LEAK) as u64;
+/// `rule::OUTPUT_DECAY` in Q0.32 (`bits::LEAKY_OUTPUT`).
+const OUTPUT_DECAY_Q32: i64 = q32(OUTPUT_DECAY);
+/// The reach sums of `bits::REACH_AMBIGUITY` stay within +-SUM_LIMIT (Q23.8).
+const SUM_LIMIT: u64 = 1 << 30;
 
 const _: () = assert!(
     bounds::CHARGE * 256.0 < 4.294_967e9,
@@ -84,6 +95,14 @@ const _: () = assert!(
     "current must fit i32 Q16.16"
 );
 const _: () = assert!(bounds::INPUT * 256.0 < 2.147e9, "STO must fit i32 Q23.8");
+const _: () = assert!(
+    (INPUT_Q as u64) < SUM_LIMIT && SUM_LIMIT <= i32::MAX as u64,
+    "one halving brings a reach sum back within SUM_LIMIT, and it fits i32"
+);
+const _: () = assert!(
+    (CHARGE_Q as u128) * (ONE_Q32 as u128) + (1 << 31) < u64::MAX as u128,
+    "charge times a decay factor of at most 1 fits u64"
+);
 
 /// round(x * 2^32), at compile time.
 const fn q32(x: f32) -> i64 {
@@ -383,20 +402,23 @@ pub struct FixedNetwork {
     out: [i64; M],
     stats: FixedStats,
     config: Stored,
-    recurrent_scale: Scale,
-    input_scale: Scale,
+    /// The flash reservoir and its f32 scalars, built as the f32 network builds them. The
+    /// step reads the scales exactly from their bits (`Scale::of`, integer operations only).
+    reservoir: Reservoir<N, M, F, FI, FlashTables>,
     eta: Scale,
-    n_exc: u32,
     charge_unit: u32,
     t: u32,
     target: i32,
     leak: u32,
     omega_in: u32,
     omega_out: u32,
+    /// STO (Q23.8) summed since the last reward, for `bits::REACH_AMBIGUITY` (see
+    /// `accumulate_input`).
+    input_sum: [i32; M],
 }
 
 impl FixedNetwork {
-    /// Builds a network from `config` (seed [`flash::SEED`]). This value is 12 KiB: on a
+    /// Builds a network from `config` (seed [`crate::flash::SEED`]). This value is 12 KiB: on a
     /// small stack, use `init` on a state in place instead.
     pub fn new(config: &Config) -> Result<Self, Error> {
         let mut net = Self::zeroed();
@@ -414,31 +436,36 @@ impl FixedNetwork {
             weights: [[0; M]; N],
             out: [0; M],
             stats: FixedStats::default(),
-            config: Stored::from_config(&Config::default()),
-            recurrent_scale: zero,
-            input_scale: zero,
+            config: Stored::ZERO,
+            reservoir: Reservoir::zeroed(),
             eta: zero,
-            n_exc: 0,
             charge_unit: 0,
             t: 0,
             target: NO_TARGET,
             leak: 0,
             omega_in: 0,
             omega_out: 0,
+            input_sum: [0; M],
         }
     }
 
     /// (Re)builds this network in place. The f32 configuration is converted here: the same
     /// scales as the f32 network, read exactly from their bits. On error nothing changes.
     pub fn init(&mut self, config: &Config) -> Result<(), Error> {
-        check_config(config)?;
-        let n_exc = excitatory_count(config);
-        let raw = flash::raw_spectral_radius(n_exc);
-        self.n_exc = n_exc as u32;
-        // acc (weight levels) * scale -> current in Q16.16.
-        self.recurrent_scale = Scale::of(flash::recurrent_scale(config, raw), V_FRAC);
-        // STO (Q23.8) * scale -> current per weight level in Q16.32 (16 extra bits).
-        self.input_scale = Scale::of(flash::input_scale(config), V_FRAC + 16 - STO_FRAC);
+        config.validate(M)?;
+        let n_exc = N - config.inhibitory_count(N);
+        // The f32 network's reservoir, scales and generator; refused (nothing changed) for a
+        // seed other than the flash tables'.
+        let mut rng = self
+            .reservoir
+            .build(
+                config.seed,
+                n_exc,
+                config.spectral_radius,
+                config.recurrent_gain,
+                config.input_gain,
+            )
+            .ok_or(Error::Config)?;
         self.eta = Scale::of(config.eta, 0);
         self.charge_unit =
             to_fixed(config.charge_unit, CHARGE_FRAC, CHARGE_Q as i64).unwrap_or(0) as u32;
@@ -450,7 +477,6 @@ impl FixedNetwork {
             self.charges[i] = 0;
         }
         // The f32 network's initial readout, drawn from the same stream, then converted.
-        let mut rng = flash::rng_after_reservoir();
         for column in self.weights.iter_mut() {
             for w in column.iter_mut() {
                 let unit = (rng.next_u32() >> 8) as f32 * (1.0 / 16_777_216.0);
@@ -461,6 +487,7 @@ impl FixedNetwork {
         self.out = [0; M];
         self.stats = FixedStats::default();
         self.config = Stored::from_config(config);
+        self.input_sum = [0; M];
         self.t = 0;
         self.target = NO_TARGET;
         self.omega_in = OMEGA_MAX_Q;
@@ -477,6 +504,11 @@ impl FixedNetwork {
 
     pub fn config(&self) -> Config {
         self.config.to_config()
+    }
+
+    /// The learning-rule options in force.
+    pub fn rule(&self) -> Rule {
+        Rule(self.config.rule)
     }
 
     pub fn n_objects(&self) -> usize {
@@ -512,9 +544,22 @@ impl FixedNetwork {
         }
         let input = &input[..n];
 
+        let options = self.rule();
+        let reach_ambiguity = options.has(bits::REACH_AMBIGUITY);
+        if reach_ambiguity {
+            accumulate_input(&mut self.input_sum, input);
+        }
         if let Some(target) = self.target() {
             self.t = self.t.saturating_add(1);
-            self.omega_in = omega_q16(input, target);
+            self.omega_in = if reach_ambiguity {
+                let mut sums = [0i64; M];
+                for (s, &x) in sums.iter_mut().zip(&self.input_sum) {
+                    *s = x as i64;
+                }
+                omega_q16(&sums[..n], target)
+            } else {
+                omega_q16(input, target)
+            };
             self.omega_out = omega_q16(&self.out[..n], target);
             self.leak = cl_q8(
                 self.config.cl_setting(),
@@ -526,18 +571,26 @@ impl FixedNetwork {
         }
 
         // Currents in Q16.16: recurrent drive, then the inputs (per weight level in Q16.32).
+        // acc (weight levels) * scale -> current in Q16.16.
+        let recurrent_scale = Scale::of(self.reservoir.recurrent_scale, V_FRAC);
+        // STO (Q23.8) * scale -> current per weight level in Q16.32 (16 extra bits).
+        let input_scale = Scale::of(self.reservoir.input_scale, V_FRAC + 16 - STO_FRAC);
         let mut current = [0i32; N];
         for (c, &a) in current.iter_mut().zip(&self.recurrent) {
             *c = sat_i32(
-                self.recurrent_scale
+                recurrent_scale
                     .apply(a as i64)
                     .clamp(-CURRENT_Q as i64, CURRENT_Q as i64),
             );
         }
         let per_level_limit = (CURRENT_Q as i64) << 16;
-        for ((&s, targets), weights) in input.iter().zip(&INPUT_TARGETS).zip(&INPUT_WEIGHTS) {
-            let per_level = self
-                .input_scale
+        let tables = &self.reservoir.tables;
+        for ((&s, targets), weights) in input
+            .iter()
+            .zip(tables.input_targets())
+            .zip(tables.input_weights())
+        {
+            let per_level = input_scale
                 .apply(s)
                 .clamp(-per_level_limit, per_level_limit);
             for (&t, &q) in targets.iter().zip(weights) {
@@ -548,8 +601,15 @@ impl FixedNetwork {
             }
         }
 
+        // bits::LEAKY_OUTPUT: OUT keeps (1 - OUTPUT_DECAY) of itself before this step's spikes.
+        if options.has(bits::LEAKY_OUTPUT) {
+            self.out.iter_mut().for_each(|o| *o = leak_output(*o));
+        }
+        // bits::DECAY_LEAK: the charge keeps (1 - DECAY_PER_UNIT_LEAK * CL) of itself.
+        let decay = options.has(bits::DECAY_LEAK).then(|| decay_q32(self.leak));
+
         // Neurons, charge (eq. 1) and OUT (eq. 8), in index order.
-        let n_exc = self.n_exc as usize;
+        let n_exc = self.reservoir.n_exc as usize;
         let mut fired = heapless::Vec::<u16, N>::new();
         let mut peak = 0u32;
         // One index over the structure of arrays (v, u, current, charge, W_o column).
@@ -564,7 +624,11 @@ impl FixedNetwork {
             self.v[i] = v;
             self.u[i] = u;
             let gain = if spike { self.charge_unit as i64 } else { 0 };
-            let c = (self.charges[i] as i64 + gain - self.leak as i64).clamp(0, CHARGE_Q as i64);
+            let c = match decay {
+                Some(d) => self.charges[i] as i64 - decay_loss(self.charges[i], d) as i64 + gain,
+                None => self.charges[i] as i64 + gain - self.leak as i64,
+            }
+            .clamp(0, CHARGE_Q as i64);
             self.charges[i] = c as u32;
             peak = peak.max(c as u32);
             if spike {
@@ -575,7 +639,7 @@ impl FixedNetwork {
                 }
             }
         }
-        flash::propagate(&fired, n_exc, &mut self.recurrent);
+        self.reservoir.propagate(&fired, &mut self.recurrent);
 
         self.stats.steps = self.stats.steps.wrapping_add(1);
         self.stats.spikes = self.stats.spikes.wrapping_add(fired.len() as u64);
@@ -604,30 +668,40 @@ impl FixedNetwork {
             (_, Some(i)) => i,
             (_, None) => return Err(Error::ObjectRange),
         };
+        let options = self.rule();
         let lr = self.learning_rate_q32();
         // rate = eta * LR as a magnitude; eta >= 0 is validated.
         let eta = Mag::norm(self.eta.m.unsigned_abs(), self.eta.shift as i32);
         let rate = eta.mul(Mag::norm(lr, 32));
-        // Cr of Sec. II.B: 0.1 = 429496730 * 2^-32, 0.05 = 214748365 * 2^-32.
-        let tenth = rate.mul(Mag::norm(q32(0.1) as u64, 32));
-        let twentieth = rate.mul(Mag::norm(q32(0.05) as u64, 32));
+        let centred = options.has(bits::CENTRED_READOUT) && kind != Reward::AllNeg;
+        let cr = correction_q32(kind, correct, n, centred);
+        // The update multiplies ACh (Q24.8), or under bits::NORMALISED_UPDATE ACh / max(ACh)
+        // (Q0.32, at most 1).
+        let normalised = options.has(bits::NORMALISED_UPDATE);
+        let peak = if normalised {
+            self.charges.iter().copied().max().unwrap_or(0) as u64
+        } else {
+            0
+        };
+        let frac = if normalised { 32 } else { CHARGE_FRAC as i32 };
         let mut coef = [(0u64, 0i32, false); M];
-        for (k, c) in coef.iter_mut().enumerate().take(n) {
-            let (mag, negative) = match kind {
-                Reward::AllNeg => (tenth, false),
-                Reward::PosKnown if k == correct => (tenth, false),
-                Reward::NegKnown if k == correct => (twentieth, false),
-                Reward::PosKnown | Reward::NegKnown => (tenth, true),
-            };
-            // ACh (Q24.8) * m * 2^-e -> Q31.32: shift by e + 8 - 32.
-            *c = (mag.m, mag.e + CHARGE_FRAC as i32 - W_FRAC as i32, negative);
+        for (c, &x) in coef.iter_mut().zip(&cr).take(n) {
+            let mag = rate.mul(Mag::norm(x.unsigned_abs(), 32));
+            // value (2^-frac) * m * 2^-e -> Q31.32: shift by e + frac - 32.
+            *c = (mag.m, mag.e + frac - W_FRAC as i32, x < 0);
         }
         for (column, &ach) in self.weights.iter_mut().zip(&self.charges) {
             if ach == 0 {
                 continue;
             }
+            // ACh <= peak: the unit charge is at most 2^32.
+            let value = if normalised {
+                ((ach as u64) << 32).checked_div(peak).unwrap_or(0)
+            } else {
+                ach as u64
+            };
             for (w, &(m, s, negative)) in column.iter_mut().zip(&coef).take(n) {
-                let p = ach as u64 * m; // < 2^63
+                let p = value * m; // < 2^63: value <= 2^32, m < 2^31
                 let inc = if s >= 0 {
                     if s >= 63 {
                         0
@@ -648,6 +722,10 @@ impl FixedNetwork {
                 *w = w.saturating_add(inc).clamp(-READOUT_Q, READOUT_Q);
             }
         }
+        if options.has(bits::RESET_CHARGE) {
+            self.charges = [0; N];
+        }
+        self.input_sum = [0; M];
         self.out = [0; M];
         let slot = match kind {
             Reward::PosKnown => 0,
@@ -745,7 +823,75 @@ impl FixedNetwork {
         h.u64(self.stats.steps);
         h.u64(self.stats.spikes);
         self.stats.rewards.iter().for_each(|&x| h.u32(x));
+        // As `Network::checksum`: only when the option uses it.
+        if self.rule().has(bits::REACH_AMBIGUITY) {
+            self.input_sum.iter().for_each(|&x| h.u32(x as u32));
+        }
         h.finish()
+    }
+}
+
+/// Cr of Sec. II.B in Q0.32 (see `readout::correction`), centred on its mean over the
+/// `n_objects` outputs in use when `centred` (`bits::CENTRED_READOUT`; the mean rounded to
+/// nearest, so the centred entries sum to within n / 2 of 2^-32 of zero).
+fn correction_q32(kind: Reward, correct: usize, n_objects: usize, centred: bool) -> [i64; M] {
+    let mut cr = [0i64; M];
+    for (k, c) in cr.iter_mut().enumerate().take(n_objects) {
+        *c = match kind {
+            Reward::AllNeg => TENTH_Q32,
+            Reward::PosKnown if k == correct => TENTH_Q32,
+            Reward::NegKnown if k == correct => TWENTIETH_Q32,
+            Reward::PosKnown | Reward::NegKnown => -TENTH_Q32,
+        };
+    }
+    let n = n_objects.min(M) as i64;
+    if centred && n > 0 {
+        let sum: i64 = cr.iter().sum();
+        // Round half away from zero; |sum| < 2^32, n <= 8.
+        let mean = if sum >= 0 {
+            (sum + n / 2) / n
+        } else {
+            -((n / 2 - sum) / n)
+        };
+        cr.iter_mut().take(n as usize).for_each(|c| *c -= mean);
+    }
+    cr
+}
+
+/// CL * DECAY_PER_UNIT_LEAK in Q0.32 (at most 1), from CL in Q24.8 (`bits::DECAY_LEAK`).
+#[inline]
+fn decay_q32(leak_q8: u32) -> u64 {
+    ((leak_q8 as u64 * DECAY_PER_UNIT_LEAK_Q32 + (1 << 7)) >> CHARGE_FRAC).min(ONE_Q32)
+}
+
+/// The charge a step of `bits::DECAY_LEAK` takes away: charge * decay, rounded (<= charge).
+#[inline]
+fn decay_loss(charge: u32, decay_q32: u64) -> u32 {
+    ((charge as u64 * decay_q32 + (1 << 31)) >> 32) as u32
+}
+
+/// OUT after one step of `bits::LEAKY_OUTPUT`: o - o * OUTPUT_DECAY, rounded.
+#[inline]
+fn leak_output(o: i64) -> i64 {
+    let loss = (o as i128 * OUTPUT_DECAY_Q32 as i128 + (1 << 31)) >> 32;
+    o - loss as i64
+}
+
+/// Adds this step's STO (Q23.8) to the reach sums of `bits::REACH_AMBIGUITY`. Omega(IN)
+/// depends only on the ratios of the sums and their signs, so instead of saturating (where
+/// the f32 sums would go on), every sum is halved, rounded, whenever one would leave
+/// +-SUM_LIMIT: the ratios keep 30 bits, and a sum never changes sign by it.
+fn accumulate_input(sums: &mut [i32; M], input: &[i64]) {
+    let mut next = [0i64; M];
+    for ((x, &s), &i) in next.iter_mut().zip(sums.iter()).zip(input) {
+        *x = s as i64 + i;
+    }
+    // |s| <= SUM_LIMIT and |i| <= INPUT_Q < SUM_LIMIT: one halving is enough.
+    if next.iter().any(|x| x.unsigned_abs() > SUM_LIMIT) {
+        next.iter_mut().for_each(|x| *x = shr_round(*x, 1));
+    }
+    for (s, &x) in sums.iter_mut().zip(&next) {
+        *s = sat_i32(x);
     }
 }
 

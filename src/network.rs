@@ -20,13 +20,12 @@ use crate::ambiguity::{self, OMEGA_MAX};
 use crate::config::{bounds, Config, EXCITATORY, FAN_OUT, INHIBITORY, INPUT_FAN_OUT};
 use crate::neuron::Population;
 use crate::readout::{correction, Readout, Reward};
-use crate::reservoir::Reservoir;
+use crate::reservoir::{OwnedTables, Reservoir, Tables};
 use crate::rule::{self, bits, Rule};
 use crate::schedule::{ClSetting, LrSetting};
 use crate::Error;
 use nalgebra::{SMatrix, SVector};
-use rand_core::{Rng, SeedableRng};
-use rand_xoshiro::Xoshiro128PlusPlus;
+use rand_core::Rng;
 
 /// `target` value meaning "the correct object is unknown".
 const NO_TARGET: i32 = -1;
@@ -56,27 +55,93 @@ pub struct Stats {
     pub peak_charge: f32,
 }
 
-/// The configuration as stored in the state: plain integers only.
+/// The configuration as stored in the state: plain integers and floats only.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
-struct Stored {
-    seed: u64,
-    n_objects: u32,
-    lr: u32,
-    cl: u32,
-    tf: u32,
-    eta: f32,
-    charge_unit: f32,
-    inhibitory_ratio: f32,
-    spectral_radius: f32,
-    recurrent_gain: f32,
-    input_gain: f32,
-    readout_init: f32,
-    rule: u32,
+pub(crate) struct Stored {
+    pub seed: u64,
+    pub n_objects: u32,
+    pub lr: u32,
+    pub cl: u32,
+    pub tf: u32,
+    pub eta: f32,
+    pub charge_unit: f32,
+    pub inhibitory_ratio: f32,
+    pub spectral_radius: f32,
+    pub recurrent_gain: f32,
+    pub input_gain: f32,
+    pub readout_init: f32,
+    pub rule: u32,
+}
+
+impl Stored {
+    /// Every field zero.
+    pub(crate) const ZERO: Stored = Stored {
+        seed: 0,
+        n_objects: 0,
+        lr: 0,
+        cl: 0,
+        tf: 0,
+        eta: 0.0,
+        charge_unit: 0.0,
+        inhibitory_ratio: 0.0,
+        spectral_radius: 0.0,
+        recurrent_gain: 0.0,
+        input_gain: 0.0,
+        readout_init: 0.0,
+        rule: 0,
+    };
+
+    pub(crate) fn from_config(c: &Config) -> Self {
+        Stored {
+            seed: c.seed,
+            n_objects: c.n_objects as u32,
+            lr: c.lr.index(),
+            cl: c.cl.index(),
+            tf: c.tf,
+            eta: c.eta,
+            charge_unit: c.charge_unit,
+            inhibitory_ratio: c.inhibitory_ratio,
+            spectral_radius: c.spectral_radius,
+            recurrent_gain: c.recurrent_gain,
+            input_gain: c.input_gain,
+            readout_init: c.readout_init,
+            rule: c.rule.0,
+        }
+    }
+
+    pub(crate) fn to_config(self) -> Config {
+        Config {
+            n_objects: self.n_objects as usize,
+            seed: self.seed,
+            lr: self.lr_setting(),
+            cl: self.cl_setting(),
+            tf: self.tf,
+            eta: self.eta,
+            charge_unit: self.charge_unit,
+            inhibitory_ratio: self.inhibitory_ratio,
+            spectral_radius: self.spectral_radius,
+            recurrent_gain: self.recurrent_gain,
+            input_gain: self.input_gain,
+            readout_init: self.readout_init,
+            rule: Rule(self.rule),
+        }
+    }
+
+    pub(crate) fn lr_setting(&self) -> LrSetting {
+        LrSetting::from_index(self.lr).unwrap_or(LrSetting::R0)
+    }
+
+    pub(crate) fn cl_setting(&self) -> ClSetting {
+        ClSetting::from_index(self.cl).unwrap_or(ClSetting::L0)
+    }
 }
 
 /// An aLSM of N reservoir neurons and up to M objects, with F recurrent synapses per neuron
-/// and FI reservoir synapses per input channel.
+/// and FI reservoir synapses per input channel, its reservoir tables stored as `T`: in the
+/// network itself by default ([`OwnedTables`], any seed), or in flash
+/// ([`FlashNetwork`](crate::flash::FlashNetwork), the seed of the build). The model, step for
+/// step, does not depend on `T`: the same seed gives the same network bit for bit.
 #[derive(Clone, Debug, PartialEq)]
 #[repr(C)]
 pub struct Network<
@@ -84,8 +149,9 @@ pub struct Network<
     const M: usize,
     const F: usize = FAN_OUT,
     const FI: usize = INPUT_FAN_OUT,
+    T = OwnedTables<N, M, F, FI>,
 > {
-    reservoir: Reservoir<N, M, F, FI>,
+    reservoir: Reservoir<N, M, F, FI, T>,
     neurons: Population<N>,
     /// Integer recurrent drive for the next step (see `Reservoir::propagate`).
     recurrent: [i32; N],
@@ -105,7 +171,9 @@ pub struct Network<
     input_sum: [f32; M],
 }
 
-impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N, M, F, FI> {
+impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<N, M, F, FI>>
+    Network<N, M, F, FI, T>
+{
     /// Builds a network from `config`.
     pub fn new(config: &Config) -> Result<Self, Error> {
         let mut net = Self::zeroed();
@@ -116,16 +184,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
     /// A network with every field zero; not usable until `init`.
     pub fn zeroed() -> Self {
         Network {
-            reservoir: Reservoir {
-                targets: [[0; F]; N],
-                weights: [[0; F]; N],
-                input_targets: [[0; FI]; M],
-                input_weights: [[0; FI]; M],
-                n_exc: 0,
-                raw_spectral_radius: 0.0,
-                recurrent_scale: 0.0,
-                input_scale: 0.0,
-            },
+            reservoir: Reservoir::zeroed(),
             neurons: Population {
                 v: [0.0; N],
                 u: [0.0; N],
@@ -137,21 +196,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
                 out: SVector::zeros(),
             },
             stats: Stats::default(),
-            config: Stored {
-                seed: 0,
-                n_objects: 0,
-                lr: 0,
-                cl: 0,
-                tf: 0,
-                eta: 0.0,
-                charge_unit: 0.0,
-                inhibitory_ratio: 0.0,
-                spectral_radius: 0.0,
-                recurrent_gain: 0.0,
-                input_gain: 0.0,
-                readout_init: 0.0,
-                rule: 0,
-            },
+            config: Stored::ZERO,
             t: 0,
             target: NO_TARGET,
             leak: 0.0,
@@ -165,20 +210,18 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
     /// nothing is changed.
     pub fn init(&mut self, config: &Config) -> Result<(), Error> {
         config.validate(M)?;
-        if !Reservoir::<N, M, F, FI>::SIZES_OK {
-            return Err(Error::Config);
-        }
-        let mut rng = Xoshiro128PlusPlus::seed_from_u64(config.seed);
         let n_exc = N - config.inhibitory_count(N);
-        let reservoir = Reservoir::generate(
-            &mut rng,
-            n_exc,
-            config.spectral_radius,
-            config.recurrent_gain,
-            config.input_gain,
-        )
-        .ok_or(Error::Config)?;
-        self.reservoir = reservoir;
+        // Refused (nothing changed) for impossible sizes, or tables of another seed.
+        let mut rng = self
+            .reservoir
+            .build(
+                config.seed,
+                n_exc,
+                config.spectral_radius,
+                config.recurrent_gain,
+                config.input_gain,
+            )
+            .ok_or(Error::Config)?;
         self.neurons = Population::at_rest(&EXCITATORY, &INHIBITORY, n_exc);
         self.recurrent = [0; N];
         self.charges = [0.0; N];
@@ -189,21 +232,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         }
         self.readout.out = SVector::zeros();
         self.stats = Stats::default();
-        self.config = Stored {
-            seed: config.seed,
-            n_objects: config.n_objects as u32,
-            lr: config.lr.index(),
-            cl: config.cl.index(),
-            tf: config.tf,
-            eta: config.eta,
-            charge_unit: config.charge_unit,
-            inhibitory_ratio: config.inhibitory_ratio,
-            spectral_radius: config.spectral_radius,
-            recurrent_gain: config.recurrent_gain,
-            input_gain: config.input_gain,
-            readout_init: config.readout_init,
-            rule: config.rule.0,
-        };
+        self.config = Stored::from_config(config);
         self.input_sum = [0.0; M];
         self.t = 0;
         self.target = NO_TARGET;
@@ -216,22 +245,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
 
     /// The configuration this network was built with.
     pub fn config(&self) -> Config {
-        let c = &self.config;
-        Config {
-            n_objects: c.n_objects as usize,
-            seed: c.seed,
-            lr: self.lr_setting(),
-            cl: self.cl_setting(),
-            tf: c.tf,
-            eta: c.eta,
-            charge_unit: c.charge_unit,
-            inhibitory_ratio: c.inhibitory_ratio,
-            spectral_radius: c.spectral_radius,
-            recurrent_gain: c.recurrent_gain,
-            input_gain: c.input_gain,
-            readout_init: c.readout_init,
-            rule: self.rule(),
-        }
+        self.config.to_config()
     }
 
     /// The learning-rule options in force.
@@ -240,11 +254,11 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
     }
 
     fn lr_setting(&self) -> LrSetting {
-        LrSetting::from_index(self.config.lr).unwrap_or(LrSetting::R0)
+        self.config.lr_setting()
     }
 
     fn cl_setting(&self) -> ClSetting {
-        ClSetting::from_index(self.config.cl).unwrap_or(ClSetting::L0)
+        self.config.cl_setting()
     }
 
     /// Objects in use.
@@ -448,7 +462,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
     }
 
     /// The fixed reservoir.
-    pub fn reservoir(&self) -> &Reservoir<N, M, F, FI> {
+    pub fn reservoir(&self) -> &Reservoir<N, M, F, FI, T> {
         &self.reservoir
     }
 
@@ -480,6 +494,54 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
     /// The last learning step's Omega(IN) and Omega(OUT).
     pub fn ambiguities(&self) -> (f32, f32) {
         (self.omega_in, self.omega_out)
+    }
+
+    /// FNV-1a over every learned and dynamic value (v, u, recurrent drive, charges, W_o, OUT,
+    /// t, CL, Omegas, counters, and the summed STO when `bits::REACH_AMBIGUITY` uses it), in a
+    /// fixed order and by bit pattern: equal on every target exactly when the states are
+    /// equal (up to hash collisions). `alsm_checksum` returns it.
+    pub fn checksum(&self) -> u32 {
+        let mut h = Fnv::new();
+        self.neurons.v.iter().for_each(|x| h.u32(x.to_bits()));
+        self.neurons.u.iter().for_each(|x| h.u32(x.to_bits()));
+        self.recurrent.iter().for_each(|&x| h.u32(x as u32));
+        self.charges.iter().for_each(|x| h.u32(x.to_bits()));
+        self.readout.weights.iter().for_each(|x| h.u32(x.to_bits()));
+        self.readout.out.iter().for_each(|x| h.u32(x.to_bits()));
+        h.u32(self.t);
+        h.u32(self.leak.to_bits());
+        h.u32(self.omega_in.to_bits());
+        h.u32(self.omega_out.to_bits());
+        h.u64(self.stats.steps);
+        h.u64(self.stats.spikes);
+        self.stats.rewards.iter().for_each(|&x| h.u32(x));
+        // Only when it is in use, so that the paper rule's checksums stay those of earlier
+        // versions.
+        if self.rule().has(bits::REACH_AMBIGUITY) {
+            self.input_sum.iter().for_each(|x| h.u32(x.to_bits()));
+        }
+        h.finish()
+    }
+}
+
+/// 32-bit FNV-1a, fed little-endian words.
+pub(crate) struct Fnv(u32);
+
+impl Fnv {
+    pub(crate) fn new() -> Self {
+        Fnv(0x811c_9dc5)
+    }
+    pub(crate) fn u32(&mut self, x: u32) {
+        for b in x.to_le_bytes() {
+            self.0 = (self.0 ^ b as u32).wrapping_mul(0x0100_0193);
+        }
+    }
+    pub(crate) fn u64(&mut self, x: u64) {
+        self.u32(x as u32);
+        self.u32((x >> 32) as u32);
+    }
+    pub(crate) fn finish(&self) -> u32 {
+        self.0
     }
 }
 

@@ -11,7 +11,7 @@
 //! on the order of the additions; the scale to current is applied once per neuron.
 //! Weights leaving an inhibitory neuron are negative (Dale's law).
 
-use rand_core::Rng;
+use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro128PlusPlus;
 
 /// Largest weight level: q / WEIGHT_LEVELS is the weight in [0, 1].
@@ -21,17 +21,118 @@ const POWER_BURN_IN: usize = 64;
 /// Power iterations over which the growth rate is averaged.
 const POWER_ITERATIONS: usize = 512;
 
-/// The fixed synapses of N neurons (F recurrent synapses each) and M input channels (FI
-/// synapses each).
+/// The four fixed tables of N neurons (F recurrent synapses each) and M input channels (FI
+/// synapses each), wherever they are stored: in the value ([`OwnedTables`], the default) or
+/// in a `static` that the type stands for (`flash::FlashTables`, zero-sized: the state holds
+/// no pointer to the tables).
+pub trait Tables<const N: usize, const M: usize, const F: usize, const FI: usize> {
+    /// Tables not yet drawn (every entry 0, for tables stored in the value).
+    fn zeroed() -> Self;
+    /// targets()[j][k]: the neuron that synapse k of neuron j projects to.
+    fn targets(&self) -> &[[u16; F]; N];
+    /// weights()[j][k]: its weight level q (weight q / 65535, negative if j is inhibitory).
+    fn weights(&self) -> &[[u16; F]; N];
+    /// input_targets()[i][k]: the neuron that synapse k of input channel i projects to.
+    fn input_targets(&self) -> &[[u16; FI]; M];
+    /// input_weights()[i][k]: its weight level.
+    fn input_weights(&self) -> &[[u16; FI]; M];
+    /// Makes these the tables of `seed`: the draws of `Xoshiro128PlusPlus::seed_from_u64(seed)`
+    /// in the order of the module docs. Returns the generator as it stands after those draws
+    /// (the initial readout continues the stream), or None, with nothing changed, when these
+    /// tables cannot be the ones of `seed` (impossible sizes, or tables fixed at build time
+    /// for another seed).
+    fn draw(&mut self, seed: u64) -> Option<Xoshiro128PlusPlus>;
+    /// The unscaled spectral radius with neurons 0..n_exc excitatory, when it is known without
+    /// power iteration (tables computed at build time); None otherwise.
+    fn known_spectral_radius(&self, _n_exc: usize) -> Option<f32> {
+        None
+    }
+}
+
+/// Tables held in the value itself: the reservoir of any seed, drawn at init.
 #[derive(Clone, Debug, PartialEq)]
 #[repr(C)]
-pub struct Reservoir<const N: usize, const M: usize, const F: usize, const FI: usize> {
-    /// targets[j][k]: the neuron that synapse k of neuron j projects to.
+pub struct OwnedTables<const N: usize, const M: usize, const F: usize, const FI: usize> {
     pub targets: [[u16; F]; N],
-    /// weights[j][k]: its weight level q (weight q / 65535, negative if j is inhibitory).
     pub weights: [[u16; F]; N],
     pub input_targets: [[u16; FI]; M],
     pub input_weights: [[u16; FI]; M],
+}
+
+/// True when the sizes can be built: F < N, FI <= N, N fits the 16-bit targets.
+pub const fn sizes_ok(n: usize, m: usize, f: usize, fi: usize) -> bool {
+    n >= 2 && f < n && fi <= n && n <= u16::MAX as usize + 1 && m >= 1
+}
+
+impl<const N: usize, const M: usize, const F: usize, const FI: usize> OwnedTables<N, M, F, FI> {
+    /// Draws the tables from `rng`: recurrent synapses neuron by neuron, then the input
+    /// synapses channel by channel. The caller has checked `sizes_ok`.
+    fn fill(&mut self, rng: &mut Xoshiro128PlusPlus) {
+        for (j, (t, w)) in self
+            .targets
+            .iter_mut()
+            .zip(self.weights.iter_mut())
+            .enumerate()
+        {
+            distinct_indices(rng, N, Some(j), t);
+            w.iter_mut().for_each(|q| *q = weight_level(rng));
+        }
+        for (t, w) in self
+            .input_targets
+            .iter_mut()
+            .zip(self.input_weights.iter_mut())
+        {
+            distinct_indices(rng, N, None, t);
+            w.iter_mut().for_each(|q| *q = weight_level(rng));
+        }
+    }
+}
+
+impl<const N: usize, const M: usize, const F: usize, const FI: usize> Tables<N, M, F, FI>
+    for OwnedTables<N, M, F, FI>
+{
+    fn zeroed() -> Self {
+        OwnedTables {
+            targets: [[0; F]; N],
+            weights: [[0; F]; N],
+            input_targets: [[0; FI]; M],
+            input_weights: [[0; FI]; M],
+        }
+    }
+    fn targets(&self) -> &[[u16; F]; N] {
+        &self.targets
+    }
+    fn weights(&self) -> &[[u16; F]; N] {
+        &self.weights
+    }
+    fn input_targets(&self) -> &[[u16; FI]; M] {
+        &self.input_targets
+    }
+    fn input_weights(&self) -> &[[u16; FI]; M] {
+        &self.input_weights
+    }
+    fn draw(&mut self, seed: u64) -> Option<Xoshiro128PlusPlus> {
+        if !sizes_ok(N, M, F, FI) {
+            return None;
+        }
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(seed);
+        self.fill(&mut rng);
+        Some(rng)
+    }
+}
+
+/// The fixed reservoir: its tables (type `T`, owned by default) and the scalars derived from
+/// them and the configuration.
+#[derive(Clone, Debug, PartialEq)]
+#[repr(C)]
+pub struct Reservoir<
+    const N: usize,
+    const M: usize,
+    const F: usize,
+    const FI: usize,
+    T = OwnedTables<N, M, F, FI>,
+> {
+    pub tables: T,
     /// Neurons 0..n_exc are excitatory.
     pub n_exc: u32,
     /// Spectral radius of the unscaled recurrent matrix (weights q / 65535), as estimated.
@@ -72,10 +173,7 @@ fn distinct_indices(
 }
 
 impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<N, M, F, FI> {
-    /// True when the sizes can be built: F < N, FI <= N, N fits the 16-bit targets.
-    pub const SIZES_OK: bool = N >= 2 && F < N && FI <= N && N <= u16::MAX as usize + 1 && M >= 1;
-
-    /// Draws the synapses from `rng` and scales the recurrent matrix to `spectral_radius`.
+    /// Draws owned tables from `rng` and scales the recurrent matrix to `spectral_radius`.
     /// Returns None when the sizes cannot be built.
     pub fn generate(
         rng: &mut Xoshiro128PlusPlus,
@@ -87,31 +185,63 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<
         if !Self::SIZES_OK {
             return None;
         }
-        let mut r = Reservoir {
-            targets: [[0; F]; N],
-            weights: [[0; F]; N],
-            input_targets: [[0; FI]; M],
-            input_weights: [[0; FI]; M],
-            n_exc: n_exc.min(N) as u32,
+        let mut r = Self::zeroed();
+        r.tables.fill(rng);
+        r.scale(n_exc, spectral_radius, recurrent_gain, input_gain);
+        Some(r)
+    }
+}
+
+impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<N, M, F, FI>>
+    Reservoir<N, M, F, FI, T>
+{
+    /// True when the sizes can be built: F < N, FI <= N, N fits the 16-bit targets.
+    pub const SIZES_OK: bool = sizes_ok(N, M, F, FI);
+
+    /// A reservoir with zero scalars and tables not yet drawn; not usable until `build`.
+    pub fn zeroed() -> Self {
+        Reservoir {
+            tables: T::zeroed(),
+            n_exc: 0,
             raw_spectral_radius: 0.0,
             recurrent_scale: 0.0,
-            input_scale: input_gain / WEIGHT_LEVELS,
+            input_scale: 0.0,
+        }
+    }
+
+    /// Makes this the reservoir of `seed` (see `Tables::draw`) with neurons 0..n_exc
+    /// excitatory, the recurrent matrix scaled to `spectral_radius`. Returns the generator
+    /// after the table draws, or None, with nothing changed, when the tables cannot be those
+    /// of `seed`.
+    pub fn build(
+        &mut self,
+        seed: u64,
+        n_exc: usize,
+        spectral_radius: f32,
+        recurrent_gain: f32,
+        input_gain: f32,
+    ) -> Option<Xoshiro128PlusPlus> {
+        if !Self::SIZES_OK {
+            return None;
+        }
+        let rng = self.tables.draw(seed)?;
+        self.scale(n_exc, spectral_radius, recurrent_gain, input_gain);
+        Some(rng)
+    }
+
+    /// Sets the scalars for the tables in place.
+    fn scale(&mut self, n_exc: usize, spectral_radius: f32, recurrent_gain: f32, input_gain: f32) {
+        self.n_exc = n_exc.min(N) as u32;
+        self.input_scale = input_gain / WEIGHT_LEVELS;
+        self.raw_spectral_radius = match self.tables.known_spectral_radius(self.n_exc as usize) {
+            Some(radius) => radius,
+            None => self.estimate_spectral_radius(),
         };
-        for (j, (t, w)) in r.targets.iter_mut().zip(r.weights.iter_mut()).enumerate() {
-            distinct_indices(rng, N, Some(j), t);
-            w.iter_mut().for_each(|q| *q = weight_level(rng));
-        }
-        for (t, w) in r.input_targets.iter_mut().zip(r.input_weights.iter_mut()) {
-            distinct_indices(rng, N, None, t);
-            w.iter_mut().for_each(|q| *q = weight_level(rng));
-        }
-        r.raw_spectral_radius = r.estimate_spectral_radius();
-        r.recurrent_scale = if r.raw_spectral_radius > 0.0 {
-            recurrent_gain * (spectral_radius / r.raw_spectral_radius) / WEIGHT_LEVELS
+        self.recurrent_scale = if self.raw_spectral_radius > 0.0 {
+            recurrent_gain * (spectral_radius / self.raw_spectral_radius) / WEIGHT_LEVELS
         } else {
             0.0
         };
-        Some(r)
     }
 
     fn is_excitatory(&self, j: usize) -> bool {
@@ -120,7 +250,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<
 
     /// The signed weight of synapse k of neuron j, in [-1, 1].
     pub fn weight(&self, j: usize, k: usize) -> f32 {
-        let q = self.weights[j][k] as f32 / WEIGHT_LEVELS;
+        let q = self.tables.weights()[j][k] as f32 / WEIGHT_LEVELS;
         if self.is_excitatory(j) {
             q
         } else {
@@ -132,7 +262,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<
     fn multiply(&self, x: &[f32; N], y: &mut [f32; N]) {
         y.fill(0.0);
         for (j, &xj) in x.iter().enumerate() {
-            for (k, &t) in self.targets[j].iter().enumerate() {
+            for (k, &t) in self.tables.targets()[j].iter().enumerate() {
                 if let Some(yt) = y.get_mut(t as usize) {
                     *yt += self.weight(j, k) * xj;
                 }
@@ -175,7 +305,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<
         acc.fill(0);
         for &j in fired {
             let j = j as usize;
-            let (Some(targets), Some(weights)) = (self.targets.get(j), self.weights.get(j)) else {
+            let (Some(targets), Some(weights)) =
+                (self.tables.targets().get(j), self.tables.weights().get(j))
+            else {
                 continue;
             };
             let excitatory = self.is_excitatory(j);
@@ -197,7 +329,10 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Reservoir<
         for (c, &a) in current.iter_mut().zip(acc) {
             *c = a as f32 * self.recurrent_scale;
         }
-        for ((&s, targets), weights) in sto.iter().zip(&self.input_targets).zip(&self.input_weights)
+        for ((&s, targets), weights) in sto
+            .iter()
+            .zip(self.tables.input_targets())
+            .zip(self.tables.input_weights())
         {
             let per_level = s * self.input_scale;
             for (&t, &q) in targets.iter().zip(weights) {
@@ -234,20 +369,20 @@ mod tests {
     #[test]
     fn same_seed_same_network_other_seed_other_network() {
         assert_eq!(build(7), build(7));
-        assert_ne!(build(7).targets, build(8).targets);
+        assert_ne!(build(7).tables.targets, build(8).tables.targets);
     }
 
     #[test]
     fn synapses_are_distinct_and_never_self() {
         let r = build(3);
-        for (j, t) in r.targets.iter().enumerate() {
+        for (j, t) in r.tables.targets.iter().enumerate() {
             for (a, &x) in t.iter().enumerate() {
                 assert_ne!(x as usize, j);
                 assert!((x as usize) < 150);
                 assert!(t[..a].iter().all(|&y| y != x));
             }
         }
-        for t in &r.input_targets {
+        for t in &r.tables.input_targets {
             for (a, &x) in t.iter().enumerate() {
                 assert!(t[..a].iter().all(|&y| y != x));
             }
@@ -269,8 +404,8 @@ mod tests {
         r.propagate(&[0, 149], &mut acc);
         let mut expect = [0i32; 150];
         for k in 0..16 {
-            expect[r.targets[0][k] as usize] += r.weights[0][k] as i32;
-            expect[r.targets[149][k] as usize] -= r.weights[149][k] as i32;
+            expect[r.tables.targets[0][k] as usize] += r.tables.weights[0][k] as i32;
+            expect[r.tables.targets[149][k] as usize] -= r.tables.weights[149][k] as i32;
         }
         assert_eq!(acc, expect);
         // An index out of range is ignored, not a panic.

@@ -254,6 +254,10 @@ fn find(graph: &BTreeMap<String, BTreeSet<String>>, part: &str) -> String {
     hits[0].clone()
 }
 
+/// The mangled path of `alsm::ffi::float`, the module through which the C entry points enter
+/// the f32 network (`FlashNetwork`, the generic `Network` on the flash tables).
+const F32_ENTRY: &str = "4alsm3ffi5float";
+
 fn check_no_soft_float(elf: &Path) {
     let graph = call_graph(elf);
     for part in ["FixedNetwork4step", "FixedNetwork6reward"] {
@@ -264,9 +268,11 @@ fn check_no_soft_float(elf: &Path) {
             .collect();
         assert!(bad.is_empty(), "{root} reaches soft float: {bad:?}");
     }
-    // The C entry points, up to the f32 network: alsm_step's fixed path calls no soft float.
+    // The C entry points, up to the f32 network (entered through `alsm::ffi::float`, whose
+    // functions are never inlined): alsm_step's fixed path calls no soft float.
+    let f32_network = |f: &str| f.contains(F32_ENTRY);
     for root in ["alsm_step", "alsm_reward"] {
-        let seen = reachable(&graph, root, &|f| f.contains("FlashNetwork"));
+        let seen = reachable(&graph, root, &f32_network);
         assert!(
             seen.iter().any(|f| f.contains("FixedNetwork")),
             "{root} -> fixed"
@@ -278,7 +284,7 @@ fn check_no_soft_float(elf: &Path) {
         );
     }
     // The check can see soft float: the f32 step in the same image does reach it.
-    let f32_step = find(&graph, "FlashNetwork4step");
+    let f32_step = find(&graph, &format!("{F32_ENTRY}4step"));
     assert!(
         reachable(&graph, &f32_step, &|_| false)
             .iter()

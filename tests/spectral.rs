@@ -16,7 +16,7 @@ fn check<const N: usize, const F: usize>(seed: u64, n_exc: usize) {
     let mut w = DMatrix::<f64>::zeros(N, N);
     for j in 0..N {
         for k in 0..F {
-            w[(r.targets[j][k] as usize, j)] += r.weight(j, k) as f64;
+            w[(r.tables.targets[j][k] as usize, j)] += r.weight(j, k) as f64;
         }
     }
     let exact = w
