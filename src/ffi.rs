@@ -771,6 +771,107 @@ mod tests {
         );
     }
 
+    const RULES: [u32; 6] = [
+        ALSM_RULE_DECAY_LEAK,
+        ALSM_RULE_RESET_CHARGE,
+        ALSM_RULE_NORMALISED_UPDATE,
+        ALSM_RULE_CENTRED_READOUT,
+        ALSM_RULE_REACH_AMBIGUITY,
+        ALSM_RULE_LEAKY_OUTPUT,
+    ];
+
+    /// The closing speed toward object k when the hand reaches for `target`, at step s.
+    fn sto(target: usize, k: usize, s: usize) -> f32 {
+        let x = s as f32 / 300.0;
+        let bell = 300.0 * 16.0 * x * x * (1.0 - x) * (1.0 - x);
+        if k == target {
+            bell
+        } else {
+            -0.2 * bell + 10.0 * k as f32
+        }
+    }
+
+    /// Four learning reaches of 300 steps over 3 objects (R0/L5) through the C ABI, the first
+    /// three rewarded; the checksum at the end (OUT included).
+    fn run_c(rule: u32, arithmetic: u32) -> u32 {
+        let mut s = fresh();
+        let mut c = cfg(3);
+        (c.rule, c.arithmetic, c.lr_setting, c.cl_setting) = (rule, arithmetic, 0, 5);
+        assert_eq!(alsm_init(s.ptr(), &c), ALSM_OK, "rule {rule:#x}");
+        for reach in 0..4 {
+            let target = reach % 3;
+            assert_eq!(alsm_set_target(s.ptr(), target as i32), ALSM_OK);
+            for k in 0..300 {
+                let x: [f32; 3] = core::array::from_fn(|i| sto(target, i, k));
+                assert_eq!(alsm_step(s.ptr(), x.as_ptr(), 3), ALSM_OK);
+            }
+            if reach < 3 {
+                assert_eq!(
+                    alsm_reward(s.ptr(), ALSM_REWARD_AUTO, target as i32),
+                    ALSM_OK
+                );
+            }
+        }
+        let mut sum = 0;
+        assert_eq!(alsm_checksum(s.ptr(), &mut sum), ALSM_OK);
+        sum
+    }
+
+    #[test]
+    fn rule_options_are_accepted_and_change_the_run() {
+        for arithmetic in [ALSM_ARITHMETIC_F32, ALSM_ARITHMETIC_FIXED] {
+            let paper = run_c(0, arithmetic);
+            assert_eq!(paper, run_c(0, arithmetic), "deterministic");
+            for rule in RULES {
+                assert_ne!(
+                    run_c(rule, arithmetic),
+                    paper,
+                    "rule {rule:#x}, arithmetic {arithmetic}"
+                );
+            }
+            assert_ne!(run_c(rule::bits::ALL, arithmetic), paper);
+        }
+    }
+
+    #[test]
+    fn f32_rule_options_are_the_rust_network_bit_for_bit() {
+        for rule in RULES.into_iter().chain([rule::bits::ALL]) {
+            let mut c = cfg(3);
+            (c.rule, c.lr_setting, c.cl_setting) = (rule, 0, 5);
+            let mut net = crate::DefaultNetwork::new(&c.to_config().unwrap()).unwrap();
+            for reach in 0..4 {
+                let target = reach % 3;
+                net.set_target(Some(target)).unwrap();
+                for k in 0..300 {
+                    let x: [f32; 3] = core::array::from_fn(|i| sto(target, i, k));
+                    net.step(&x).unwrap();
+                }
+                if reach < 3 {
+                    net.reward_auto(target).unwrap();
+                }
+            }
+            assert_eq!(
+                net.checksum(),
+                run_c(rule, ALSM_ARITHMETIC_F32),
+                "{rule:#x}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_default_seed_is_the_librarys_and_no_other_is_accepted() {
+        let mut c = cfg(2);
+        assert_eq!(c.seed, alsm_reservoir_seed());
+        assert_eq!(alsm_reservoir_seed(), crate::flash::SEED);
+        let mut s = fresh();
+        c.seed = c.seed.wrapping_add(1);
+        for arithmetic in [ALSM_ARITHMETIC_F32, ALSM_ARITHMETIC_FIXED] {
+            c.arithmetic = arithmetic;
+            assert_eq!(alsm_init(s.ptr(), &c), ALSM_ERR_CONFIG);
+            assert_eq!(alsm_set_target(s.ptr(), 0), ALSM_ERR_NOT_INITIALISED);
+        }
+    }
+
     #[test]
     fn bad_config_leaves_state_untouched() {
         let mut s = fresh();

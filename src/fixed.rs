@@ -1030,6 +1030,169 @@ mod tests {
         }
     }
 
+    fn with_rule(rule: u32, n: usize) -> FixedNetwork {
+        FixedNetwork::new(&Config {
+            n_objects: n,
+            seed: crate::flash::SEED,
+            lr: LrSetting::R0,
+            cl: ClSetting::L1,
+            rule: Rule(rule),
+            ..Config::default()
+        })
+        .unwrap()
+    }
+
+    /// Closing speed of a 1 s reach at step s: a bell peaking at 300 px/s.
+    fn bell(s: usize) -> f32 {
+        let x = s as f32 / 1000.0;
+        300.0 * 16.0 * x * x * (1.0 - x) * (1.0 - x)
+    }
+
+    fn q(x: i64) -> f64 {
+        x as f64 / ONE_Q32 as f64
+    }
+
+    #[test]
+    fn decay_leak_is_multiplicative_and_bounds_a_fast_neuron() {
+        // CL = 1 keeps 0.999 of the charge: 1000 loses 1; CL = 0 does not decay.
+        assert_eq!(decay_loss(1000 << 8, decay_q32(1 << 8)), 1 << 8);
+        assert_eq!(decay_loss(1000 << 8, decay_q32(0)), 0);
+        assert_eq!(decay_loss(1000 << 8, decay_q32(3 << 8)), 3 << 8);
+        let mut paper = with_rule(0, 2);
+        let mut decay = with_rule(bits::DECAY_LEAK, 2);
+        for _ in 0..20_000 {
+            paper.step(&[2000.0, 2000.0]).unwrap();
+            decay.step(&[2000.0, 2000.0]).unwrap();
+        }
+        // As the f32 network: L1 subtracts 1 per step and a neuron above 33 Hz gains without
+        // bound; the decay caps every charge at Cu / (0.001 * CL) = 30,000 (up to rounding).
+        let peak = |n: &FixedNetwork| n.stats().peak_charge as f32 / 256.0;
+        assert!(peak(&paper) > 30_000.0, "{}", peak(&paper));
+        assert!(peak(&decay) <= 30_001.0, "{}", peak(&decay));
+        assert!(peak(&decay) > 1_000.0, "{}", peak(&decay));
+    }
+
+    #[test]
+    fn reset_charge_clears_after_a_reward() {
+        for (rule, cleared) in [(bits::RESET_CHARGE, true), (0, false)] {
+            let mut a = with_rule(rule, 2);
+            a.set_target(Some(0)).unwrap();
+            for s in 0..500 {
+                a.step(&[bell(s), 0.0]).unwrap();
+            }
+            assert!(a.charges().iter().any(|&c| c > 0));
+            a.reward(a.auto_reward(0), Some(0)).unwrap();
+            assert_eq!(a.charges().iter().all(|&c| c == 0), cleared);
+        }
+    }
+
+    #[test]
+    fn normalised_update_is_bounded_by_eta_lr_cr() {
+        let mut a = with_rule(bits::NORMALISED_UPDATE, 2);
+        a.charges = [0; N];
+        a.charges[0] = 1_000_000 << CHARGE_FRAC;
+        a.charges[1] = 500_000 << CHARGE_FRAC;
+        let before = a.weights;
+        a.reward(Reward::PosKnown, Some(0)).unwrap();
+        // eta * LR * Cr * ACh / max = 0.01 * 1 * 0.1 * (1, 0.5); object 1 gets the opposite.
+        let d = |j: usize, k: usize| q(a.weights[j][k] - before[j][k]);
+        assert!((d(0, 0) - 0.001).abs() < 1e-9, "{}", d(0, 0));
+        assert!((d(1, 0) - 0.0005).abs() < 1e-9, "{}", d(1, 0));
+        assert!((d(1, 1) + 0.0005).abs() < 1e-9, "{}", d(1, 1));
+        assert_eq!(d(2, 0), 0.0, "no charge, no update");
+    }
+
+    #[test]
+    fn centred_readout_keeps_column_sums() {
+        let cr = correction_q32(Reward::PosKnown, 0, 4, true);
+        let want = [0.15, -0.05, -0.05, -0.05, 0.0, 0.0, 0.0, 0.0];
+        // Cr is the f32 tables' 0.1 and 0.05 (0.1f32 = 0.1 + 1.5e-9) in Q0.32.
+        for (c, w) in cr.iter().zip(want) {
+            assert!((q(*c) - w).abs() < 1e-8, "{cr:?}");
+        }
+        assert!(cr.iter().sum::<i64>().abs() <= 2, "{cr:?}");
+        let sums = |n: &FixedNetwork| -> [i64; N] {
+            core::array::from_fn(|j| n.weights[j][..4].iter().sum())
+        };
+        let mut a = with_rule(bits::CENTRED_READOUT, 4);
+        a.charges = [50 << CHARGE_FRAC; N];
+        let before = sums(&a);
+        a.reward(Reward::PosKnown, Some(2)).unwrap();
+        a.reward(Reward::NegKnown, Some(1)).unwrap();
+        for (x, y) in sums(&a).iter().zip(before) {
+            assert!(q(x - y).abs() < 1e-8, "{} vs {}", q(*x), q(y));
+        }
+        // Without the option PosKnown for 4 objects pulls every column sum down.
+        let mut b = with_rule(0, 4);
+        b.charges = [50 << CHARGE_FRAC; N];
+        let before = sums(&b);
+        b.reward(Reward::PosKnown, Some(2)).unwrap();
+        assert!(sums(&b).iter().zip(before).all(|(x, y)| *x < y));
+    }
+
+    #[test]
+    fn reach_ambiguity_uses_the_summed_inputs() {
+        let mut a = with_rule(bits::REACH_AMBIGUITY, 2);
+        a.set_target(Some(0)).unwrap();
+        a.step(&[100.0, 10.0]).unwrap();
+        a.step(&[1.0, 10.0]).unwrap();
+        // Summed: (101, 20): Omega = 100 / 101 * 20; the last step alone would give 100.
+        let omega_in = a.ambiguities_q16().0 as f32 / 65536.0;
+        assert!((omega_in - 100.0 / 101.0 * 20.0).abs() < 1e-3, "{omega_in}");
+        a.reward(a.auto_reward(0), Some(0)).unwrap();
+        a.step(&[1.0, 10.0]).unwrap();
+        assert_eq!(
+            a.ambiguities_q16().0,
+            OMEGA_MAX_Q,
+            "the sum restarts after a reward"
+        );
+        // Long reaches halve the sums rather than saturate them: the ratio survives.
+        let mut sums = [0i32; M];
+        for _ in 0..100_000 {
+            accumulate_input(
+                &mut sums,
+                &[400 << STO_FRAC, 100 << STO_FRAC, -(7 << STO_FRAC)],
+            );
+        }
+        assert!(sums.iter().all(|s| s.unsigned_abs() as u64 <= SUM_LIMIT));
+        assert!(sums[0] > (SUM_LIMIT / 4) as i32 && sums[2] < 0, "{sums:?}");
+        let ratio = sums[1] as f64 / sums[0] as f64;
+        assert!((ratio - 0.25).abs() < 1e-6, "{ratio}");
+        let omega = omega_q16(&sums.map(|s| s as i64)[..3], 0) as f32 / 65536.0;
+        assert!((omega - 25.0).abs() < 1e-3, "{omega}");
+    }
+
+    #[test]
+    fn leaky_output_forgets_the_start_of_a_reach() {
+        // 0.5 % of 1000 (0.005f32 = 0.005 - 1.1e-10).
+        assert!((q(leak_output(1000 << W_FRAC)) - 995.0).abs() < 1e-6);
+        assert!((q(leak_output(-(1000 << W_FRAC))) + 995.0).abs() < 1e-6);
+        let mut paper = with_rule(0, 2);
+        let mut leaky = with_rule(bits::LEAKY_OUTPUT, 2);
+        for net in [&mut paper, &mut leaky] {
+            for s in 0..1000 {
+                net.step(&[bell(s), 0.0]).unwrap();
+            }
+        }
+        let (p, l) = (paper.outputs(), leaky.outputs());
+        assert!(l.iter().zip(p).all(|(l, p)| l.abs() <= p.abs() + 1));
+        assert!(
+            l.iter().zip(p).any(|(l, p)| l.abs() < p.abs() / 2),
+            "{l:?} vs {p:?}"
+        );
+    }
+
+    #[test]
+    fn paper_rule_checksum_ignores_the_reach_sums() {
+        // The paper rule's checksums are those of the versions before the rule options.
+        let mut a = with_rule(0, 2);
+        let sum = a.checksum();
+        a.input_sum[0] = 5;
+        assert_eq!(a.checksum(), sum);
+        a.config.rule = bits::REACH_AMBIGUITY;
+        assert_ne!(a.checksum(), sum);
+    }
+
     #[test]
     fn learns_like_the_f32_network_on_a_simple_task() {
         // Two objects, the hand closing on one of them: after learning, both arithmetics

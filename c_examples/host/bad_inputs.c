@@ -80,6 +80,12 @@ int main(void)
     bad = cfg;
     bad.input_gain = INFINITY;
     expect("init input gain inf", alsm_init(&net, &bad), ALSM_ERR_CONFIG);
+    bad = cfg;
+    bad.seed = alsm_reservoir_seed() + 1;
+    expect("init seed other than the library's", alsm_init(&net, &bad), ALSM_ERR_CONFIG);
+    bad = cfg;
+    bad.arithmetic = 2;
+    expect("init arithmetic 2", alsm_init(&net, &bad), ALSM_ERR_CONFIG);
 
     /* Now a real network, with some history so that the state is not trivial. */
     cfg.n_objects = 2;
@@ -146,6 +152,26 @@ int main(void)
         printf("FAIL a valid call after the bad ones\n");
     } else {
         printf("ok valid call after bad ones\n");
+    }
+
+    /* Every rule option is accepted, in both arithmetics, and the default seed is the
+     * library's. */
+    checks++;
+    alsm_config_t ruled = cfg;
+    ruled.rule = ALSM_RULE_DECAY_LEAK | ALSM_RULE_RESET_CHARGE | ALSM_RULE_NORMALISED_UPDATE |
+                 ALSM_RULE_CENTRED_READOUT | ALSM_RULE_REACH_AMBIGUITY | ALSM_RULE_LEAKY_OUTPUT;
+    int32_t f32_init = alsm_init(&net, &ruled);
+    int32_t f32_step = alsm_step(&net, sto, 2);
+    ruled.arithmetic = ALSM_ARITHMETIC_FIXED;
+    int32_t fixed_init = alsm_init(&net, &ruled);
+    int32_t fixed_step = alsm_step(&net, sto, 2);
+    if (f32_init != ALSM_OK || f32_step != ALSM_OK || fixed_init != ALSM_OK ||
+        fixed_step != ALSM_OK || cfg.seed != alsm_reservoir_seed()) {
+        failures++;
+        printf("FAIL rule options: init %d %d, step %d %d\n", (int)f32_init, (int)fixed_init,
+               (int)f32_step, (int)fixed_step);
+    } else {
+        printf("ok rule options accepted\n");
     }
 
     printf("checks %d failed %d\n", checks, failures);
