@@ -357,11 +357,18 @@ fn run(f: impl FnOnce() -> Result<(), i32>) -> i32 {
     }
 }
 
-/// The f32 network's step and reward, out of line: the f32 code then stays out of the C entry
-/// points' own code, so that their fixed-point paths call no soft-float routine on a core
-/// without an FPU (tests/firmware.rs checks the call graph of the Cortex-M0 image).
+/// The f32 network's init, step and reward, out of line: the f32 code then stays out of the C
+/// entry points' own code, so that their fixed-point paths call no soft-float routine on a
+/// core without an FPU (tests/firmware.rs checks the call graph of the Cortex-M0 image), and
+/// do not carry the f32 code's stack frames (`alsm_init` would otherwise hold the f32 init's
+/// 1.2 KiB of temporaries while it runs the fixed-point init).
 mod float {
-    use super::{Error, FlashNetwork, Reward};
+    use super::{Config, Error, FlashNetwork, Reward};
+
+    #[inline(never)]
+    pub(super) fn init(net: &mut FlashNetwork, config: &Config) -> Result<(), Error> {
+        net.init(config)
+    }
 
     #[inline(never)]
     pub(super) fn step(net: &mut FlashNetwork, sto: &[f32]) -> Result<(), Error> {
@@ -461,9 +468,7 @@ pub extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) -> i32 
                 state.arithmetic = ALSM_ARITHMETIC_F32;
                 // SAFETY: the bytes are zeroed, a valid FlashNetwork (plain integers and
                 // floats; its tables type is zero-sized); init fills it in place.
-                unsafe { &mut state.body.float }
-                    .init(&config)
-                    .map_err(code)?;
+                float::init(unsafe { &mut state.body.float }, &config).map_err(code)?;
             }
         }
         state.magic = MAGIC;

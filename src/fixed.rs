@@ -15,6 +15,7 @@
 //! | LR | u64 Q0.32 | 0..1 | 2.3e-10 |
 //! | eta * LR * Cr | mantissa (< 2^31) and binary exponent | any | 31 significant bits |
 //! | recurrent / input scale | mantissa (< 2^30) and binary exponent, exact from the f32 | | 24 bits |
+//! | STO summed since the last reward (`REACH_AMBIGUITY`) | i32 Q23.8, all halved when one leaves +-2^30 | ratios | 30 bits |
 //!
 //! Products are formed in i64 and shifted back, rounding to nearest (ties up). The
 //! Izhikevich constants are the f32 values of [`crate::config`] in Q0.32 (a, b, and 0.2,
@@ -35,6 +36,14 @@
 //! - The trajectories are not those of the f32 step: a spiking network is chaotic, so any
 //!   rounding difference ends in different spike trains. The two agree at the task level
 //!   (docs/firmware.md reports the success rates).
+//!
+//! The learning-rule options of [`crate::rule`] are the f32 network's, in integer arithmetic:
+//! `DECAY_LEAK` takes round(ACh * 0.001 CL) (a Q0.32 factor) instead of CL; `RESET_CHARGE`
+//! zeroes the charges after a reward; `NORMALISED_UPDATE` uses ACh / max(ACh) in Q0.32 (one
+//! 64-bit division per charged neuron and reward); `CENTRED_READOUT` subtracts from Cr (Q0.32)
+//! its mean, rounded to 2^-32; `REACH_AMBIGUITY` sums the Q23.8 STO, halving every sum
+//! rather than saturating one (Omega depends only on their ratios); `LEAKY_OUTPUT` takes
+//! round(OUT * 0.005) from OUT each step (a 128-bit product).
 //!
 //! The step and the reward use integer operations only: on Cortex-M0 they call no
 //! soft-float routine (tests/firmware.rs checks the linked firmware's call graph). Init

@@ -7,7 +7,9 @@
 //!
 //! The layers, in the order data flows through one step:
 //! 1. [`reservoir`]: the fixed, seeded connectivity. Inputs (one STO value per object) and the
-//!    previous step's spikes become input currents.
+//!    previous step's spikes become input currents. Its tables live where the
+//!    [`reservoir::Tables`] type parameter of [`Network`] says: in the network (the default)
+//!    or, for the C ABI, in flash ([`flash`], generated at build time for one seed).
 //! 2. [`neuron`]: the Izhikevich population integrates the currents and fires.
 //! 3. [`charge`]: each spike adds to its neuron's activation charge, which leaks (eq. 1).
 //! 4. [`readout`]: the outputs accumulate the readout weights of the neurons that fired
@@ -15,7 +17,9 @@
 //! 5. [`ambiguity`] and [`schedule`]: Omega (eq. 5-6) of the inputs and outputs drives the
 //!    adaptive settings of Table I.
 //! 6. [`network`]: [`Network`] ties them together into `step`, `reward` and `predict`.
-//! 7. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code.
+//! 7. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code. It runs
+//!    [`flash::FlashNetwork`] (f32) or [`fixed::FixedNetwork`] (integer, for cores without an
+//!    FPU), both on the flash tables.
 //!
 //! Every constant, and whether the paper fixes it or this crate chose it, is in [`config`].
 //! Options of the learning rule that go beyond the paper are in [`rule`]; none is on by

@@ -274,7 +274,10 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// growth rate of power iteration, exp(mean ln(|W x| / |x|)), after a burn-in. The growth
     /// rate converges to the spectral radius even when the dominant eigenvalues are a complex
     /// pair (where the iterate itself never settles). The host test compares it with
-    /// nalgebra's eigenvalues.
+    /// nalgebra's eigenvalues. Never inlined: it runs once, at init, and its 1.2 KiB of
+    /// vectors must not enlarge the stack frame of the code that calls it and usually skips
+    /// it (tables with a precomputed radius).
+    #[inline(never)]
     pub fn estimate_spectral_radius(&self) -> f32 {
         let mut x = [0.0f32; N];
         let mut y = [0.0f32; N];

@@ -87,7 +87,7 @@ int main(void) {
     cfg.n_objects = TRACE_OBJECTS;
     cfg.lr_setting = TRACE_LR_SETTING;
     cfg.cl_setting = TRACE_CL_SETTING;
-    cfg.seed = ALSM_RESERVOIR_SEED;
+    cfg.seed = alsm_reservoir_seed();
     cfg.arithmetic = FW_ARITHMETIC;
     check(alsm_init(&net, &cfg), "init");
     print_checksum("init");

@@ -50,7 +50,7 @@ int main(void)
     if (check(alsm_config_default(&cfg), "alsm_config_default"))
         return 1;
     cfg.n_objects = 2;
-    cfg.seed = ALSM_RESERVOIR_SEED; /* the reservoir table compiled into the library */
+    cfg.seed = alsm_reservoir_seed(); /* the reservoir table compiled into the library */
     cfg.lr_setting = 6; /* R6: LR from Omega(OUT) */
     cfg.cl_setting = 6; /* L6: CL from Omega(OUT) */
     if (check(alsm_init(&net, &cfg), "alsm_init"))
