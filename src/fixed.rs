@@ -911,6 +911,14 @@ mod tests {
     use crate::flash::FlashNetwork;
     use crate::neuron::izhikevich;
 
+    /// The default configuration on the flash tables' seed (1 unless the build set another).
+    fn seed_config() -> Config {
+        Config {
+            seed: crate::flash::SEED,
+            ..Config::default()
+        }
+    }
+
     #[test]
     fn conversions_are_exact_or_rounded() {
         assert_eq!(to_fixed(1.5, 8, i64::MAX), Some(384));
@@ -1007,7 +1015,7 @@ mod tests {
         let cfg = Config {
             lr: LrSetting::R2,
             cl: ClSetting::L0,
-            ..Config::default()
+            ..seed_config()
         };
         let mut net = FixedNetwork::new(&cfg).unwrap();
         net.charges = [0; N];
@@ -1027,7 +1035,7 @@ mod tests {
 
     #[test]
     fn initial_readout_is_the_f32_one() {
-        let cfg = Config::default();
+        let cfg = seed_config();
         let q = FixedNetwork::new(&cfg).unwrap();
         let f = FlashNetwork::new(&cfg).unwrap();
         for j in 0..N {
@@ -1206,7 +1214,7 @@ mod tests {
     fn learns_like_the_f32_network_on_a_simple_task() {
         // Two objects, the hand closing on one of them: after learning, both arithmetics
         // predict the reached object on held-out reaches.
-        let cfg = Config::default();
+        let cfg = seed_config();
         let mut f = FlashNetwork::new(&cfg).unwrap();
         let mut q = FixedNetwork::new(&cfg).unwrap();
         let sto = |target: usize, k: usize| -> [f32; 2] {

@@ -28,13 +28,13 @@ const POWER_ITERATIONS: usize = 512;
 pub trait Tables<const N: usize, const M: usize, const F: usize, const FI: usize> {
     /// Tables not yet drawn (every entry 0, for tables stored in the value).
     fn zeroed() -> Self;
-    /// targets()[j][k]: the neuron that synapse k of neuron j projects to.
+    /// `targets()[j][k]`: the neuron that synapse k of neuron j projects to.
     fn targets(&self) -> &[[u16; F]; N];
-    /// weights()[j][k]: its weight level q (weight q / 65535, negative if j is inhibitory).
+    /// `weights()[j][k]`: its weight level q (weight q / 65535, negative if j is inhibitory).
     fn weights(&self) -> &[[u16; F]; N];
-    /// input_targets()[i][k]: the neuron that synapse k of input channel i projects to.
+    /// `input_targets()[i][k]`: the neuron that synapse k of input channel i projects to.
     fn input_targets(&self) -> &[[u16; FI]; M];
-    /// input_weights()[i][k]: its weight level.
+    /// `input_weights()[i][k]`: its weight level.
     fn input_weights(&self) -> &[[u16; FI]; M];
     /// Makes these the tables of `seed`: the draws of `Xoshiro128PlusPlus::seed_from_u64(seed)`
     /// in the order of the module docs. Returns the generator as it stands after those draws
