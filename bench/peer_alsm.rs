@@ -48,7 +48,7 @@ fn dump(dir: &str) -> std::io::Result<()> {
     let net = Network::<N, M>::new(&config()).expect("config");
     let r = net.reservoir();
     let mut f = std::io::BufWriter::new(std::fs::File::create(format!("{dir}/network.txt"))?);
-    let (f_out, fi) = (r.targets[0].len(), r.input_targets[0].len());
+    let (f_out, fi) = (r.tables.targets[0].len(), r.tables.input_targets[0].len());
     writeln!(f, "alsm-peer-dump 1")?;
     writeln!(f, "{N} {M} {f_out} {fi} {M} {}", r.n_exc)?;
     let c = net.config();
@@ -68,9 +68,13 @@ fn dump(dir: &str) -> std::io::Result<()> {
     for j in 0..N {
         let line: Vec<String> = (0..f_out)
             .map(|k| {
-                let level = r.weights[j][k] as f32;
+                let level = r.tables.weights[j][k] as f32;
                 let signed = if (j as u32) < r.n_exc { level } else { -level };
-                format!("{} {}", r.targets[j][k], bits(signed * r.recurrent_scale))
+                format!(
+                    "{} {}",
+                    r.tables.targets[j][k],
+                    bits(signed * r.recurrent_scale)
+                )
             })
             .collect();
         writeln!(f, "{}", line.join(" "))?;
@@ -78,7 +82,12 @@ fn dump(dir: &str) -> std::io::Result<()> {
     // Input synapses: target and weight level (current = level * (sto * input_scale)).
     for ch in 0..M {
         let line: Vec<String> = (0..fi)
-            .map(|k| format!("{} {}", r.input_targets[ch][k], r.input_weights[ch][k]))
+            .map(|k| {
+                format!(
+                    "{} {}",
+                    r.tables.input_targets[ch][k], r.tables.input_weights[ch][k]
+                )
+            })
             .collect();
         writeln!(f, "{}", line.join(" "))?;
     }
