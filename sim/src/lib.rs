@@ -16,10 +16,12 @@
 //!    reach streams as the paper-faithful rule.
 //! 9. [`baselines`]: ridge on the reservoir's charges, an echo-state network and chance, on
 //!    the same reach streams and seeds.
+//! 10. [`fixed_point`]: the fixed-point step shadowing the f32 step on the same runs.
 //!
 //! Every value the paper leaves open is a named constant in the module that uses it.
 
 pub mod baselines;
+pub mod fixed_point;
 pub mod improve;
 pub mod metrics;
 pub mod output;

@@ -45,6 +45,23 @@ enum Cmd {
     /// Ridge on the reservoir's charges, an echo-state network and chance, on the same
     /// reach streams as `run --seed S` (R6, L6, rep 0).
     Baselines(BaselinesArgs),
+    /// The fixed-point step (the Cortex-M0 build's) against the f32 step on the same runs.
+    Fixed(FixedArgs),
+}
+
+#[derive(Args)]
+struct FixedArgs {
+    /// Sweep seeds, comma-separated or a range a-b.
+    #[arg(long, default_value = "201-206", value_parser = parse_seeds)]
+    seeds: SeedList,
+    /// Settings to run, comma-separated.
+    #[arg(long, default_value = "A,B,C,D", value_parser = parse_settings)]
+    settings: SettingList,
+    /// paper: R6/L6 and the paper's rule; improved: R0/L6 and the improved rule options.
+    #[arg(long, value_enum, default_value_t = Profile::Paper)]
+    profile: Profile,
+    #[command(flatten)]
+    durations: Durations,
 }
 
 #[derive(Args)]
@@ -373,7 +390,58 @@ fn main_inner(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Cmd::Compare(a) => compare_cmd(a),
+        Cmd::Fixed(a) => fixed_cmd(&a),
     }
+}
+
+fn fixed_cmd(a: &FixedArgs) -> Result<(), String> {
+    use alsm_sim::fixed_point::compare_one;
+    use alsm_sim::metrics::Estimate;
+    use rayon::prelude::*;
+    let (lr, cl) = a.profile.settings();
+    let jobs: Vec<RunSpec> = a
+        .settings
+        .0
+        .iter()
+        .flat_map(|&s| a.seeds.0.iter().map(move |&seed| (s, seed)))
+        .map(|(s, seed)| RunSpec {
+            lr,
+            cl,
+            rule: a.profile.rule(),
+            ..alsm_sim::baselines::spec_for(
+                s,
+                seed,
+                secs_to_steps(a.durations.learn_secs),
+                secs_to_steps(a.durations.test_secs),
+            )
+        })
+        .collect();
+    let pairs = jobs
+        .par_iter()
+        .map(compare_one)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| format!("the core refused a step: {e:?}"))?;
+    println!("| setting | f32 success % | fixed-point success % | difference (points) |");
+    println!("|---|---|---|---|");
+    for &s in &a.settings.0 {
+        let of = |f: &dyn Fn(&alsm_sim::fixed_point::Pair) -> f64| {
+            let xs: Vec<f64> = pairs.iter().filter(|p| p.setting == s).map(f).collect();
+            Estimate::of(&xs)
+        };
+        let f = of(&|p| 100.0 * p.f32_success);
+        let x = of(&|p| 100.0 * p.fixed_success);
+        let d = of(&|p| 100.0 * (p.fixed_success - p.f32_success));
+        println!(
+            "| {} | {:.1} | {:.1} | {:+.1} (95% CI {:+.1} to {:+.1}) |",
+            s.name(),
+            f.mean,
+            x.mean,
+            d.mean,
+            d.low(),
+            d.high()
+        );
+    }
+    Ok(())
 }
 
 fn compare_cmd(a: CompareArgs) -> Result<(), String> {
