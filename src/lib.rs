@@ -15,7 +15,9 @@
 //! 5. [`ambiguity`] and [`schedule`]: Omega (eq. 5-6) of the inputs and outputs drives the
 //!    adaptive settings of Table I.
 //! 6. [`network`]: [`Network`] ties them together into `step`, `reward` and `predict`.
-//! 7. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code.
+//! 7. [`persist`]: the learned state as a CRC-checked little-endian blob, for flash; and
+//!    [`invariant`], the bounds every reachable state stays in.
+//! 8. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code.
 //!
 //! Every constant, and whether the paper fixes it or this crate chose it, is in [`config`].
 //!
@@ -38,14 +40,17 @@ pub mod ambiguity;
 pub mod charge;
 pub mod config;
 pub mod ffi;
+pub mod invariant;
 pub mod network;
 pub mod neuron;
+pub mod persist;
 pub mod readout;
 pub mod reservoir;
 pub mod schedule;
 
 pub use config::Config;
 pub use network::{Network, Prediction, Stats};
+pub use persist::PersistError;
 pub use readout::Reward;
 pub use schedule::{ClSetting, LrSetting};
 

@@ -28,7 +28,7 @@ use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro128PlusPlus;
 
 /// `target` value meaning "the correct object is unknown".
-const NO_TARGET: i32 = -1;
+pub(crate) const NO_TARGET: i32 = -1;
 
 /// The prediction and how clear it is.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,19 +58,19 @@ pub struct Stats {
 /// The configuration as stored in the state: plain integers only.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
-struct Stored {
-    seed: u64,
-    n_objects: u32,
-    lr: u32,
-    cl: u32,
-    tf: u32,
-    eta: f32,
-    charge_unit: f32,
-    inhibitory_ratio: f32,
-    spectral_radius: f32,
-    recurrent_gain: f32,
-    input_gain: f32,
-    readout_init: f32,
+pub(crate) struct Stored {
+    pub(crate) seed: u64,
+    pub(crate) n_objects: u32,
+    pub(crate) lr: u32,
+    pub(crate) cl: u32,
+    pub(crate) tf: u32,
+    pub(crate) eta: f32,
+    pub(crate) charge_unit: f32,
+    pub(crate) inhibitory_ratio: f32,
+    pub(crate) spectral_radius: f32,
+    pub(crate) recurrent_gain: f32,
+    pub(crate) input_gain: f32,
+    pub(crate) readout_init: f32,
 }
 
 /// An aLSM of N reservoir neurons and up to M objects, with F recurrent synapses per neuron
@@ -83,22 +83,22 @@ pub struct Network<
     const F: usize = FAN_OUT,
     const FI: usize = INPUT_FAN_OUT,
 > {
-    reservoir: Reservoir<N, M, F, FI>,
-    neurons: Population<N>,
+    pub(crate) reservoir: Reservoir<N, M, F, FI>,
+    pub(crate) neurons: Population<N>,
     /// Integer recurrent drive for the next step (see `Reservoir::propagate`).
-    recurrent: [i32; N],
-    charges: [f32; N],
-    readout: Readout<N, M>,
-    stats: Stats,
-    config: Stored,
+    pub(crate) recurrent: [i32; N],
+    pub(crate) charges: [f32; N],
+    pub(crate) readout: Readout<N, M>,
+    pub(crate) stats: Stats,
+    pub(crate) config: Stored,
     /// The learning clock t: learning steps taken.
-    t: u32,
+    pub(crate) t: u32,
     /// The correct object, or NO_TARGET.
-    target: i32,
+    pub(crate) target: i32,
     /// The charge leak in force.
-    leak: f32,
-    omega_in: f32,
-    omega_out: f32,
+    pub(crate) leak: f32,
+    pub(crate) omega_in: f32,
+    pub(crate) omega_out: f32,
 }
 
 impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N, M, F, FI> {
