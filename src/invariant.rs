@@ -117,12 +117,13 @@ mod tests {
     use crate::Config;
 
     type Small = Network<24, 2, 4, 4>;
+    type Spoil = fn(&mut Small);
 
     #[test]
     fn a_fresh_network_holds_and_each_violation_is_seen() {
         let net = Small::new(&Config::default()).unwrap();
         assert_eq!(net.check_invariants(), Ok(()));
-        let cases: [(fn(&mut Small), Violation); 9] = [
+        let cases: [(Spoil, Violation); 9] = [
             (|n| n.neurons.v[3] = f32::NAN, Violation::Potential),
             (|n| n.neurons.u[0] = 2.0 * bounds::U, Violation::Recovery),
             (|n| n.charges[5] = -1.0, Violation::Charge),

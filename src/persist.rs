@@ -472,7 +472,7 @@ mod tests {
         let n = net.n_objects();
         let mut sto = [0.0f32; M];
         for k in 0..steps {
-            if rng.next_u32() % 200 == 0 {
+            if rng.next_u32().is_multiple_of(200) {
                 let t = rng.next_u32() as usize % (n + 1);
                 net.set_target(if t == n { None } else { Some(t) }).unwrap();
             }
@@ -480,7 +480,7 @@ mod tests {
                 *s = (rng.next_u32() % 1000) as f32 - 300.0;
             }
             net.step(&sto[..n]).unwrap();
-            if rng.next_u32() % 150 == 0 {
+            if rng.next_u32().is_multiple_of(150) {
                 let correct = rng.next_u32() as usize % n;
                 match rng.next_u32() % 4 {
                     0 => net.reward(Reward::PosKnown, Some(correct)).unwrap(),
