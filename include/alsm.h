@@ -88,6 +88,44 @@
 #define ALSM_ERR_CONFIG -7
 
 /**
+ * `alsm_save`: the buffer is smaller than the blob. `alsm_load`: the length is below
+ * ALSM_SAVE_PREFIX_SIZE, too short to be read at all.
+ */
+#define ALSM_ERR_BUFFER_TOO_SMALL -8
+
+/**
+ * `alsm_load`: the buffer is shorter than the length the blob declares.
+ */
+#define ALSM_ERR_TRUNCATED -9
+
+/**
+ * `alsm_load`: the magic number is wrong; this is not a saved state.
+ */
+#define ALSM_ERR_BAD_MAGIC -10
+
+/**
+ * `alsm_load`: the blob's format version is not ALSM_SAVE_FORMAT_VERSION.
+ */
+#define ALSM_ERR_FORMAT_VERSION -11
+
+/**
+ * `alsm_load`: the CRC-32 does not match (a torn or corrupted write).
+ */
+#define ALSM_ERR_CRC -12
+
+/**
+ * `alsm_load`: the blob was made with a configuration this build cannot take (another
+ * neuron count, more objects than ALSM_MAX_OBJECTS, an unknown setting, other model constants).
+ */
+#define ALSM_ERR_INCOMPATIBLE -13
+
+/**
+ * `alsm_load`: the CRC matches, but the contents are inconsistent or a value is out of its
+ * documented bounds (a crafted blob).
+ */
+#define ALSM_ERR_CORRUPT -14
+
+/**
  * Reward kind: the prediction was right (Cr(i) = 0.1, Cr(j) = -0.1).
  */
 #define ALSM_REWARD_POS_KNOWN 0
@@ -107,6 +145,24 @@
  * else POS_KNOWN if argmax(OUT) is the object, else NEG_KNOWN.
  */
 #define ALSM_REWARD_AUTO 3
+
+/**
+ * Largest blob `alsm_save` writes (all ALSM_MAX_OBJECTS objects in use); a flash slot of
+ * this size holds any saved state of this build. The blob of n objects is
+ * 200 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 1) bytes.
+ */
+#define ALSM_SAVE_MAX_SIZE 7432
+
+/**
+ * The least `alsm_load` must be given to read a blob's magic, version and length.
+ */
+#define ALSM_SAVE_PREFIX_SIZE 12
+
+/**
+ * Version of the saved-state format, separate from the library version (as littlefs keeps
+ * LFS_DISK_VERSION). `alsm_load` reads this version only.
+ */
+#define ALSM_SAVE_FORMAT_VERSION 1
 
 /**
  * `alsm_set_target` object meaning "unknown" (testing).
@@ -322,6 +378,36 @@ int32_t alsm_predict(const struct alsm_t *net, int32_t *object, float *ambiguity
  * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
  */
 int32_t alsm_stats(const struct alsm_t *net, struct alsm_stats_t *stats);
+
+/**
+ * Saves everything learning and stepping changed (not the fixed reservoir, which is rebuilt
+ * from the seed) as a little-endian blob ending in a CRC-32. Store it in flash with the
+ * two-slot pattern of docs/reliability.md: write the inactive slot, verify it, then switch.
+ *
+ * @param[in]  net      the state.
+ * @param[out] buf      receives the blob; written only on success.
+ * @param[in]  len      the length of `buf`: ALSM_SAVE_MAX_SIZE is always enough.
+ * @param[out] written  the length of the blob, on success.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_INVALID_ARG (`buf`
+ *         overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
+ */
+int32_t alsm_save(const struct alsm_t *net, uint8_t *buf, size_t len, size_t *written);
+
+/**
+ * Restores a state saved by `alsm_save`, rebuilding the reservoir from the stored seed.
+ * `net` need not be initialised: this is how firmware starts after a reset. The blob is
+ * checked completely first; on any error `net` is left exactly as it was.
+ *
+ * @param[out] net  the state to restore into, ALSM_STATE_SIZE bytes.
+ * @param[in]  buf  the blob; bytes after its declared length are ignored, so a whole flash
+ *                  slot may be passed.
+ * @param[in]  len  the length of `buf`.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_INVALID_ARG (`buf` overlaps `net`),
+ *         ALSM_ERR_BUFFER_TOO_SMALL (len < ALSM_SAVE_PREFIX_SIZE), ALSM_ERR_TRUNCATED,
+ *         ALSM_ERR_BAD_MAGIC, ALSM_ERR_FORMAT_VERSION, ALSM_ERR_CRC, ALSM_ERR_INCOMPATIBLE,
+ *         or ALSM_ERR_CORRUPT.
+ */
+int32_t alsm_load(struct alsm_t *net, const uint8_t *buf, size_t len);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -15,6 +15,7 @@
 // NULL and lengths, and their documented contract (valid pointers) is C's, as in rustls-ffi.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
+use crate::persist::{self, PersistError};
 use crate::readout::Reward;
 use crate::schedule::{ClSetting, LrSetting};
 use crate::{config, Config, DefaultNetwork, Error};
@@ -55,6 +56,23 @@ pub const ALSM_ERR_LENGTH: i32 = -5;
 pub const ALSM_ERR_OBJECT_RANGE: i32 = -6;
 /// A configuration value is out of range.
 pub const ALSM_ERR_CONFIG: i32 = -7;
+/// `alsm_save`: the buffer is smaller than the blob. `alsm_load`: the length is below
+/// ALSM_SAVE_PREFIX_SIZE, too short to be read at all.
+pub const ALSM_ERR_BUFFER_TOO_SMALL: i32 = -8;
+/// `alsm_load`: the buffer is shorter than the length the blob declares.
+pub const ALSM_ERR_TRUNCATED: i32 = -9;
+/// `alsm_load`: the magic number is wrong; this is not a saved state.
+pub const ALSM_ERR_BAD_MAGIC: i32 = -10;
+/// `alsm_load`: the blob's format version is not ALSM_SAVE_FORMAT_VERSION.
+pub const ALSM_ERR_FORMAT_VERSION: i32 = -11;
+/// `alsm_load`: the CRC-32 does not match (a torn or corrupted write).
+pub const ALSM_ERR_CRC: i32 = -12;
+/// `alsm_load`: the blob was made with a configuration this build cannot take (another
+/// neuron count, more objects than ALSM_MAX_OBJECTS, an unknown setting, other model constants).
+pub const ALSM_ERR_INCOMPATIBLE: i32 = -13;
+/// `alsm_load`: the CRC matches, but the contents are inconsistent or a value is out of its
+/// documented bounds (a crafted blob).
+pub const ALSM_ERR_CORRUPT: i32 = -14;
 
 /// Reward kind: the prediction was right (Cr(i) = 0.1, Cr(j) = -0.1).
 pub const ALSM_REWARD_POS_KNOWN: i32 = 0;
@@ -65,6 +83,16 @@ pub const ALSM_REWARD_ALL_NEG: i32 = 2;
 /// Reward kind: the automatic end-of-reach reward: ALL_NEG if every output is negative,
 /// else POS_KNOWN if argmax(OUT) is the object, else NEG_KNOWN.
 pub const ALSM_REWARD_AUTO: i32 = 3;
+
+/// Largest blob `alsm_save` writes (all ALSM_MAX_OBJECTS objects in use); a flash slot of
+/// this size holds any saved state of this build. The blob of n objects is
+/// 200 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 1) bytes.
+pub const ALSM_SAVE_MAX_SIZE: usize = 7432;
+/// The least `alsm_load` must be given to read a blob's magic, version and length.
+pub const ALSM_SAVE_PREFIX_SIZE: usize = 12;
+/// Version of the saved-state format, separate from the library version (as littlefs keeps
+/// LFS_DISK_VERSION). `alsm_load` reads this version only.
+pub const ALSM_SAVE_FORMAT_VERSION: u32 = 1;
 
 /// `alsm_set_target` object meaning "unknown" (testing).
 pub const ALSM_TARGET_UNKNOWN: i32 = -1;
@@ -151,6 +179,9 @@ const _: () = assert!(
 );
 const _: () = assert!(align_of::<State>() <= align_of::<alsm_t>());
 const _: () = assert!(size_of::<alsm_t>() == ALSM_STATE_SIZE);
+const _: () = assert!(ALSM_SAVE_MAX_SIZE == DefaultNetwork::SAVE_MAX_SIZE);
+const _: () = assert!(ALSM_SAVE_PREFIX_SIZE == persist::PREFIX_SIZE);
+const _: () = assert!(ALSM_SAVE_FORMAT_VERSION == persist::FORMAT_VERSION);
 
 /// Bytes of `alsm_t` the state really uses (the rest is headroom for later versions).
 pub const fn state_bytes_used() -> usize {
@@ -165,6 +196,34 @@ fn code(e: Error) -> i32 {
         Error::ObjectRange => ALSM_ERR_OBJECT_RANGE,
         Error::InvalidArgument => ALSM_ERR_INVALID_ARG,
     }
+}
+
+fn persist_code(e: PersistError) -> i32 {
+    match e {
+        PersistError::BufferTooSmall => ALSM_ERR_BUFFER_TOO_SMALL,
+        PersistError::Truncated => ALSM_ERR_TRUNCATED,
+        PersistError::BadMagic => ALSM_ERR_BAD_MAGIC,
+        PersistError::FormatVersion => ALSM_ERR_FORMAT_VERSION,
+        PersistError::Crc => ALSM_ERR_CRC,
+        PersistError::Incompatible => ALSM_ERR_INCOMPATIBLE,
+        PersistError::Corrupt => ALSM_ERR_CORRUPT,
+    }
+}
+
+impl alsm_t {
+    /// An all-zero state, as `static alsm_t net;` gives in C; not usable until `alsm_init`
+    /// or `alsm_load`.
+    pub const fn zeroed() -> Self {
+        alsm_t {
+            _opaque: [0; ALSM_STATE_WORDS],
+        }
+    }
+}
+
+/// True when the `len` bytes at `buf` overlap the state at `net`.
+fn overlaps(net: *const alsm_t, buf: *const u8, len: usize) -> bool {
+    let (s, b) = (net as usize, buf as usize);
+    b < s.saturating_add(ALSM_STATE_SIZE) && s < b.saturating_add(len)
 }
 
 impl From<&Config> for alsm_config_t {
@@ -457,6 +516,84 @@ pub extern "C" fn alsm_stats(net: *const alsm_t, stats: *mut alsm_stats_t) -> i3
     })
 }
 
+/// Saves everything learning and stepping changed (not the fixed reservoir, which is rebuilt
+/// from the seed) as a little-endian blob ending in a CRC-32. Store it in flash with the
+/// two-slot pattern of docs/reliability.md: write the inactive slot, verify it, then switch.
+///
+/// @param[in]  net      the state.
+/// @param[out] buf      receives the blob; written only on success.
+/// @param[in]  len      the length of `buf`: ALSM_SAVE_MAX_SIZE is always enough.
+/// @param[out] written  the length of the blob, on success.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_INVALID_ARG (`buf`
+///         overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
+#[no_mangle]
+pub extern "C" fn alsm_save(
+    net: *const alsm_t,
+    buf: *mut u8,
+    len: usize,
+    written: *mut usize,
+) -> i32 {
+    run(|| {
+        let s = state_ref(net)?;
+        if buf.is_null() || written.is_null() {
+            return Err(ALSM_ERR_NULL);
+        }
+        let size = s.net.save_size();
+        if len < size {
+            return Err(ALSM_ERR_BUFFER_TOO_SMALL);
+        }
+        if overlaps(net, buf, size) {
+            return Err(ALSM_ERR_INVALID_ARG);
+        }
+        // SAFETY: `buf` is non-null and points to `len` writable bytes by the API contract;
+        // the slice covers only the first `size <= len` of them, and it does not overlap the
+        // state read through `s` (checked above).
+        let out = unsafe { core::slice::from_raw_parts_mut(buf, size) };
+        let n = s.net.save(out).map_err(persist_code)?;
+        write_out(written, n)
+    })
+}
+
+/// Restores a state saved by `alsm_save`, rebuilding the reservoir from the stored seed.
+/// `net` need not be initialised: this is how firmware starts after a reset. The blob is
+/// checked completely first; on any error `net` is left exactly as it was.
+///
+/// @param[out] net  the state to restore into, ALSM_STATE_SIZE bytes.
+/// @param[in]  buf  the blob; bytes after its declared length are ignored, so a whole flash
+///                  slot may be passed.
+/// @param[in]  len  the length of `buf`.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_INVALID_ARG (`buf` overlaps `net`),
+///         ALSM_ERR_BUFFER_TOO_SMALL (len < ALSM_SAVE_PREFIX_SIZE), ALSM_ERR_TRUNCATED,
+///         ALSM_ERR_BAD_MAGIC, ALSM_ERR_FORMAT_VERSION, ALSM_ERR_CRC, ALSM_ERR_INCOMPATIBLE,
+///         or ALSM_ERR_CORRUPT.
+#[no_mangle]
+pub extern "C" fn alsm_load(net: *mut alsm_t, buf: *const u8, len: usize) -> i32 {
+    run(|| {
+        if net.is_null() || buf.is_null() {
+            return Err(ALSM_ERR_NULL);
+        }
+        // No real buffer is longer than isize::MAX bytes (a slice may not be).
+        let len = len.min(isize::MAX as usize);
+        if overlaps(net, buf, len) {
+            return Err(ALSM_ERR_INVALID_ARG);
+        }
+        // SAFETY: `buf` is non-null and points to `len` readable bytes by the API contract,
+        // len <= isize::MAX, and the bytes do not overlap the state written below.
+        let blob = unsafe { core::slice::from_raw_parts(buf, len) };
+        DefaultNetwork::verify(blob).map_err(persist_code)?;
+        // SAFETY: as in alsm_init: `net` is non-null and points to ALSM_STATE_SIZE writable
+        // bytes; zeroing them makes an all-zero State, a valid value.
+        let state = unsafe {
+            core::ptr::write_bytes(net, 0, 1);
+            &mut *net.cast::<State>()
+        };
+        // The blob was verified, so the load cannot fail; the magic word is written last.
+        state.net.load(blob).map_err(persist_code)?;
+        state.magic = MAGIC;
+        Ok(())
+    })
+}
+
 // The defaults in the header's comments come from `config`; keep them in step.
 const _: () = assert!(config::FINAL_LEARNING_STEP == 180_000);
 
@@ -544,5 +681,165 @@ mod tests {
         // SAFETY (test): as above.
         let after: [u8; 64] = unsafe { core::ptr::read(before.cast()) };
         assert_eq!(snapshot, after);
+    }
+
+    /// The bytes of a state, to compare before and after a refused call.
+    fn bytes(s: &Fresh) -> [u8; ALSM_STATE_SIZE] {
+        // SAFETY (test): the state is ALSM_STATE_SIZE bytes, zeroed at creation.
+        unsafe { core::ptr::read(s.0.as_ptr().cast()) }
+    }
+
+    /// A state that has learned something: init, then steps with a target and rewards.
+    fn learned(n: u32, seed: u64, steps: usize) -> Fresh {
+        let mut s = fresh();
+        let mut c = cfg(n);
+        c.seed = seed;
+        assert_eq!(alsm_init(s.ptr(), &c), ALSM_OK);
+        assert_eq!(alsm_set_target(s.ptr(), 0), ALSM_OK);
+        let sto = [250.0f32, -40.0, 10.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for k in 0..steps {
+            assert_eq!(alsm_step(s.ptr(), sto.as_ptr(), n as usize), ALSM_OK);
+            if k % 97 == 96 {
+                assert_eq!(alsm_reward(s.ptr(), ALSM_REWARD_AUTO, 0), ALSM_OK);
+            }
+        }
+        s
+    }
+
+    fn save(s: &mut Fresh) -> ([u8; ALSM_SAVE_MAX_SIZE], usize) {
+        let mut buf = [0u8; ALSM_SAVE_MAX_SIZE];
+        let mut written = 0usize;
+        assert_eq!(
+            alsm_save(s.ptr(), buf.as_mut_ptr(), buf.len(), &mut written),
+            ALSM_OK
+        );
+        (buf, written)
+    }
+
+    #[test]
+    fn save_load_through_the_c_abi_continues_bit_identically() {
+        let steps = if cfg!(miri) { 20 } else { 10_000 };
+        let mut a = learned(3, 42, if cfg!(miri) { 100 } else { 3000 });
+        let (blob, len) = save(&mut a);
+        assert_eq!(len, 200 + 16 * 150 + 4 * 3 * 151);
+        let mut b = fresh(); // never initialised, as after a reset
+        assert_eq!(alsm_load(b.ptr(), blob.as_ptr(), len), ALSM_OK);
+        for k in 0..steps {
+            let x = (k % 700) as f32 - 200.0;
+            let sto = [x, 300.0 - x, -x];
+            assert_eq!(alsm_step(a.ptr(), sto.as_ptr(), 3), ALSM_OK);
+            assert_eq!(alsm_step(b.ptr(), sto.as_ptr(), 3), ALSM_OK);
+            if k % 500 == 499 {
+                let kind = [
+                    ALSM_REWARD_POS_KNOWN,
+                    ALSM_REWARD_NEG_KNOWN,
+                    ALSM_REWARD_ALL_NEG,
+                ][k % 3];
+                assert_eq!(alsm_reward(a.ptr(), kind, 1), ALSM_OK);
+                assert_eq!(alsm_reward(b.ptr(), kind, 1), ALSM_OK);
+            }
+            let (mut oa, mut ob) = ([0f32; 3], [0f32; 3]);
+            assert_eq!(alsm_outputs(a.ptr(), oa.as_mut_ptr(), 3), ALSM_OK);
+            assert_eq!(alsm_outputs(b.ptr(), ob.as_mut_ptr(), 3), ALSM_OK);
+            assert_eq!(oa.map(f32::to_bits), ob.map(f32::to_bits), "step {k}");
+        }
+        let (ba, la) = save(&mut a);
+        let (bb, lb) = save(&mut b);
+        assert_eq!(
+            ba[..la],
+            bb[..lb],
+            "the saved states differ after {steps} steps"
+        );
+        let (mut sa, mut sb) = (alsm_stats_t::default(), alsm_stats_t::default());
+        assert_eq!(alsm_stats(a.ptr(), &mut sa), ALSM_OK);
+        assert_eq!(alsm_stats(b.ptr(), &mut sb), ALSM_OK);
+        assert_eq!(sa, sb);
+        assert!(sa.spikes > 0);
+    }
+
+    #[test]
+    fn every_load_error_leaves_the_state_bytes_untouched() {
+        let mut src = learned(2, 7, if cfg!(miri) { 10 } else { 400 });
+        let (good, len) = save(&mut src);
+        let mut target = learned(2, 8, 50);
+        let before = bytes(&target);
+        let mut tried = 0;
+        let mut expect = |blob: &[u8], n: usize, code: i32| {
+            assert_eq!(alsm_load(target.ptr(), blob.as_ptr(), n), code);
+            assert!(bytes(&target) == before, "code {code}: the state changed");
+            tried += 1;
+        };
+        let edited = |at: usize, value: u8| {
+            let mut b = good;
+            b[at] = value;
+            b
+        };
+        // Fix the CRC after an edit, as a crafted blob would.
+        let recrc = |mut b: [u8; ALSM_SAVE_MAX_SIZE]| {
+            let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&b[..len - 4]);
+            b[len - 4..len].copy_from_slice(&crc.to_le_bytes());
+            b
+        };
+        expect(&good, ALSM_SAVE_PREFIX_SIZE - 1, ALSM_ERR_BUFFER_TOO_SMALL);
+        expect(&good, len - 1, ALSM_ERR_TRUNCATED);
+        expect(&edited(1, b'X'), len, ALSM_ERR_BAD_MAGIC);
+        expect(&recrc(edited(4, 9)), len, ALSM_ERR_FORMAT_VERSION);
+        expect(&edited(len / 2, good[len / 2] ^ 4), len, ALSM_ERR_CRC);
+        expect(&recrc(edited(16, 9)), len, ALSM_ERR_INCOMPATIBLE); // 9 objects > 8
+        expect(&recrc(edited(12, 151)), len, ALSM_ERR_INCOMPATIBLE); // 151 neurons
+        expect(&recrc(edited(199, 0x7F)), len, ALSM_ERR_CORRUPT); // v[0] = NaN
+        assert_eq!(tried, 8);
+        let mut null_target = |blob: *const u8| {
+            assert_eq!(alsm_load(target.ptr(), blob, len), ALSM_ERR_NULL);
+            assert!(bytes(&target) == before);
+        };
+        null_target(core::ptr::null());
+        assert_eq!(
+            alsm_load(core::ptr::null_mut(), good.as_ptr(), len),
+            ALSM_ERR_NULL
+        );
+        // The state as its own blob: refused before anything is read.
+        let own = target.ptr().cast::<u8>().cast_const();
+        assert_eq!(alsm_load(target.ptr(), own, 64), ALSM_ERR_INVALID_ARG);
+        assert!(bytes(&target) == before);
+        // And the good blob loads.
+        assert_eq!(alsm_load(target.ptr(), good.as_ptr(), len), ALSM_OK);
+        assert!(bytes(&target) != before);
+    }
+
+    #[test]
+    fn save_errors_write_nothing() {
+        let mut s = learned(2, 3, 5);
+        let mut buf = [0x5Au8; ALSM_SAVE_MAX_SIZE];
+        let mut written = 12345usize;
+        let needed = 200 + 16 * 150 + 4 * 2 * 151;
+        assert_eq!(
+            alsm_save(s.ptr(), buf.as_mut_ptr(), needed - 1, &mut written),
+            ALSM_ERR_BUFFER_TOO_SMALL
+        );
+        let mut u = fresh();
+        assert_eq!(
+            alsm_save(u.ptr(), buf.as_mut_ptr(), buf.len(), &mut written),
+            ALSM_ERR_NOT_INITIALISED
+        );
+        assert_eq!(
+            alsm_save(s.ptr(), core::ptr::null_mut(), buf.len(), &mut written),
+            ALSM_ERR_NULL
+        );
+        assert_eq!(
+            alsm_save(s.ptr(), buf.as_mut_ptr(), buf.len(), core::ptr::null_mut()),
+            ALSM_ERR_NULL
+        );
+        assert_eq!(
+            alsm_save(core::ptr::null(), buf.as_mut_ptr(), buf.len(), &mut written),
+            ALSM_ERR_NULL
+        );
+        assert!(buf.iter().all(|&b| b == 0x5A) && written == 12345);
+        assert_eq!(
+            alsm_save(s.ptr(), buf.as_mut_ptr(), needed, &mut written),
+            ALSM_OK
+        );
+        assert_eq!(written, needed);
+        assert!(buf[needed..].iter().all(|&b| b == 0x5A));
     }
 }
