@@ -218,6 +218,19 @@ impl alsm_t {
             _opaque: [0; ALSM_STATE_WORDS],
         }
     }
+
+    /// The network in this state, if it was initialised (by `alsm_init` or `alsm_load`):
+    /// for Rust callers and tests, e.g. to check `Network::check_invariants`.
+    pub fn network(&self) -> Option<&DefaultNetwork> {
+        state_ref(self).ok().map(|s| &s.net)
+    }
+
+    /// The raw bytes of the state, e.g. to show that a refused call changed nothing.
+    pub fn as_bytes(&self) -> &[u8; ALSM_STATE_SIZE] {
+        // SAFETY: alsm_t is ALSM_STATE_SIZE bytes of u64 words, with no padding; a reference
+        // to it is a reference to that many initialised bytes, and u8 has alignment 1.
+        unsafe { &*(self as *const alsm_t).cast::<[u8; ALSM_STATE_SIZE]>() }
+    }
 }
 
 /// True when the `len` bytes at `buf` overlap the state at `net`.

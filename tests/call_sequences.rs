@@ -1,0 +1,41 @@
+//! The fuzz target's call-sequence invariant (tests/support/calls.rs), run on seeded random
+//! byte strings on every `cargo test`. `cargo fuzz run calls` explores the same driver
+//! with coverage guidance.
+
+#[path = "support/calls.rs"]
+mod calls;
+
+use rand_core::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro128PlusPlus;
+
+/// Sequences and bytes per sequence; miri interprets every instruction, so it runs few.
+const SEQUENCES: u64 = if cfg!(miri) { 2 } else { 64 };
+const BYTES: usize = if cfg!(miri) { 120 } else { 1200 };
+
+#[test]
+fn random_call_sequences_keep_every_invariant() {
+    let mut total = calls::Outcome::default();
+    for seed in 0..SEQUENCES {
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(seed);
+        let mut data = vec![0u8; BYTES];
+        rng.fill_bytes(&mut data);
+        // Start most sequences with an init of state 0 with a valid config, so the rest of
+        // the calls reach an initialised network.
+        if seed % 4 != 0 {
+            data[..8].copy_from_slice(&[0, 0, 1, 3, 5, 1, 7, 1]);
+        }
+        let o = calls::run(&data);
+        total.calls += o.calls;
+        total.ok += o.ok;
+        total.refused += o.refused;
+        total.saves += o.saves;
+        total.loads_ok += o.loads_ok;
+    }
+    println!("{total:?}");
+    // The driver must reach both outcomes and the persistence paths, or it tests little.
+    assert!(total.ok > total.calls / 10, "{total:?}");
+    assert!(total.refused > total.calls / 10, "{total:?}");
+    if !cfg!(miri) {
+        assert!(total.saves > 0 && total.loads_ok > 0, "{total:?}");
+    }
+}
