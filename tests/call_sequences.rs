@@ -21,7 +21,7 @@ fn random_call_sequences_keep_every_invariant() {
         rng.fill_bytes(&mut data);
         // Start most sequences with an init of state 0 with a valid config, so the rest of
         // the calls reach an initialised network.
-        if seed % 4 != 0 {
+        if !seed.is_multiple_of(4) {
             data[..8].copy_from_slice(&[0, 0, 1, 3, 5, 1, 7, 1]);
         }
         let o = calls::run(&data);

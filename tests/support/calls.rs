@@ -74,7 +74,7 @@ impl Bytes<'_> {
         }
     }
     fn null(&mut self) -> bool {
-        self.u8() % 16 == 0
+        self.u8().is_multiple_of(16)
     }
 }
 
@@ -157,7 +157,7 @@ pub fn run(data: &[u8]) -> Outcome {
                 assert_eq!(alsm_config_default(&mut c), ALSM_OK);
                 c.n_objects = b.int(0, 9) as u32;
                 c.seed = b.u8() as u64;
-                if b.u8() % 2 == 0 {
+                if b.u8().is_multiple_of(2) {
                     c.lr_setting = b.int(0, 7) as u32;
                     c.cl_setting = b.int(0, 7) as u32;
                 }
@@ -187,7 +187,7 @@ pub fn run(data: &[u8]) -> Outcome {
             ),
             2 | 3 => {
                 let mut sto = [0.0f32; LANES];
-                let hostile = b.u8() % 4 == 0;
+                let hostile = b.u8().is_multiple_of(4);
                 for s in sto.iter_mut() {
                     *s = if hostile {
                         b.f32()
@@ -195,7 +195,7 @@ pub fn run(data: &[u8]) -> Outcome {
                         (b.u8() as f32 - 100.0) * 3.0
                     };
                 }
-                let n = if b.u8() % 8 == 0 {
+                let n = if b.u8().is_multiple_of(8) {
                     b.len(LANES)
                 } else {
                     stated_objects(&h.states[which])
@@ -241,7 +241,7 @@ pub fn run(data: &[u8]) -> Outcome {
             ),
             6 => {
                 let mut o = [7.5f32; LANES];
-                let n = if b.u8() % 4 == 0 {
+                let n = if b.u8().is_multiple_of(4) {
                     b.len(LANES)
                 } else {
                     stated_objects(&h.states[which])
@@ -322,7 +322,7 @@ pub fn run(data: &[u8]) -> Outcome {
             }
             9 => {
                 let mut buf = vec![0xEEu8; ALSM_SAVE_MAX_SIZE + 16];
-                let len = if b.u8() % 4 == 0 {
+                let len = if b.u8().is_multiple_of(4) {
                     b.u32() as usize % buf.len()
                 } else {
                     buf.len()
@@ -365,7 +365,7 @@ pub fn run(data: &[u8]) -> Outcome {
             }
             _ => {
                 // Load the last blob (perhaps damaged), or raw fuzz bytes.
-                let mut blob = if h.blob.is_empty() || b.u8() % 4 == 0 {
+                let mut blob = if h.blob.is_empty() || b.u8().is_multiple_of(4) {
                     let n = b.len(64);
                     (0..n).map(|_| b.u8()).collect()
                 } else {
