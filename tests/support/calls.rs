@@ -290,8 +290,10 @@ pub fn run(data: &[u8]) -> Outcome {
                 (code, &[ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED])
             }
             8 => {
-                let mut st = alsm_stats_t::default();
-                st.steps = 99;
+                let mut st = alsm_stats_t {
+                    steps: 99,
+                    ..Default::default()
+                };
                 let p: *mut alsm_stats_t = if b.null() {
                     core::ptr::null_mut()
                 } else {
