@@ -1,0 +1,212 @@
+//! The soak driver: long runs with random in-range inputs, targets that change at random
+//! moments, rewards of every kind at random moments, and periodic save/load round trips,
+//! checking the invariants throughout. Shared by `tests/soak.rs` and `bench/soak.sh`.
+//!
+//! It drives anything that implements [`Subject`]; the f32 `Network` does. A further
+//! arithmetic (e.g. a fixed-point step) joins the soak by implementing `Subject` and adding
+//! a line to the callers.
+
+use alsm::config::bounds;
+use alsm::{ClSetting, Config, LrSetting, Network, Reward};
+use rand_core::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// What the soak needs of a network.
+pub trait Subject: Sized {
+    fn build(config: &Config) -> Self;
+    fn n_objects(&self) -> usize;
+    fn step(&mut self, sto: &[f32]);
+    fn set_target(&mut self, target: Option<usize>);
+    fn reward(&mut self, kind: Option<Reward>, correct: usize);
+    /// Every invariant; a description of the first one broken.
+    fn check(&self) -> Result<(), String>;
+    /// Largest charge and largest |W_o| now.
+    fn extremes(&self) -> (f32, f32);
+    /// Save, load into a fresh network, check it is the same, and continue from the copy.
+    fn round_trip(&mut self);
+}
+
+impl<const N: usize, const M: usize, const F: usize, const FI: usize> Subject
+    for Network<N, M, F, FI>
+{
+    fn build(config: &Config) -> Self {
+        Network::new(config).expect("valid config")
+    }
+    fn n_objects(&self) -> usize {
+        Network::n_objects(self)
+    }
+    fn step(&mut self, sto: &[f32]) {
+        Network::step(self, sto).expect("step refused in-range input");
+    }
+    fn set_target(&mut self, target: Option<usize>) {
+        Network::set_target(self, target).expect("target in range");
+    }
+    fn reward(&mut self, kind: Option<Reward>, correct: usize) {
+        match kind {
+            Some(k) => Network::reward(self, k, Some(correct)).expect("reward"),
+            None => {
+                Network::reward_auto(self, correct).expect("auto reward");
+            }
+        }
+    }
+    fn check(&self) -> Result<(), String> {
+        self.check_invariants().map_err(|v| format!("{v:?}"))
+    }
+    fn extremes(&self) -> (f32, f32) {
+        let c = self.charges().iter().fold(0.0f32, |a, &b| a.max(b));
+        let w = self
+            .readout_weights()
+            .iter()
+            .fold(0.0f32, |a, &b| a.max(b.abs()));
+        (c, w)
+    }
+    fn round_trip(&mut self) {
+        let mut buf = vec![0u8; Self::SAVE_MAX_SIZE];
+        let len = self.save(&mut buf).expect("save");
+        let mut copy = Self::zeroed();
+        copy.load(&buf[..len]).expect("a reachable state loads");
+        let mut again = vec![0u8; Self::SAVE_MAX_SIZE];
+        assert_eq!(copy.save(&mut again), Ok(len));
+        assert_eq!(buf[..len], again[..len], "round trip changed the state");
+        *self = copy;
+    }
+}
+
+/// What a soak saw.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Report {
+    pub steps: u64,
+    pub rewards: u64,
+    pub round_trips: u64,
+    pub max_charge: f32,
+    pub max_weight: f32,
+}
+
+impl Report {
+    pub fn add(&mut self, o: &Report) {
+        self.steps += o.steps;
+        self.rewards += o.rewards;
+        self.round_trips += o.round_trips;
+        self.max_charge = self.max_charge.max(o.max_charge);
+        self.max_weight = self.max_weight.max(o.max_weight);
+    }
+}
+
+/// How hard the inputs push.
+#[derive(Clone, Copy, Debug)]
+pub enum Drive {
+    /// STO in [-1000, 1000] px/s, as reaches give.
+    Reach,
+    /// Mostly reach-like, with a burst at the input clamp (+-bounds::INPUT) now and then.
+    Extreme,
+}
+
+/// Runs `steps` steps of `net`; panics on a broken invariant.
+pub fn run<S: Subject>(
+    net: &mut S,
+    steps: u64,
+    seed: u64,
+    drive: Drive,
+    round_trip_every: u64,
+) -> Report {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let n = net.n_objects();
+    let mut sto = [0.0f32; 8];
+    let mut report = Report::default();
+    let mut next_target = 0u64;
+    let mut next_reward = 1 + rng.next_u64() % 3000;
+    let mut target = 0usize;
+    let mut burst = 0u32;
+    for k in 0..steps {
+        if k == next_target {
+            // A new reach: a random object, or testing (unknown) one time in five.
+            let t = rng.next_u32() as usize % (n + 1);
+            net.set_target(if t == n { None } else { Some(t) });
+            target = t % n;
+            next_target = k + 200 + rng.next_u64() % 3000;
+        }
+        // A closing speed toward the target, and noise elsewhere.
+        let extreme = matches!(drive, Drive::Extreme);
+        if extreme && burst == 0 && rng.next_u32() % 5000 == 0 {
+            burst = 1 + rng.next_u32() % 400;
+        }
+        for (i, s) in sto.iter_mut().take(n).enumerate() {
+            let noise = (rng.next_u32() % 2001) as f32 - 1000.0;
+            *s = if burst > 0 {
+                if rng.next_u32() % 2 == 0 {
+                    bounds::INPUT
+                } else {
+                    -bounds::INPUT
+                }
+            } else if i == target {
+                0.6 * noise.abs() + 200.0
+            } else {
+                0.4 * noise
+            };
+        }
+        burst = burst.saturating_sub(1);
+        net.step(&sto[..n]);
+        if k == next_reward {
+            let kind = match rng.next_u32() % 4 {
+                0 => Some(Reward::PosKnown),
+                1 => Some(Reward::NegKnown),
+                2 => Some(Reward::AllNeg),
+                _ => None,
+            };
+            net.reward(kind, rng.next_u32() as usize % n);
+            report.rewards += 1;
+            next_reward = k + 1 + rng.next_u64() % 3000;
+            if let Err(e) = net.check() {
+                panic!("after a reward at step {k}: {e}");
+            }
+        }
+        if k % 64 == 0 {
+            if let Err(e) = net.check() {
+                panic!("at step {k}: {e}");
+            }
+            let (c, w) = net.extremes();
+            report.max_charge = report.max_charge.max(c);
+            report.max_weight = report.max_weight.max(w);
+        }
+        if round_trip_every > 0 && k % round_trip_every == round_trip_every - 1 {
+            net.round_trip();
+            report.round_trips += 1;
+        }
+    }
+    if let Err(e) = net.check() {
+        panic!("at the end: {e}");
+    }
+    let (c, w) = net.extremes();
+    report.max_charge = report.max_charge.max(c);
+    report.max_weight = report.max_weight.max(w);
+    report.steps = steps;
+    report
+}
+
+/// Every LR x CL setting of Table I, `steps_each` steps each, objects 1..=8 in turn.
+pub fn every_setting<S: Subject>(steps_each: u64, seed: u64, drive: Drive) -> Report {
+    let mut total = Report::default();
+    let mut i = 0u64;
+    for lr in LrSetting::all() {
+        for cl in ClSetting::all() {
+            let config = Config {
+                n_objects: 1 + (i % 8) as usize,
+                seed: seed.wrapping_add(i),
+                lr,
+                cl,
+                ..Config::default()
+            };
+            let mut net = S::build(&config);
+            let r = run(
+                &mut net,
+                steps_each,
+                seed ^ (i << 32),
+                drive,
+                steps_each / 3 + 1,
+            );
+            total.add(&r);
+            i += 1;
+        }
+    }
+    total
+}
