@@ -80,9 +80,9 @@ fn save_two_slot<const N: usize, const M: usize, const F: usize, const FI: usize
     let next = order.first().map_or(1, |&(_, q)| q.wrapping_add(1));
     flash.erase(slot)?;
     flash.program(slot, HEADER, &blob[..len])?;
-    for i in 0..len {
+    for (i, &b) in blob[..len].iter().enumerate() {
         flash.spend()?;
-        assert_eq!(flash.slots[slot][HEADER + i], blob[i], "verify");
+        assert_eq!(flash.slots[slot][HEADER + i], b, "verify");
     }
     let mut header = [0u8; HEADER];
     header[..4].copy_from_slice(&next.to_le_bytes());
