@@ -655,7 +655,8 @@ mod tests {
         let c = cfg(2);
         assert_eq!(alsm_init(s.ptr(), &c), ALSM_OK);
         assert_eq!(alsm_set_target(s.ptr(), 1), ALSM_OK);
-        for _ in 0..200 {
+        let steps = if cfg!(miri) { 20 } else { 200 };
+        for _ in 0..steps {
             assert_eq!(alsm_step(s.ptr(), [-50.0f32, 300.0].as_ptr(), 2), ALSM_OK);
         }
         assert_eq!(alsm_reward(s.ptr(), ALSM_REWARD_AUTO, 1), ALSM_OK);
@@ -667,8 +668,8 @@ mod tests {
         assert!((0..2).contains(&o) && (0.0..=100.0).contains(&a));
         let mut st = alsm_stats_t::default();
         assert_eq!(alsm_stats(s.ptr(), &mut st), ALSM_OK);
-        assert_eq!(st.steps, 200);
-        assert_eq!(st.learning_step, 200);
+        assert_eq!(st.steps, steps);
+        assert_eq!(st.learning_step, steps as u32);
         assert_eq!(
             st.rewards_pos_known + st.rewards_neg_known + st.rewards_all_neg,
             1
@@ -679,9 +680,9 @@ mod tests {
     fn bad_config_leaves_state_untouched() {
         let mut s = fresh();
         assert_eq!(alsm_init(s.ptr(), &cfg(2)), ALSM_OK);
-        let before = s.0.as_ptr().cast::<u8>();
-        // SAFETY (test): the state is initialised; read its bytes.
-        let snapshot: [u8; 64] = unsafe { core::ptr::read(before.cast()) };
+        // (A pointer kept across the calls below would be invalidated by their &mut: take
+        // the bytes afresh each time.)
+        let snapshot = bytes(&s);
         for bad in [0u32, 9] {
             assert_eq!(alsm_init(s.ptr(), &cfg(bad)), ALSM_ERR_CONFIG);
         }
@@ -691,9 +692,7 @@ mod tests {
         let mut c = cfg(2);
         c.eta = f32::NAN;
         assert_eq!(alsm_init(s.ptr(), &c), ALSM_ERR_CONFIG);
-        // SAFETY (test): as above.
-        let after: [u8; 64] = unsafe { core::ptr::read(before.cast()) };
-        assert_eq!(snapshot, after);
+        assert!(snapshot == bytes(&s), "a refused init changed the state");
     }
 
     /// The bytes of a state, to compare before and after a refused call.
@@ -774,7 +773,7 @@ mod tests {
     fn every_load_error_leaves_the_state_bytes_untouched() {
         let mut src = learned(2, 7, if cfg!(miri) { 10 } else { 400 });
         let (good, len) = save(&mut src);
-        let mut target = learned(2, 8, 50);
+        let mut target = learned(2, 8, if cfg!(miri) { 5 } else { 50 });
         let before = bytes(&target);
         let mut tried = 0;
         let mut expect = |blob: &[u8], n: usize, code: i32| {

@@ -449,7 +449,7 @@ mod tests {
     type Small = Network<24, 3, 4, 4>;
 
     /// Fewer steps under miri, which interprets every instruction.
-    const STEPS: usize = if cfg!(miri) { 300 } else { 10_000 };
+    const STEPS: usize = if cfg!(miri) { 100 } else { 10_000 };
 
     /// A learned network: random inputs, targets and rewards.
     fn learned<const N: usize, const M: usize, const F: usize, const FI: usize>(
@@ -543,11 +543,11 @@ mod tests {
                 seed: 77 + objects as u64,
                 ..Config::default()
             };
-            let mut original: Small = learned(&cfg, 2_000, &mut rng);
+            let mut original: Small = learned(&cfg, if cfg!(miri) { 100 } else { 2_000 }, &mut rng);
             let mut buf = [0u8; Small::SAVE_MAX_SIZE];
             let len = original.save(&mut buf).unwrap();
             // Load into a network that holds something else entirely.
-            let mut restored: Small = learned(&Config::default(), 100, &mut rng);
+            let mut restored: Small = learned(&Config::default(), 10, &mut rng);
             restored.load(&buf[..len]).unwrap();
             assert_same(&original, &restored);
             // Both continue on the same random inputs and rewards, checked every step.
@@ -597,11 +597,15 @@ mod tests {
             n_objects: 2,
             ..Config::default()
         };
-        let source: Small = learned(&cfg, 300, &mut rng);
+        let source: Small = learned(&cfg, if cfg!(miri) { 30 } else { 300 }, &mut rng);
         let mut good = [0u8; Small::SAVE_MAX_SIZE];
         let len = source.save(&mut good).unwrap();
         let good = &good[..len];
-        let target: Small = learned(&Config::default(), 400, &mut rng);
+        let target: Small = learned(
+            &Config::default(),
+            if cfg!(miri) { 40 } else { 400 },
+            &mut rng,
+        );
 
         let check = |name: &str, blob: &[u8], expected: PersistError| {
             let mut t = target.clone();

@@ -17,9 +17,11 @@ use rand_xoshiro::Xoshiro128PlusPlus;
 /// Largest weight level: q / WEIGHT_LEVELS is the weight in [0, 1].
 pub const WEIGHT_LEVELS: f32 = 65535.0;
 /// Power iterations discarded before the spectral radius is measured.
-const POWER_BURN_IN: usize = 64;
+/// Under Miri, which interprets every instruction, a few iterations stand in for the 576:
+/// Miri checks memory safety, not the estimate (which tests/spectral.rs checks natively).
+const POWER_BURN_IN: usize = if cfg!(miri) { 2 } else { 64 };
 /// Power iterations over which the growth rate is averaged.
-const POWER_ITERATIONS: usize = 512;
+const POWER_ITERATIONS: usize = if cfg!(miri) { 4 } else { 512 };
 
 /// The fixed synapses of N neurons (F recurrent synapses each) and M input channels (FI
 /// synapses each).

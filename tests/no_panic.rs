@@ -92,7 +92,11 @@ fn the_thumbv7em_image_links_no_panic_machinery() {
         .lines()
         .filter(|l| PANIC_MARKS.iter().any(|m| l.contains(m)))
         .collect();
-    assert!(found.is_empty(), "panic machinery linked:\n{}", found.join("\n"));
+    assert!(
+        found.is_empty(),
+        "panic machinery linked:\n{}",
+        found.join("\n")
+    );
     // The control: the archive itself carries core's panic functions.
     let archive = readelf(&lib);
     assert!(

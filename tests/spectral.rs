@@ -33,6 +33,7 @@ fn check<const N: usize, const F: usize>(seed: u64, n_exc: usize) {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // full eigenvalue decompositions: far too slow interpreted
 fn power_iteration_matches_nalgebra_eigenvalues() {
     for seed in 1..=5 {
         check::<150, 16>(seed, 94);
