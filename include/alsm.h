@@ -149,9 +149,9 @@
 /**
  * Largest blob `alsm_save` writes (all ALSM_MAX_OBJECTS objects in use); a flash slot of
  * this size holds any saved state of this build. The blob of n objects is
- * 200 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 1) bytes.
+ * 208 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 2) bytes.
  */
-#define ALSM_SAVE_MAX_SIZE 7432
+#define ALSM_SAVE_MAX_SIZE 7472
 
 /**
  * The least `alsm_load` must be given to read a blob's magic, version and length.
@@ -163,6 +163,32 @@
  * LFS_DISK_VERSION). `alsm_load` reads this version only.
  */
 #define ALSM_SAVE_FORMAT_VERSION 1
+
+/**
+ * Rule option: multiplicative charge decay, ACh = ACh * (1 - 0.001 CL) + Cu * spike,
+ * instead of the paper's subtractive leak.
+ */
+#define ALSM_RULE_DECAY_LEAK (1 << 0)
+
+/**
+ * Rule option: every charge is set to 0 after each reward.
+ */
+#define ALSM_RULE_RESET_CHARGE (1 << 1)
+
+/**
+ * Rule option: the update uses ACh / max(ACh).
+ */
+#define ALSM_RULE_NORMALISED_UPDATE (1 << 2)
+
+/**
+ * Rule option: PosKnown/NegKnown corrections are centred on their mean over the objects.
+ */
+#define ALSM_RULE_CENTRED_READOUT (1 << 3)
+
+/**
+ * Rule option: Omega(IN) is measured on the STO summed since the last reward.
+ */
+#define ALSM_RULE_REACH_AMBIGUITY (1 << 4)
 
 /**
  * `alsm_set_target` object meaning "unknown" (testing).
@@ -221,6 +247,11 @@ typedef struct alsm_config_t {
    * Initial readout weights are uniform in [-readout_init, readout_init] (chosen: 0.1).
    */
   float readout_init;
+  /**
+   * Learning-rule options beyond the paper: a bitwise OR of ALSM_RULE_* (default 0, the
+   * paper's rule). Unknown bits are refused with ALSM_ERR_CONFIG.
+   */
+  uint32_t rule;
 } alsm_config_t;
 
 /**
@@ -281,6 +312,8 @@ typedef struct alsm_stats_t {
    */
   float omega_out;
 } alsm_stats_t;
+
+
 
 #ifdef __cplusplus
 extern "C" {

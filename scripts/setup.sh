@@ -1,19 +1,33 @@
 #!/usr/bin/env bash
-# Installs what the build, the tests and CI need on a fresh Debian machine.
+# Installs everything the build, the tests and the benchmarks need on a fresh Debian 12
+# machine with rustup's stable toolchain. Safe to run again: each step is skipped when its
+# tool is already there.
 set -euo pipefail
 
-# ---- BEGIN trust (issue 5): miri, cargo-fuzz, sanitizers, thumbv7em no-panic check ----
-# Cross target for the no-panic image check (tests/no_panic.rs) and firmware builds.
+as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
+
+# Cortex-M targets: M4F with hard float (f32 step) and M0 without an FPU (fixed-point step).
 rustup target add thumbv7em-none-eabihf thumbv6m-none-eabi
-# Miri (cargo +nightly miri test --features soft-float) and cargo-fuzz (bench/fuzz.sh).
-rustup toolchain install nightly --profile minimal
+
+# rustfmt and clippy, in case the toolchain came without them.
+rustup component add rustfmt clippy
+
+# The ARM C compiler with newlib, and QEMU for the emulated boards.
+missing=()
+command -v arm-none-eabi-gcc >/dev/null || missing+=(gcc-arm-none-eabi libnewlib-arm-none-eabi)
+command -v qemu-system-arm >/dev/null || missing+=(qemu-system-arm)
+command -v nm >/dev/null || missing+=(binutils)
+command -v cc >/dev/null || missing+=(gcc)
+if [ ${#missing[@]} -gt 0 ]; then
+  as_root apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+# ---- BEGIN trust (issue 5): miri, cargo-fuzz, sanitizers ----
+# Miri (cargo +nightly miri test --features soft-float) and cargo-fuzz (bench/fuzz.sh) need
+# the nightly toolchain; the sanitizer test (tests/sanitizers.rs) needs gcc's libasan and
+# libubsan (pulled in by gcc) and readelf (binutils), installed above.
+rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
 rustup component add miri rust-src --toolchain nightly
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --version 0.13.2 --locked
-# cbindgen for the header freshness check.
-command -v cbindgen >/dev/null || cargo install cbindgen --version 0.29.4 --locked
-# gcc with libasan/libubsan (tests/sanitizers.rs), binutils' readelf, the ARM toolchain
-# (tests/no_panic.rs) and QEMU.
-apt-get update
-apt-get install -y --no-install-recommends gcc libc6-dev binutils \
-  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 # ---- END trust ----

@@ -17,6 +17,7 @@
 
 use crate::persist::{self, PersistError};
 use crate::readout::Reward;
+use crate::rule::{self, Rule};
 use crate::schedule::{ClSetting, LrSetting};
 use crate::{config, Config, DefaultNetwork, Error};
 use core::mem::{align_of, size_of};
@@ -86,13 +87,34 @@ pub const ALSM_REWARD_AUTO: i32 = 3;
 
 /// Largest blob `alsm_save` writes (all ALSM_MAX_OBJECTS objects in use); a flash slot of
 /// this size holds any saved state of this build. The blob of n objects is
-/// 200 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 1) bytes.
-pub const ALSM_SAVE_MAX_SIZE: usize = 7432;
+/// 208 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 2) bytes.
+pub const ALSM_SAVE_MAX_SIZE: usize = 7472;
 /// The least `alsm_load` must be given to read a blob's magic, version and length.
 pub const ALSM_SAVE_PREFIX_SIZE: usize = 12;
 /// Version of the saved-state format, separate from the library version (as littlefs keeps
 /// LFS_DISK_VERSION). `alsm_load` reads this version only.
 pub const ALSM_SAVE_FORMAT_VERSION: u32 = 1;
+
+/// Rule option: multiplicative charge decay, ACh = ACh * (1 - 0.001 CL) + Cu * spike,
+/// instead of the paper's subtractive leak.
+pub const ALSM_RULE_DECAY_LEAK: u32 = 1 << 0;
+/// Rule option: every charge is set to 0 after each reward.
+pub const ALSM_RULE_RESET_CHARGE: u32 = 1 << 1;
+/// Rule option: the update uses ACh / max(ACh).
+pub const ALSM_RULE_NORMALISED_UPDATE: u32 = 1 << 2;
+/// Rule option: PosKnown/NegKnown corrections are centred on their mean over the objects.
+pub const ALSM_RULE_CENTRED_READOUT: u32 = 1 << 3;
+/// Rule option: Omega(IN) is measured on the STO summed since the last reward.
+pub const ALSM_RULE_REACH_AMBIGUITY: u32 = 1 << 4;
+
+// The C names are literals so that cbindgen can print them; they must be the core's bits.
+const _: () = assert!(
+    ALSM_RULE_DECAY_LEAK == rule::bits::DECAY_LEAK
+        && ALSM_RULE_RESET_CHARGE == rule::bits::RESET_CHARGE
+        && ALSM_RULE_NORMALISED_UPDATE == rule::bits::NORMALISED_UPDATE
+        && ALSM_RULE_CENTRED_READOUT == rule::bits::CENTRED_READOUT
+        && ALSM_RULE_REACH_AMBIGUITY == rule::bits::REACH_AMBIGUITY
+);
 
 /// `alsm_set_target` object meaning "unknown" (testing).
 pub const ALSM_TARGET_UNKNOWN: i32 = -1;
@@ -136,6 +158,9 @@ pub struct alsm_config_t {
     pub input_gain: f32,
     /// Initial readout weights are uniform in [-readout_init, readout_init] (chosen: 0.1).
     pub readout_init: f32,
+    /// Learning-rule options beyond the paper: a bitwise OR of ALSM_RULE_* (default 0, the
+    /// paper's rule). Unknown bits are refused with ALSM_ERR_CONFIG.
+    pub rule: u32,
 }
 
 /// Counters and adaptive values, for diagnostics.
@@ -254,6 +279,7 @@ impl From<&Config> for alsm_config_t {
             recurrent_gain: c.recurrent_gain,
             input_gain: c.input_gain,
             readout_init: c.readout_init,
+            rule: c.rule.0,
         }
     }
 }
@@ -274,6 +300,7 @@ impl alsm_config_t {
             recurrent_gain: self.recurrent_gain,
             input_gain: self.input_gain,
             readout_init: self.readout_init,
+            rule: Rule(self.rule),
         };
         config.validate(ALSM_MAX_OBJECTS as usize)?;
         Ok(config)
@@ -612,6 +639,7 @@ const _: () = assert!(config::FINAL_LEARNING_STEP == 180_000);
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
     use core::mem::MaybeUninit;
 
@@ -633,6 +661,13 @@ mod tests {
         let mut c = unsafe { c.assume_init() };
         c.n_objects = n;
         c
+    }
+
+    #[test]
+    fn state_fits_with_little_waste() {
+        let used = state_bytes_used();
+        std::println!("State uses {used} of ALSM_STATE_SIZE = {ALSM_STATE_SIZE} bytes");
+        assert!(used <= ALSM_STATE_SIZE && ALSM_STATE_SIZE - used < 1024);
     }
 
     #[test]
@@ -733,7 +768,7 @@ mod tests {
         let steps = if cfg!(miri) { 20 } else { 10_000 };
         let mut a = learned(3, 42, if cfg!(miri) { 100 } else { 3000 });
         let (blob, len) = save(&mut a);
-        assert_eq!(len, 200 + 16 * 150 + 4 * 3 * 151);
+        assert_eq!(len, 208 + 16 * 150 + 4 * 3 * 152);
         let mut b = fresh(); // never initialised, as after a reset
         assert_eq!(alsm_load(b.ptr(), blob.as_ptr(), len), ALSM_OK);
         for k in 0..steps {
@@ -799,7 +834,7 @@ mod tests {
         expect(&edited(len / 2, good[len / 2] ^ 4), len, ALSM_ERR_CRC);
         expect(&recrc(edited(16, 9)), len, ALSM_ERR_INCOMPATIBLE); // 9 objects > 8
         expect(&recrc(edited(12, 151)), len, ALSM_ERR_INCOMPATIBLE); // 151 neurons
-        expect(&recrc(edited(199, 0x7F)), len, ALSM_ERR_CORRUPT); // v[0] = NaN
+        expect(&recrc(edited(207, 0x7F)), len, ALSM_ERR_CORRUPT); // v[0] = NaN
         assert_eq!(tried, 8);
         let mut null_target = |blob: *const u8| {
             assert_eq!(alsm_load(target.ptr(), blob, len), ALSM_ERR_NULL);
@@ -824,7 +859,7 @@ mod tests {
         let mut s = learned(2, 3, 5);
         let mut buf = [0x5Au8; ALSM_SAVE_MAX_SIZE];
         let mut written = 12345usize;
-        let needed = 200 + 16 * 150 + 4 * 2 * 151;
+        let needed = 208 + 16 * 150 + 4 * 2 * 152;
         assert_eq!(
             alsm_save(s.ptr(), buf.as_mut_ptr(), needed - 1, &mut written),
             ALSM_ERR_BUFFER_TOO_SMALL

@@ -12,17 +12,18 @@
 //! | 8 | 4 | total length of the blob in bytes, CRC included |
 //! | 12 | 16 | u32 neuron count N, object count n, fan-out F, input fan-out FI |
 //! | 28 | 8 | u64 seed |
-//! | 36 | 12 | u32 LR setting, CL setting, tf |
-//! | 48 | 28 | f32 eta, Cu, inhibitory ratio, spectral radius, recurrent gain, input gain, readout init |
-//! | 76 | 68 | f32 model constants of the build ([`model_constants`]): RS and FS a, b, c, d; V_PEAK; V_REST; the seven `bounds` |
-//! | 144 | 20 | u32 t, i32 target (-1 unknown), f32 leak, Omega(IN), Omega(OUT) |
-//! | 164 | 32 | u64 steps, u64 spikes, u32 rewards PosKnown, NegKnown, AllNeg, f32 peak charge |
-//! | 196 | 16 N | f32 v[N], f32 u[N], i32 recurrent drive[N], f32 charge[N] |
+//! | 36 | 16 | u32 LR setting, CL setting, tf, rule options (`rule::bits`) |
+//! | 52 | 28 | f32 eta, Cu, inhibitory ratio, spectral radius, recurrent gain, input gain, readout init |
+//! | 80 | 72 | f32 model constants of the build ([`model_constants`]): RS and FS a, b, c, d; V_PEAK; V_REST; the seven `bounds`; `rule::DECAY_PER_UNIT_LEAK` |
+//! | 152 | 20 | u32 t, i32 target (-1 unknown), f32 leak, Omega(IN), Omega(OUT) |
+//! | 172 | 32 | u64 steps, u64 spikes, u32 rewards PosKnown, NegKnown, AllNeg, f32 peak charge |
+//! | 204 | 16 N | f32 v[N], f32 u[N], i32 recurrent drive[N], f32 charge[N] |
 //! | . | 4 n N | f32 W_o, neuron by neuron: W_o(0, j) .. W_o(n-1, j) for j = 0..N |
 //! | . | 4 n | f32 OUT[n] |
+//! | . | 4 n | f32 STO summed since the last reward[n] (`rule::bits::REACH_AMBIGUITY`) |
 //! | . | 4 | CRC-32 (ISO-HDLC, as zlib) of every byte before it |
 //!
-//! The size is [`blob_size`]`(N, n)` = 200 + 16 N + 4 n (N + 1).
+//! The size is [`blob_size`]`(N, n)` = 208 + 16 N + 4 n (N + 2).
 //!
 //! # Loading
 //! [`Network::load`] checks the blob completely before it changes anything: on any error
@@ -50,16 +51,16 @@ pub const FORMAT_VERSION: u32 = 1;
 pub const PREFIX_SIZE: usize = 12;
 /// Bytes of the blob that do not depend on the sizes (prefix, configuration, constants,
 /// scalars, statistics, CRC).
-const FIXED_SIZE: usize = 200;
+const FIXED_SIZE: usize = 208;
 /// Number of model constants recorded.
-const MODEL_CONSTANTS: usize = 17;
+const MODEL_CONSTANTS: usize = 18;
 
 /// The CRC-32 used by the blob (the ISO-HDLC polynomial of zlib, Ethernet and PNG).
 static CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
 
 /// Size in bytes of the blob of a network of `neurons` neurons and `objects` objects in use.
 pub const fn blob_size(neurons: usize, objects: usize) -> usize {
-    FIXED_SIZE + 16 * neurons + 4 * objects * (neurons + 1)
+    FIXED_SIZE + 16 * neurons + 4 * objects * (neurons + 2)
 }
 
 /// Why a save or a load was refused. A refused call changes nothing.
@@ -102,6 +103,7 @@ pub fn model_constants() -> [f32; MODEL_CONSTANTS] {
         bounds::READOUT,
         bounds::INPUT,
         bounds::OUTPUT,
+        crate::rule::DECAY_PER_UNIT_LEAK,
     ]
 }
 
@@ -213,7 +215,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             w.u32(x as u32);
         }
         w.u64(c.seed);
-        for x in [c.lr, c.cl, c.tf] {
+        for x in [c.lr, c.cl, c.tf, c.rule] {
             w.u32(x);
         }
         for x in [
@@ -257,6 +259,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             }
         }
         for &x in self.readout.out.iter().take(n) {
+            w.f32(x);
+        }
+        for &x in self.input_sum.iter().take(n) {
             w.f32(x);
         }
         *crc = CRC32.checksum(body).to_le_bytes();
@@ -325,6 +330,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
         let lr = LrSetting::from_index(r.u32());
         let cl = ClSetting::from_index(r.u32());
         let tf = r.u32();
+        let rule = crate::rule::Rule(r.u32());
         let (Some(lr), Some(cl)) = (lr, cl) else {
             return Err(PersistError::Incompatible);
         };
@@ -341,6 +347,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
             recurrent_gain: r.f32(),
             input_gain: r.f32(),
             readout_init: r.f32(),
+            rule,
         };
         config.validate(M).map_err(|_| PersistError::Incompatible)?;
         for k in model_constants() {
@@ -435,6 +442,14 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Network<N,
                 }
             }
         }
+        for k in 0..n {
+            let x = r.checked(output_ok)?;
+            if let Some(net) = net.as_deref_mut() {
+                if let Some(s) = net.input_sum.get_mut(k) {
+                    *s = x;
+                }
+            }
+        }
         Ok(())
     }
 }
@@ -520,7 +535,7 @@ mod tests {
         let net: Small = learned(&cfg, 50, &mut rng);
         let mut buf = [0u8; Small::SAVE_MAX_SIZE + 8];
         assert_eq!(net.save(&mut buf), Ok(blob_size(24, 3)));
-        assert_eq!(blob_size(24, 3), 200 + 16 * 24 + 4 * 3 * 25);
+        assert_eq!(blob_size(24, 3), 208 + 16 * 24 + 4 * 3 * 26);
         assert!(
             buf[blob_size(24, 3)..].iter().all(|&b| b == 0),
             "wrote past the blob"
@@ -647,12 +662,14 @@ mod tests {
         check("input fan-out", &b[..len], PersistError::Incompatible);
         let b = edit(&|b| b[36] = 7, true);
         check("LR setting", &b[..len], PersistError::Incompatible);
+        let b = edit(&|b| b[50] = 0x40, true);
+        check("unknown rule bit", &b[..len], PersistError::Incompatible);
         let b = edit(
-            &|b| b[48..52].copy_from_slice(&f32::NAN.to_le_bytes()),
+            &|b| b[52..56].copy_from_slice(&f32::NAN.to_le_bytes()),
             true,
         );
         check("eta", &b[..len], PersistError::Incompatible);
-        let b = edit(&|b| b[76..80].copy_from_slice(&0.03f32.to_le_bytes()), true);
+        let b = edit(&|b| b[80..84].copy_from_slice(&0.03f32.to_le_bytes()), true);
         check("model constant", &b[..len], PersistError::Incompatible);
         // Valid CRC, inconsistent or out-of-bounds contents.
         let b = edit(
@@ -664,14 +681,20 @@ mod tests {
         check("length field", &short[..len - 4], PersistError::Corrupt);
         let b = edit(&|b| b[8..12].copy_from_slice(&3u32.to_le_bytes()), false);
         check("length below the prefix", &b[..len], PersistError::Corrupt);
-        let b = edit(&|b| b[148..152].copy_from_slice(&5i32.to_le_bytes()), true);
+        let b = edit(&|b| b[156..160].copy_from_slice(&5i32.to_le_bytes()), true);
         check("target", &b[..len], PersistError::Corrupt);
         let b = edit(
-            &|b| b[196..200].copy_from_slice(&f32::NAN.to_le_bytes()),
+            &|b| b[204..208].copy_from_slice(&f32::NAN.to_le_bytes()),
             true,
         );
         check("v", &b[..len], PersistError::Corrupt);
-        let last_w = len - 4 - 4 * 2 - 4;
+        let last_sum = len - 4 - 4;
+        let b = edit(
+            &|b| b[last_sum..last_sum + 4].copy_from_slice(&f32::NAN.to_le_bytes()),
+            true,
+        );
+        check("input sum", &b[..len], PersistError::Corrupt);
+        let last_w = len - 4 - 4 * 2 - 4 * 2 - 4;
         let b = edit(
             &|b| b[last_w..last_w + 4].copy_from_slice(&f32::INFINITY.to_le_bytes()),
             true,

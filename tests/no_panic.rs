@@ -8,7 +8,9 @@
 //! Needs `rustup target add thumbv7em-none-eabihf` and gcc-arm-none-eabi (scripts/setup.sh).
 #![cfg(not(miri))] // spawns processes
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::Command;
 
 const TARGET: &str = "thumbv7em-none-eabihf";
@@ -36,18 +38,9 @@ fn readelf(path: &Path) -> String {
 
 #[test]
 fn the_thumbv7em_image_links_no_panic_machinery() {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let target_dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("no-panic");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .args(["build", "-p", "alsm-capi", "--release", "--target", TARGET])
-        .arg("--target-dir")
-        .arg(&target_dir)
-        .current_dir(&root)
-        .status()
-        .expect("run cargo");
-    assert!(status.success(), "cargo build for {TARGET} failed");
-    let lib = target_dir.join(TARGET).join("release/libalsm.a");
+    let root = common::root();
+    let lib = common::build_staticlib(Some(TARGET));
+    let target_dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
     let elf = target_dir.join("no_panic.elf");
     let status = Command::new("arm-none-eabi-gcc")
         .args([

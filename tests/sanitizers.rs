@@ -3,32 +3,15 @@
 //! the sanitizers were linked by finding their runtime symbols (`__asan_init`,
 //! `__ubsan_handle_*`) in each binary.
 //!
-//! It builds its own libalsm.a (TOOLCHAIN pitfall 4: target/debug/libalsm.a is not what
-//! `cargo test` just built) with a nested `cargo build -p alsm-capi --release`.
+//! It builds its own libalsm.a (TOOLCHAIN pitfall 4) with `common::build_staticlib`, and
+//! compiles with `common::compile_c` (C99, -Wall -Wextra -Wpedantic -Werror) plus the
+//! sanitizer flags.
 #![cfg(not(miri))] // spawns processes
+
+mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Builds libalsm.a for the host in its own target directory and returns its path.
-fn build_capi(dir: &str) -> PathBuf {
-    let target_dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(dir);
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .args(["build", "-p", "alsm-capi", "--release", "--target-dir"])
-        .arg(&target_dir)
-        .current_dir(root())
-        .status()
-        .expect("run cargo");
-    assert!(status.success(), "cargo build -p alsm-capi failed");
-    let lib = target_dir.join("release/libalsm.a");
-    assert!(lib.exists(), "{} missing", lib.display());
-    lib
-}
 
 fn symbols(binary: &Path) -> String {
     let out = Command::new("readelf")
@@ -42,11 +25,10 @@ fn symbols(binary: &Path) -> String {
 
 #[test]
 fn c_examples_run_clean_under_asan_and_ubsan() {
-    let lib = build_capi("sanitizers");
+    let lib = common::build_staticlib(None);
     let out_dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("sanitizers-bin");
     std::fs::create_dir_all(&out_dir).unwrap();
-    let cc = std::env::var("CC").unwrap_or_else(|_| "gcc".into());
-    let mut sources: Vec<PathBuf> = std::fs::read_dir(root().join("c_examples/host"))
+    let mut sources: Vec<PathBuf> = std::fs::read_dir(common::root().join("c_examples/host"))
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "c"))
@@ -59,28 +41,18 @@ fn c_examples_run_clean_under_asan_and_ubsan() {
     for src in &sources {
         let name = src.file_stem().unwrap().to_string_lossy().into_owned();
         let bin = out_dir.join(format!("{name}-asan"));
-        let status = Command::new(&cc)
-            .args([
-                "-std=c11",
-                "-Wall",
-                "-Wextra",
-                "-Wpedantic",
-                "-Werror",
+        common::compile_c(
+            &[src.as_path()],
+            &lib,
+            &bin,
+            &[
                 "-g",
                 "-O1",
                 "-fno-omit-frame-pointer",
                 "-fsanitize=address,undefined",
                 "-fno-sanitize-recover=all",
-            ])
-            .arg("-I")
-            .arg(root().join("include"))
-            .arg(src)
-            .arg(&lib)
-            .args(["-Wl,--gc-sections", "-lm", "-o"])
-            .arg(&bin)
-            .status()
-            .expect("run the C compiler");
-        assert!(status.success(), "{name}: compile failed");
+            ],
+        );
         // The proof that the sanitizers are in the binary.
         let syms = symbols(&bin);
         assert!(

@@ -15,7 +15,7 @@
  * "reboots" and restores. Each restore must give exactly A or B, never anything else, and
  * the uninterrupted save must give B. Exit status 0 when that holds.
  *
- * Build: cc -std=c11 -Wall -Wextra -Wpedantic -Werror -Iinclude two_slot.c libalsm.a
+ * Build: cc -std=c99 -Wall -Wextra -Wpedantic -Werror -Iinclude two_slot.c libalsm.a
  *        -Wl,--gc-sections
  */
 #include "alsm.h"

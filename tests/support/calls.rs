@@ -140,20 +140,7 @@ pub fn run(data: &[u8]) -> Outcome {
         };
         let (code, allowed): (i32, &[i32]) = match op {
             0 => {
-                let mut c = alsm_config_t {
-                    n_objects: 0,
-                    lr_setting: 0,
-                    cl_setting: 0,
-                    tf: 0,
-                    seed: 0,
-                    eta: 0.0,
-                    charge_unit: 0.0,
-                    inhibitory_ratio: 0.0,
-                    spectral_radius: 0.0,
-                    recurrent_gain: 0.0,
-                    input_gain: 0.0,
-                    readout_init: 0.0,
-                };
+                let mut c = alsm_config_t::from(&alsm::Config::default());
                 assert_eq!(alsm_config_default(&mut c), ALSM_OK);
                 c.n_objects = b.int(0, 9) as u32;
                 c.seed = b.u8() as u64;
@@ -168,6 +155,7 @@ pub fn run(data: &[u8]) -> Outcome {
                     3 => c.input_gain = b.f32(),
                     4 => c.readout_init = b.f32(),
                     5 => c.spectral_radius = b.f32(),
+                    6 => c.rule = b.int(0, 40) as u32,
                     _ => {}
                 }
                 let cfg: *const alsm_config_t = if b.null() { core::ptr::null() } else { &c };

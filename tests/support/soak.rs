@@ -183,7 +183,9 @@ pub fn run<S: Subject>(
     report
 }
 
-/// Every LR x CL setting of Table I, `steps_each` steps each, objects 1..=8 in turn.
+/// Every LR x CL setting of Table I, `steps_each` steps each, objects 1..=8 in turn, and
+/// the learning-rule options (`rule::bits`) in turn: every combination of them, with the
+/// paper's rule (none) at every seventh setting.
 pub fn every_setting<S: Subject>(steps_each: u64, seed: u64, drive: Drive) -> Report {
     let mut total = Report::default();
     let mut i = 0u64;
@@ -194,6 +196,11 @@ pub fn every_setting<S: Subject>(steps_each: u64, seed: u64, drive: Drive) -> Re
                 seed: seed.wrapping_add(i),
                 lr,
                 cl,
+                rule: alsm::rule::Rule(if i.is_multiple_of(7) {
+                    0
+                } else {
+                    (i % 32) as u32
+                }),
                 ..Config::default()
             };
             let mut net = S::build(&config);
