@@ -48,7 +48,11 @@ fuzz_target!(|input: &[u8]| {
     let code = alsm_load(&mut *net, blob.as_ptr(), blob.len());
     assert!(DOCUMENTED.contains(&code), "undocumented code {code}");
     let verified = DefaultNetwork::verify(&blob);
-    assert_eq!(code == ALSM_OK, verified.is_ok(), "load {code}, verify {verified:?}");
+    assert_eq!(
+        code == ALSM_OK,
+        verified.is_ok(),
+        "load {code}, verify {verified:?}"
+    );
     if code != ALSM_OK {
         assert!(*net.as_bytes() == before, "code {code} changed the state");
         return;
@@ -58,8 +62,15 @@ fuzz_target!(|input: &[u8]| {
     // Saving again gives back the bytes that were loaded.
     let mut again = vec![0u8; ALSM_SAVE_MAX_SIZE];
     let mut written = 0;
-    assert_eq!(alsm_save(&*net, again.as_mut_ptr(), again.len(), &mut written), ALSM_OK);
-    assert_eq!(&again[..written], &blob[..written], "save after load differs");
+    assert_eq!(
+        alsm_save(&*net, again.as_mut_ptr(), again.len(), &mut written),
+        ALSM_OK
+    );
+    assert_eq!(
+        &again[..written],
+        &blob[..written],
+        "save after load differs"
+    );
     // And the restored network steps and learns within its bounds.
     let sto = [400.0f32; 8];
     for k in 0..200 {

@@ -19,7 +19,10 @@ fn main() {
         }
         let mut buf = vec![0u8; ALSM_SAVE_MAX_SIZE];
         let mut written = 0;
-        assert_eq!(alsm_save(&*net, buf.as_mut_ptr(), buf.len(), &mut written), ALSM_OK);
+        assert_eq!(
+            alsm_save(&*net, buf.as_mut_ptr(), buf.len(), &mut written),
+            ALSM_OK
+        );
         let mut f = std::fs::File::create(format!("{dir}/blob-{n}")).unwrap();
         f.write_all(&[mode]).unwrap();
         f.write_all(&buf[..written]).unwrap();
