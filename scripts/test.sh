@@ -20,4 +20,8 @@ for target in thumbv7em-none-eabihf thumbv6m-none-eabi; do
   cargo build --release --target "$target"
   cargo build --release --manifest-path capi/Cargo.toml --target "$target"
 done
+# ---- BEGIN trust (issue 5): miri, fuzzing, the 10^7-step soak ----
+bash scripts/trust.sh
+# ---- END trust ----
+
 echo "== all passed"

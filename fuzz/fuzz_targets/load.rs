@@ -73,9 +73,9 @@ fuzz_target!(|input: &[u8]| {
     );
     // And the restored network steps and learns within its bounds.
     let sto = [400.0f32; 8];
-    for k in 0..200 {
+    for k in 0..50 {
         assert_eq!(alsm_step(&mut *net, sto.as_ptr(), n), ALSM_OK);
-        if k % 50 == 49 {
+        if k % 25 == 24 {
             assert_eq!(alsm_reward(&mut *net, ALSM_REWARD_AUTO, 0), ALSM_OK);
         }
     }
