@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 echo "== miri (core and FFI unit tests, integration tests that spawn nothing)"
-cargo +nightly miri test --features soft-float
+cargo +nightly miri test --features soft-float --lib --tests
 
 echo "== fuzz: each target for ${FUZZ_SECONDS:-60} s"
 bash bench/fuzz.sh "${FUZZ_SECONDS:-60}"

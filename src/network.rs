@@ -554,6 +554,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // thousands of steps: far too long interpreted
     fn same_seed_same_run() {
         let run = || {
             let mut a = net(LrSetting::R3, ClSetting::L5, 3);
@@ -731,6 +732,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // 40,000 steps: far too long interpreted
     fn decay_leak_bounds_the_charge_of_a_fast_neuron() {
         let mut paper = with_rule(0, 2);
         let mut decay = with_rule(bits::DECAY_LEAK, 2);
