@@ -75,6 +75,9 @@ impl Tables<N, M, F, FI> for FlashTables {
     fn known_spectral_radius(&self, n_exc: usize) -> Option<f32> {
         (n_exc == DEFAULT_N_EXC).then_some(Self::DEFAULT_RAW_SPECTRAL_RADIUS)
     }
+    fn accepts_seed(seed: u64) -> bool {
+        seed == SEED
+    }
 }
 
 /// The aLSM of `Network<150, 8>` with its reservoir tables in flash; see the module docs.

@@ -17,9 +17,11 @@ use rand_xoshiro::Xoshiro128PlusPlus;
 /// Largest weight level: q / WEIGHT_LEVELS is the weight in [0, 1].
 pub const WEIGHT_LEVELS: f32 = 65535.0;
 /// Power iterations discarded before the spectral radius is measured.
-const POWER_BURN_IN: usize = 64;
+/// Under Miri, which interprets every instruction, a few iterations stand in for the 576:
+/// Miri checks memory safety, not the estimate (which tests/spectral.rs checks natively).
+const POWER_BURN_IN: usize = if cfg!(miri) { 2 } else { 64 };
 /// Power iterations over which the growth rate is averaged.
-const POWER_ITERATIONS: usize = 512;
+const POWER_ITERATIONS: usize = if cfg!(miri) { 4 } else { 512 };
 
 /// The four fixed tables of N neurons (F recurrent synapses each) and M input channels (FI
 /// synapses each), wherever they are stored: in the value ([`OwnedTables`], the default) or
@@ -46,6 +48,11 @@ pub trait Tables<const N: usize, const M: usize, const F: usize, const FI: usize
     /// power iteration (tables computed at build time); None otherwise.
     fn known_spectral_radius(&self, _n_exc: usize) -> Option<f32> {
         None
+    }
+    /// Whether `draw(seed)` can succeed, asked before anything is changed (e.g. by
+    /// `Network::verify` on a saved blob). True for any seed unless the tables are fixed.
+    fn accepts_seed(_seed: u64) -> bool {
+        true
     }
 }
 
