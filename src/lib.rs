@@ -17,7 +17,9 @@
 //! 5. [`ambiguity`] and [`schedule`]: Omega (eq. 5-6) of the inputs and outputs drives the
 //!    adaptive settings of Table I.
 //! 6. [`network`]: [`Network`] ties them together into `step`, `reward` and `predict`.
-//! 7. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code. It runs
+//! 7. [`persist`]: the learned state as a CRC-checked little-endian blob, for flash; and
+//!    [`invariant`], the bounds every reachable state stays in.
+//! 8. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code. It runs
 //!    [`flash::FlashNetwork`] (f32) or [`fixed::FixedNetwork`] (integer, for cores without an
 //!    FPU), both on the flash tables.
 //!
@@ -46,8 +48,10 @@ pub mod config;
 pub mod ffi;
 pub mod fixed;
 pub mod flash;
+pub mod invariant;
 pub mod network;
 pub mod neuron;
+pub mod persist;
 pub mod readout;
 pub mod reservoir;
 pub mod rule;
@@ -55,6 +59,7 @@ pub mod schedule;
 
 pub use config::Config;
 pub use network::{Network, Prediction, Stats};
+pub use persist::PersistError;
 pub use readout::Reward;
 pub use rule::Rule;
 pub use schedule::{ClSetting, LrSetting};

@@ -28,7 +28,7 @@ use nalgebra::{SMatrix, SVector};
 use rand_core::Rng;
 
 /// `target` value meaning "the correct object is unknown".
-const NO_TARGET: i32 = -1;
+pub(crate) const NO_TARGET: i32 = -1;
 
 /// The prediction and how clear it is.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -151,24 +151,24 @@ pub struct Network<
     const FI: usize = INPUT_FAN_OUT,
     T = OwnedTables<N, M, F, FI>,
 > {
-    reservoir: Reservoir<N, M, F, FI, T>,
-    neurons: Population<N>,
+    pub(crate) reservoir: Reservoir<N, M, F, FI, T>,
+    pub(crate) neurons: Population<N>,
     /// Integer recurrent drive for the next step (see `Reservoir::propagate`).
-    recurrent: [i32; N],
-    charges: [f32; N],
-    readout: Readout<N, M>,
-    stats: Stats,
-    config: Stored,
+    pub(crate) recurrent: [i32; N],
+    pub(crate) charges: [f32; N],
+    pub(crate) readout: Readout<N, M>,
+    pub(crate) stats: Stats,
+    pub(crate) config: Stored,
     /// The learning clock t: learning steps taken.
-    t: u32,
+    pub(crate) t: u32,
     /// The correct object, or NO_TARGET.
-    target: i32,
+    pub(crate) target: i32,
     /// The charge leak in force.
-    leak: f32,
-    omega_in: f32,
-    omega_out: f32,
+    pub(crate) leak: f32,
+    pub(crate) omega_in: f32,
+    pub(crate) omega_out: f32,
     /// STO summed since the last reward (used by `bits::REACH_AMBIGUITY`).
-    input_sum: [f32; M],
+    pub(crate) input_sum: [f32; M],
 }
 
 impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<N, M, F, FI>>
@@ -619,6 +619,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // thousands of steps: far too long interpreted
     fn same_seed_same_run() {
         let run = || {
             let mut a = net(LrSetting::R3, ClSetting::L5, 3);
@@ -815,6 +816,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // 40,000 steps: far too long interpreted
     fn decay_leak_bounds_the_charge_of_a_fast_neuron() {
         let mut paper = with_rule(0, 2);
         let mut decay = with_rule(bits::DECAY_LEAK, 2);
