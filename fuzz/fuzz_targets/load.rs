@@ -10,7 +10,7 @@
 #![no_main]
 
 use alsm::ffi::*;
-use alsm::DefaultNetwork;
+use alsm::flash::FlashNetwork;
 use crc::{Crc, CRC_32_ISO_HDLC};
 use libfuzzer_sys::fuzz_target;
 
@@ -47,7 +47,7 @@ fuzz_target!(|input: &[u8]| {
     let before = *net.as_bytes();
     let code = alsm_load(&mut *net, blob.as_ptr(), blob.len());
     assert!(DOCUMENTED.contains(&code), "undocumented code {code}");
-    let verified = DefaultNetwork::verify(&blob);
+    let verified = FlashNetwork::verify(&blob);
     assert_eq!(
         code == ALSM_OK,
         verified.is_ok(),
