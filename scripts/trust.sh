@@ -5,13 +5,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# Miri interprets every step; the integration tests take hours under it, so CI runs the core
-# and FFI unit tests only (--lib). MIRI_ALL=1 adds the integration tests.
-echo "== miri (core and FFI unit tests)"
+# Miri interprets every step, so a test that runs thousands of network steps takes hours
+# under it. CI runs the unit tests of the FFI module (the only unsafe code) and of the
+# equation modules; tests marked #[cfg_attr(miri, ignore)] are the long behavioural ones,
+# which run natively in `cargo test`. MIRI_ALL=1 runs every unit and integration test.
+echo "== miri (FFI and equation unit tests)"
 if [ "${MIRI_ALL:-0}" = 1 ]; then
   cargo +nightly miri test --features soft-float --lib --tests
 else
-  cargo +nightly miri test --features soft-float --lib
+  cargo +nightly miri test --features soft-float --lib -- \
+    ffi:: ambiguity:: charge:: schedule:: readout:: rule::
 fi
 
 echo "== fuzz: each target for ${FUZZ_SECONDS:-60} s"

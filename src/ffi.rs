@@ -1002,6 +1002,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // thousands of steps per rule: far too long interpreted
     fn rule_options_are_accepted_and_change_the_run() {
         for arithmetic in [ALSM_ARITHMETIC_F32, ALSM_ARITHMETIC_FIXED] {
             let paper = run_c(0, arithmetic);
@@ -1018,6 +1019,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // thousands of steps per rule: far too long interpreted
     fn f32_rule_options_are_the_rust_network_bit_for_bit() {
         for rule in RULES.into_iter().chain([rule::bits::ALL]) {
             let mut c = cfg(3);
