@@ -13,7 +13,7 @@ echo "== miri (FFI and equation unit tests)"
 if [ "${MIRI_ALL:-0}" = 1 ]; then
   cargo +nightly miri test --features soft-float --lib --tests
 else
-  cargo +nightly miri test --features soft-float --lib -- \
+  cargo +nightly miri test -p alsm --features soft-float --lib -- \
     ffi:: ambiguity:: charge:: schedule:: readout:: rule::
 fi
 
