@@ -17,7 +17,7 @@ cargo test --workspace
 
 echo "== Cortex-M builds (the rlib, and libalsm.a)"
 for target in thumbv7em-none-eabihf thumbv6m-none-eabi; do
-  cargo build --release --target "$target"
+  cargo build --release -p alsm --target "$target"
   cargo build --release --manifest-path capi/Cargo.toml --target "$target"
 done
 # ---- BEGIN trust (issue 5): miri, fuzzing, the 10^7-step soak ----
