@@ -47,7 +47,7 @@ pub fn update_all(charges: &mut [f32], spiked: &[f32], charge_unit: f32, leak: f
 
 /// `x` if it is strictly greater than the running maximum `m`, else `m` (one `maxps`).
 #[inline(always)]
-fn greater(x: f32, m: f32) -> f32 {
+pub(crate) fn greater(x: f32, m: f32) -> f32 {
     if x > m {
         x
     } else {

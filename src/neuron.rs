@@ -44,11 +44,12 @@ impl<const N: usize> Population<N> {
     /// `spiked[i]` for each neuron that fired (0.0 otherwise) and calls `on_spike(i)` for
     /// each, in index order.
     ///
-    /// The neurons are processed in blocks of `LANES`: each lane of a block does exactly the
-    /// scalar arithmetic of [`izhikevich`], in the same order, and the neuron type is chosen
-    /// per lane with a select, so the compiler turns a block into vector instructions of
-    /// whatever width the target has. IEEE-754 add, multiply, compare and select are exact
-    /// per lane, so the results are bit-identical to the scalar loop on every target.
+    /// The neurons are processed in blocks of `LANES` (see [`advance_block`]): each lane of a
+    /// block does exactly the scalar arithmetic of [`izhikevich`], in the same order, so the
+    /// compiler turns a block into vector instructions of whatever width the target has.
+    /// IEEE-754 add, multiply, compare and select are exact per lane, so the results are
+    /// bit-identical to the scalar loop on every target. `Network::step` runs the same
+    /// blocks, fused with the charge update.
     pub fn step(
         &mut self,
         current: &[f32; N],
@@ -58,7 +59,6 @@ impl<const N: usize> Population<N> {
         spiked: &mut [f32; N],
         mut on_spike: impl FnMut(usize),
     ) {
-        let n_exc = n_exc.min(N);
         let (v_blocks, v_rest) = self.v.as_chunks_mut::<LANES>();
         let (u_blocks, u_rest) = self.u.as_chunks_mut::<LANES>();
         let (i_blocks, i_rest) = current.as_chunks::<LANES>();
@@ -70,31 +70,21 @@ impl<const N: usize> Population<N> {
             .zip(s_blocks);
         for (k, (((v, u), i), s)) in blocks.enumerate() {
             let base = k * LANES;
-            // A block is all excitatory, all inhibitory, or (once) the boundary between them:
-            // the first two run with their parameters broadcast, the last selects per lane.
-            let mut mask = if base + LANES <= n_exc {
-                block(v, u, i, s, |_| *exc)
-            } else if base >= n_exc {
-                block(v, u, i, s, |_| *inh)
-            } else {
-                block(v, u, i, s, |l| params(base + l < n_exc, exc, inh))
-            };
+            let mut mask = advance_block(v, u, i, s, base, n_exc, exc, inh);
             // Spikes are rare (a few per step): visit only the lanes that fired.
             while mask != 0 {
                 on_spike(base + mask.trailing_zeros() as usize);
                 mask &= mask - 1;
             }
         }
-        let base = N - v_rest.len();
-        let rest = v_rest.iter_mut().zip(u_rest).zip(i_rest).zip(s_rest);
-        for (l, (((v, u), &i), s)) in rest.enumerate() {
-            let p = params(base + l < n_exc, exc, inh);
-            let (fired, nv, nu) = izhikevich(*v, *u, i, &p);
-            *v = nv;
-            *u = nu;
-            *s = if fired { 1.0 } else { 0.0 };
-            if fired {
-                on_spike(base + l);
+        if !v_rest.is_empty() {
+            let base = N - v_rest.len();
+            let mut s = [0.0f32; LANES];
+            let mut mask = advance_partial(v_rest, u_rest, i_rest, &mut s, base, n_exc, exc, inh);
+            s_rest.copy_from_slice(&s[..s_rest.len()]);
+            while mask != 0 {
+                on_spike(base + mask.trailing_zeros() as usize);
+                mask &= mask - 1;
             }
         }
     }
@@ -102,7 +92,61 @@ impl<const N: usize> Population<N> {
 
 /// Neurons per block of [`Population::step`]: 8 f32 lanes fill a 256-bit vector, two
 /// 128-bit ones, or a quarter of a 512-bit one; on a scalar FPU it is just an unrolled loop.
-const LANES: usize = 8;
+pub(crate) const LANES: usize = 8;
+
+/// Advances the block of neurons `base..base + LANES` (excitatory below `n_exc`) by one
+/// step; writes 1.0 or 0.0 into `s` and returns the lanes that fired as a bit mask.
+/// A block is all excitatory, all inhibitory, or (once) the boundary between them: the
+/// first two run with their parameters broadcast, the last selects per lane.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn advance_block(
+    v: &mut [f32; LANES],
+    u: &mut [f32; LANES],
+    i: &[f32; LANES],
+    s: &mut [f32; LANES],
+    base: usize,
+    n_exc: usize,
+    exc: &NeuronParams,
+    inh: &NeuronParams,
+) -> u32 {
+    if base + LANES <= n_exc {
+        block(v, u, i, s, |_| *exc)
+    } else if base >= n_exc {
+        block(v, u, i, s, |_| *inh)
+    } else {
+        block(v, u, i, s, |l| params(base + l < n_exc, exc, inh))
+    }
+}
+
+/// [`advance_block`] for the last, short block of `v.len() < LANES` neurons (the same
+/// length as `u` and `i`): the neurons are copied into a full block whose other lanes hold
+/// a neuron at rest, advanced together, and copied back. Every lane is independent, so the
+/// padding changes nothing; its spikes are masked off. `s[..v.len()]` receives the spikes.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn advance_partial(
+    v: &mut [f32],
+    u: &mut [f32],
+    i: &[f32],
+    s: &mut [f32; LANES],
+    base: usize,
+    n_exc: usize,
+    exc: &NeuronParams,
+    inh: &NeuronParams,
+) -> u32 {
+    let len = v.len().min(u.len()).min(i.len()).min(LANES);
+    let mut vb = [V_REST; LANES];
+    let mut ub = [0.0f32; LANES];
+    let mut ib = [0.0f32; LANES];
+    vb[..len].copy_from_slice(&v[..len]);
+    ub[..len].copy_from_slice(&u[..len]);
+    ib[..len].copy_from_slice(&i[..len]);
+    let mask = advance_block(&mut vb, &mut ub, &ib, s, base, n_exc, exc, inh);
+    v[..len].copy_from_slice(&vb[..len]);
+    u[..len].copy_from_slice(&ub[..len]);
+    mask & ((1u32 << len) - 1)
+}
 
 /// One block of [`Population::step`], lane by lane; `param(l)` gives lane l's parameters.
 /// Returns the lanes that fired as a bit mask.

@@ -51,11 +51,22 @@ impl<const N: usize, const M: usize> Readout<N, M> {
     /// Eq. 8 for one step: OUT += W_o * spikes, over the neurons that fired (index order).
     pub fn accumulate(&mut self, fired: &[u16]) {
         for &j in fired {
-            let j = j as usize;
-            if j < N {
-                self.out += self.weights.column(j);
-            }
+            self.add(j as usize);
         }
+        self.saturate();
+    }
+
+    /// OUT += W_o column j (ignored when j >= N): one spike of eq. 8.
+    #[inline]
+    pub(crate) fn add(&mut self, j: usize) {
+        if j < N {
+            self.out += self.weights.column(j);
+        }
+    }
+
+    /// Clamps OUT to +-`bounds::OUTPUT`, as `accumulate` does after its spikes.
+    #[inline]
+    pub(crate) fn saturate(&mut self) {
         self.out
             .iter_mut()
             .for_each(|o| *o = o.clamp(-bounds::OUTPUT, bounds::OUTPUT));

@@ -314,21 +314,28 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     pub fn propagate(&self, fired: &[u16], acc: &mut [i32; N]) {
         acc.fill(0);
         for &j in fired {
-            let j = j as usize;
-            let (Some(targets), Some(weights)) =
-                (self.tables.targets().get(j), self.tables.weights().get(j))
-            else {
-                continue;
-            };
-            let excitatory = self.is_excitatory(j);
-            for (&t, &q) in targets.iter().zip(weights) {
-                if let Some(a) = acc.get_mut(t as usize) {
-                    *a = if excitatory {
-                        *a + q as i32
-                    } else {
-                        *a - q as i32
-                    };
-                }
+            self.push(j as usize, acc);
+        }
+    }
+
+    /// Adds neuron j's spike to the integer drive `acc`: +-q at each of its targets (an index
+    /// out of range is ignored). Integer sums do not depend on the order of the spikes; they
+    /// wrap (as release builds always did) rather than panic, which no size reaches.
+    #[inline]
+    pub(crate) fn push(&self, j: usize, acc: &mut [i32; N]) {
+        let (Some(targets), Some(weights)) =
+            (self.tables.targets().get(j), self.tables.weights().get(j))
+        else {
+            return;
+        };
+        let excitatory = self.is_excitatory(j);
+        for (&t, &q) in targets.iter().zip(weights) {
+            if let Some(a) = acc.get_mut(t as usize) {
+                *a = if excitatory {
+                    a.wrapping_add(q as i32)
+                } else {
+                    a.wrapping_sub(q as i32)
+                };
             }
         }
     }
@@ -341,16 +348,44 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// synapses are formed together first (a vector conversion and multiply); the
     /// additions, the only place where order matters, stay in that order.
     pub fn currents(&self, acc: &[i32; N], sto: &[f32], current: &mut [f32; N]) {
-        const RUN: usize = 8;
         for (c, &a) in current.iter_mut().zip(acc) {
             *c = a as f32 * self.recurrent_scale;
         }
+        self.add_inputs(sto, current, false);
+    }
+
+    /// [`currents`](Self::currents) for the step itself: it also clears `acc` for the next
+    /// step's drive (in the same pass), and it skips the input channels whose current per
+    /// weight level is zero. Skipping them is exact for the step: every product of such a
+    /// channel is a zero, and adding a zero to a current changes nothing but, possibly, the
+    /// sign of a zero current (-0 + +0 = +0). The sign of a zero current is never seen:
+    /// `neuron::izhikevich` only adds the current to X = ((0.04 v + 5) v + 140) - u, and X is
+    /// never -0 (w + 140 is never -0, so neither is (w + 140) - u), so X + (+0) and X + (-0)
+    /// are the same value, bit for bit, whatever X is. During rest and for objects out of
+    /// sight STO is exactly zero, so most channels are skipped most of the time.
+    pub(crate) fn take_currents(&self, acc: &mut [i32; N], sto: &[f32], current: &mut [f32; N]) {
+        for (c, a) in current.iter_mut().zip(acc.iter_mut()) {
+            *c = *a as f32 * self.recurrent_scale;
+            *a = 0;
+        }
+        self.add_inputs(sto, current, true);
+    }
+
+    /// Adds each input channel's synaptic currents to `current`, in channel and synapse
+    /// order; with `skip_zero`, channels whose current per level is +-0 are skipped (see
+    /// `take_currents`).
+    #[inline(always)]
+    fn add_inputs(&self, sto: &[f32], current: &mut [f32; N], skip_zero: bool) {
+        const RUN: usize = 8;
         for ((&s, targets), weights) in sto
             .iter()
             .zip(self.tables.input_targets())
             .zip(self.tables.input_weights())
         {
             let per_level = s * self.input_scale;
+            if skip_zero && per_level == 0.0 {
+                continue;
+            }
             let (t_runs, t_rest) = targets.as_chunks::<RUN>();
             let (q_runs, q_rest) = weights.as_chunks::<RUN>();
             for (t, q) in t_runs.iter().zip(q_runs) {
