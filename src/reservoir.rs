@@ -376,7 +376,6 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// `take_currents`).
     #[inline(always)]
     fn add_inputs(&self, sto: &[f32], current: &mut [f32; N], skip_zero: bool) {
-        const RUN: usize = 8;
         for ((&s, targets), weights) in sto
             .iter()
             .zip(self.tables.input_targets())
@@ -386,19 +385,15 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
             if skip_zero && per_level == 0.0 {
                 continue;
             }
-            let (t_runs, t_rest) = targets.as_chunks::<RUN>();
-            let (q_runs, q_rest) = weights.as_chunks::<RUN>();
-            for (t, q) in t_runs.iter().zip(q_runs) {
-                let add: [f32; RUN] = core::array::from_fn(|k| q[k] as f32 * per_level);
-                for (&t, &x) in t.iter().zip(&add) {
-                    if let Some(c) = current.get_mut(t as usize) {
-                        *c += x;
-                    }
-                }
+            // The products first, all together (a vector conversion and multiply), then
+            // the additions, one by one in synapse order.
+            let mut add = [0.0f32; FI];
+            for (x, &q) in add.iter_mut().zip(weights) {
+                *x = q as f32 * per_level;
             }
-            for (&t, &q) in t_rest.iter().zip(q_rest) {
+            for (&t, &x) in targets.iter().zip(&add) {
                 if let Some(c) = current.get_mut(t as usize) {
-                    *c += q as f32 * per_level;
+                    *c += x;
                 }
             }
         }
