@@ -352,7 +352,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     #[inline(always)]
     fn advance(&mut self, current: &[f32; N], charge: impl Fn(f32, f32) -> f32) -> (f32, u32) {
         use crate::charge::greater;
-        use crate::neuron::{advance_block, advance_partial, LANES};
+        use crate::neuron::{settle_block, settle_partial, LANES};
         let Network {
             reservoir,
             neurons,
@@ -363,6 +363,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         } = self;
         let n_exc = reservoir.n_exc as usize;
         let (exc, inh) = (&EXCITATORY, &INHIBITORY);
+        neurons.integrate(current);
         let mut spikes = 0u32;
         let mut on_spikes = |base: usize, mut mask: u32| {
             spikes += mask.count_ones();
@@ -376,17 +377,12 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         let mut peaks = [0.0f32; LANES];
         let (v_blocks, v_rest) = neurons.v.as_chunks_mut::<LANES>();
         let (u_blocks, u_rest) = neurons.u.as_chunks_mut::<LANES>();
-        let (i_blocks, i_rest) = current.as_chunks::<LANES>();
         let (c_blocks, c_rest) = charges.as_chunks_mut::<LANES>();
-        let blocks = v_blocks
-            .iter_mut()
-            .zip(u_blocks)
-            .zip(i_blocks)
-            .zip(c_blocks);
-        for (k, (((v, u), i), c)) in blocks.enumerate() {
+        let blocks = v_blocks.iter_mut().zip(u_blocks).zip(c_blocks);
+        for (k, ((v, u), c)) in blocks.enumerate() {
             let base = k * LANES;
             let mut s = [0.0f32; LANES];
-            let mask = advance_block(v, u, i, &mut s, base, n_exc, exc, inh);
+            let mask = settle_block(v, u, &mut s, base, n_exc, exc, inh);
             for l in 0..LANES {
                 c[l] = charge(c[l], s[l]);
                 peaks[l] = greater(c[l], peaks[l]);
@@ -399,7 +395,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         if !v_rest.is_empty() {
             let base = N - v_rest.len();
             let mut s = [0.0f32; LANES];
-            let mask = advance_partial(v_rest, u_rest, i_rest, &mut s, base, n_exc, exc, inh);
+            let mask = settle_partial(v_rest, u_rest, &mut s, base, n_exc, exc, inh);
             for (c, &s) in c_rest.iter_mut().zip(&s) {
                 *c = charge(*c, s);
                 peak = greater(*c, peak);

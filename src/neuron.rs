@@ -59,18 +59,14 @@ impl<const N: usize> Population<N> {
         spiked: &mut [f32; N],
         mut on_spike: impl FnMut(usize),
     ) {
+        self.integrate(current);
         let (v_blocks, v_rest) = self.v.as_chunks_mut::<LANES>();
         let (u_blocks, u_rest) = self.u.as_chunks_mut::<LANES>();
-        let (i_blocks, i_rest) = current.as_chunks::<LANES>();
         let (s_blocks, s_rest) = spiked.as_chunks_mut::<LANES>();
-        let blocks = v_blocks
-            .iter_mut()
-            .zip(u_blocks)
-            .zip(i_blocks)
-            .zip(s_blocks);
-        for (k, (((v, u), i), s)) in blocks.enumerate() {
+        let blocks = v_blocks.iter_mut().zip(u_blocks).zip(s_blocks);
+        for (k, ((v, u), s)) in blocks.enumerate() {
             let base = k * LANES;
-            let mut mask = advance_block(v, u, i, s, base, n_exc, exc, inh);
+            let mut mask = settle_block(v, u, s, base, n_exc, exc, inh);
             // Spikes are rare (a few per step): visit only the lanes that fired.
             while mask != 0 {
                 on_spike(base + mask.trailing_zeros() as usize);
@@ -80,12 +76,28 @@ impl<const N: usize> Population<N> {
         if !v_rest.is_empty() {
             let base = N - v_rest.len();
             let mut s = [0.0f32; LANES];
-            let mut mask = advance_partial(v_rest, u_rest, i_rest, &mut s, base, n_exc, exc, inh);
+            let mut mask = settle_partial(v_rest, u_rest, &mut s, base, n_exc, exc, inh);
             s_rest.copy_from_slice(&s[..s_rest.len()]);
             while mask != 0 {
                 on_spike(base + mask.trailing_zeros() as usize);
                 mask &= mask - 1;
             }
+        }
+    }
+
+    /// The first pass of a step: v of every neuron integrated over the step with its input
+    /// current ([`integrate`]), in place. The second pass ([`settle_block`]) finishes the
+    /// step from this v.
+    ///
+    /// Integration is a long chain of dependent operations that does not depend on the
+    /// neuron type, so it runs as a loop of its own: the loop is short, and the processor
+    /// keeps many neurons' chains in flight at once. (Fused with the rest of the step, the
+    /// waiting instructions of the second part filled the scheduler and the step ran at the
+    /// latency of a few chains at a time.)
+    #[inline(always)]
+    pub(crate) fn integrate(&mut self, current: &[f32; N]) {
+        for ((v, &u), &i) in self.v.iter_mut().zip(&self.u).zip(current) {
+            *v = integrate(*v, u, i);
         }
     }
 }
@@ -94,16 +106,15 @@ impl<const N: usize> Population<N> {
 /// 128-bit ones, or a quarter of a 512-bit one; on a scalar FPU it is just an unrolled loop.
 pub(crate) const LANES: usize = 8;
 
-/// Advances the block of neurons `base..base + LANES` (excitatory below `n_exc`) by one
-/// step; writes 1.0 or 0.0 into `s` and returns the lanes that fired as a bit mask.
-/// A block is all excitatory, all inhibitory, or (once) the boundary between them: the
-/// first two run with their parameters broadcast, the last selects per lane.
+/// Finishes the step of the neurons `base..base + LANES` (excitatory below `n_exc`), whose
+/// v has been integrated ([`Population::integrate`]); writes 1.0 or 0.0 into `s` and
+/// returns the lanes that fired as a bit mask. A block is all excitatory, all inhibitory,
+/// or (once) the boundary between them: the first two run with their parameters
+/// broadcast, the last selects per lane.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn advance_block(
+pub(crate) fn settle_block(
     v: &mut [f32; LANES],
     u: &mut [f32; LANES],
-    i: &[f32; LANES],
     s: &mut [f32; LANES],
     base: usize,
     n_exc: usize,
@@ -111,56 +122,50 @@ pub(crate) fn advance_block(
     inh: &NeuronParams,
 ) -> u32 {
     if base + LANES <= n_exc {
-        block(v, u, i, s, |_| *exc)
+        block(v, u, s, |_| *exc)
     } else if base >= n_exc {
-        block(v, u, i, s, |_| *inh)
+        block(v, u, s, |_| *inh)
     } else {
-        block(v, u, i, s, |l| params(base + l < n_exc, exc, inh))
+        block(v, u, s, |l| params(base + l < n_exc, exc, inh))
     }
 }
 
-/// [`advance_block`] for the last, short block of `v.len() < LANES` neurons (the same
-/// length as `u` and `i`): the neurons are copied into a full block whose other lanes hold
-/// a neuron at rest, advanced together, and copied back. Every lane is independent, so the
-/// padding changes nothing; its spikes are masked off. `s[..v.len()]` receives the spikes.
+/// [`settle_block`] for the last, short block of `v.len() < LANES` neurons (`u` has the
+/// same length): the neurons are copied into a full block whose other lanes hold a neuron
+/// at rest, finished together, and copied back. Every lane is independent, so the padding
+/// changes nothing; its spikes are masked off. `s[..v.len()]` receives the spikes.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn advance_partial(
+pub(crate) fn settle_partial(
     v: &mut [f32],
     u: &mut [f32],
-    i: &[f32],
     s: &mut [f32; LANES],
     base: usize,
     n_exc: usize,
     exc: &NeuronParams,
     inh: &NeuronParams,
 ) -> u32 {
-    let len = v.len().min(u.len()).min(i.len()).min(LANES);
+    let len = v.len().min(u.len()).min(LANES);
     let mut vb = [V_REST; LANES];
     let mut ub = [0.0f32; LANES];
-    let mut ib = [0.0f32; LANES];
     vb[..len].copy_from_slice(&v[..len]);
     ub[..len].copy_from_slice(&u[..len]);
-    ib[..len].copy_from_slice(&i[..len]);
-    let mask = advance_block(&mut vb, &mut ub, &ib, s, base, n_exc, exc, inh);
+    let mask = settle_block(&mut vb, &mut ub, s, base, n_exc, exc, inh);
     v[..len].copy_from_slice(&vb[..len]);
     u[..len].copy_from_slice(&ub[..len]);
     mask & ((1u32 << len) - 1)
 }
 
-/// One block of [`Population::step`], lane by lane; `param(l)` gives lane l's parameters.
-/// Returns the lanes that fired as a bit mask.
+/// One block of [`settle_block`], lane by lane; `param(l)` gives lane l's parameters.
 #[inline(always)]
 fn block(
     v: &mut [f32; LANES],
     u: &mut [f32; LANES],
-    i: &[f32; LANES],
     s: &mut [f32; LANES],
     param: impl Fn(usize) -> NeuronParams,
 ) -> u32 {
     let mut mask = 0u32;
     for l in 0..LANES {
-        let (fired, nv, nu) = izhikevich(v[l], u[l], i[l], &param(l));
+        let (fired, nv, nu) = settle(v[l], u[l], &param(l));
         v[l] = nv;
         u[l] = nu;
         s[l] = if fired { 1.0 } else { 0.0 };
@@ -180,13 +185,28 @@ fn params(excitatory: bool, exc: &NeuronParams, inh: &NeuronParams) -> NeuronPar
     }
 }
 
-/// One step of one neuron: returns (fired, v, u).
+/// One step of one neuron: returns (fired, v, u). It is [`integrate`] then [`settle`],
+/// the two passes of [`Population::step`].
 #[inline(always)]
 pub fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (bool, f32, f32) {
+    settle(integrate(v, u, current), u, p)
+}
+
+/// The first part of [`izhikevich`]: v after the two half-steps with the clamped current.
+#[inline(always)]
+pub fn integrate(v: f32, u: f32, current: f32) -> f32 {
     let i = current.clamp(-bounds::CURRENT, bounds::CURRENT);
     let mut v = v;
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
+    v
+}
+
+/// The rest of [`izhikevich`] from the integrated `v` and the `u` of the step's start:
+/// u's update, the spike and its reset, and the saturation bounds. Returns (fired, v, u).
+#[inline(always)]
+pub fn settle(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
+    let mut v = v;
     let mut u = u + p.a * (p.b * v - u);
     let fired = v >= V_PEAK;
     if fired {
