@@ -322,89 +322,42 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         let mut current = [0.0f32; N];
         self.reservoir
             .take_currents(&mut self.recurrent, input, &mut current);
-        // OUT leaks before this step's spikes are added (eq. 8 as a leaky sum).
+
+        let mut spiked = [0.0f32; N];
+        let n_exc = self.reservoir.n_exc as usize;
+        self.neurons
+            .advance(&current, n_exc, &EXCITATORY, &INHIBITORY, &mut spiked);
+
+        let (unit, leak) = (self.config.charge_unit, self.leak);
+        let peak = if self.rule().has(bits::DECAY_LEAK) {
+            let mut peak = 0.0f32;
+            for (c, &sp) in self.charges.iter_mut().zip(&spiked) {
+                *c = rule::decay_update(*c, sp, unit, leak);
+                peak = peak.max(*c);
+            }
+            peak
+        } else {
+            crate::charge::update_all(&mut self.charges, &spiked, unit, leak)
+        };
         if self.rule().has(bits::LEAKY_OUTPUT) {
             self.readout.decay(1.0 - rule::OUTPUT_DECAY);
         }
-        let (unit, leak) = (self.config.charge_unit, self.leak);
-        let (peak, spikes) = if self.rule().has(bits::DECAY_LEAK) {
-            self.advance(&current, |c, s| rule::decay_update(c, s, unit, leak))
-        } else {
-            self.advance(&current, |c, s| crate::charge::update(c, s, unit, leak))
-        };
+        // Eq. 8 and the push, spike by spike in index order (as `Readout::accumulate` and
+        // `Reservoir::propagate` would over the list of the neurons that fired).
+        let mut spikes = 0u64;
+        let (readout, reservoir, recurrent) =
+            (&mut self.readout, &self.reservoir, &mut self.recurrent);
+        crate::neuron::for_each_spike(&spiked, |j| {
+            readout.add(j);
+            reservoir.push(j, recurrent);
+            spikes += 1;
+        });
         self.readout.saturate();
 
         self.stats.steps = self.stats.steps.wrapping_add(1);
-        self.stats.spikes = self.stats.spikes.wrapping_add(spikes as u64);
+        self.stats.spikes = self.stats.spikes.wrapping_add(spikes);
         self.stats.peak_charge = self.stats.peak_charge.max(peak);
         Ok(())
-    }
-
-    /// Steps 3-6 of a step in one pass over blocks of `LANES` neurons, so that each
-    /// neuron's data is touched once: the Izhikevich update of the block
-    /// (`neuron::advance_block`), its charge update (`charge(charge, spiked)`, eq. 1 or the
-    /// `DECAY_LEAK` rule) and its running peak, then, for each neuron of the block that
-    /// fired, in index order, its W_o column into OUT (eq. 8) and its fan-out into the next
-    /// step's integer drive. Every value is computed by exactly the operations of the
-    /// separate passes, in the same order: OUT receives the columns in index order as
-    /// before, the integer drive does not depend on the order, and the peak is the same
-    /// value in any grouping (`charge::update_all`). Returns (peak charge, spikes).
-    #[inline(always)]
-    fn advance(&mut self, current: &[f32; N], charge: impl Fn(f32, f32) -> f32) -> (f32, u32) {
-        use crate::charge::greater;
-        use crate::neuron::{settle_block, settle_partial, LANES};
-        let Network {
-            reservoir,
-            neurons,
-            recurrent,
-            charges,
-            readout,
-            ..
-        } = self;
-        let n_exc = reservoir.n_exc as usize;
-        let (exc, inh) = (&EXCITATORY, &INHIBITORY);
-        neurons.integrate(current);
-        let mut spikes = 0u32;
-        let mut on_spikes = |base: usize, mut mask: u32| {
-            spikes += mask.count_ones();
-            while mask != 0 {
-                let j = base + mask.trailing_zeros() as usize;
-                readout.add(j);
-                reservoir.push(j, recurrent);
-                mask &= mask - 1;
-            }
-        };
-        let mut peaks = [0.0f32; LANES];
-        let (v_blocks, v_rest) = neurons.v.as_chunks_mut::<LANES>();
-        let (u_blocks, u_rest) = neurons.u.as_chunks_mut::<LANES>();
-        let (c_blocks, c_rest) = charges.as_chunks_mut::<LANES>();
-        let blocks = v_blocks.iter_mut().zip(u_blocks).zip(c_blocks);
-        for (k, ((v, u), c)) in blocks.enumerate() {
-            let base = k * LANES;
-            let mut s = [0.0f32; LANES];
-            let mask = settle_block(v, u, &mut s, base, n_exc, exc, inh);
-            for l in 0..LANES {
-                c[l] = charge(c[l], s[l]);
-                peaks[l] = greater(c[l], peaks[l]);
-            }
-            if mask != 0 {
-                on_spikes(base, mask);
-            }
-        }
-        let mut peak = 0.0f32;
-        if !v_rest.is_empty() {
-            let base = N - v_rest.len();
-            let mut s = [0.0f32; LANES];
-            let mask = settle_partial(v_rest, u_rest, &mut s, base, n_exc, exc, inh);
-            for (c, &s) in c_rest.iter_mut().zip(&s) {
-                *c = charge(*c, s);
-                peak = greater(*c, peak);
-            }
-            if mask != 0 {
-                on_spikes(base, mask);
-            }
-        }
-        (peaks.iter().fold(peak, |p, &x| greater(x, p)), spikes)
     }
 
     /// The reward kind the automatic end-of-reach reward would apply for `correct`: AllNeg if

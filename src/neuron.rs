@@ -43,13 +43,6 @@ impl<const N: usize> Population<N> {
     /// Advances every neuron by one step with input currents `current`. Writes 1.0 into
     /// `spiked[i]` for each neuron that fired (0.0 otherwise) and calls `on_spike(i)` for
     /// each, in index order.
-    ///
-    /// The neurons are processed in blocks of `LANES` (see [`advance_block`]): each lane of a
-    /// block does exactly the scalar arithmetic of [`izhikevich`], in the same order, so the
-    /// compiler turns a block into vector instructions of whatever width the target has.
-    /// IEEE-754 add, multiply, compare and select are exact per lane, so the results are
-    /// bit-identical to the scalar loop on every target. `Network::step` runs the same
-    /// blocks, fused with the charge update.
     pub fn step(
         &mut self,
         current: &[f32; N],
@@ -57,136 +50,82 @@ impl<const N: usize> Population<N> {
         exc: &NeuronParams,
         inh: &NeuronParams,
         spiked: &mut [f32; N],
-        mut on_spike: impl FnMut(usize),
+        on_spike: impl FnMut(usize),
     ) {
-        self.integrate(current);
-        let (v_blocks, v_rest) = self.v.as_chunks_mut::<LANES>();
-        let (u_blocks, u_rest) = self.u.as_chunks_mut::<LANES>();
-        let (s_blocks, s_rest) = spiked.as_chunks_mut::<LANES>();
-        let blocks = v_blocks.iter_mut().zip(u_blocks).zip(s_blocks);
-        for (k, ((v, u), s)) in blocks.enumerate() {
-            let base = k * LANES;
-            let mut mask = settle_block(v, u, s, base, n_exc, exc, inh);
-            // Spikes are rare (a few per step): visit only the lanes that fired.
-            while mask != 0 {
-                on_spike(base + mask.trailing_zeros() as usize);
-                mask &= mask - 1;
-            }
-        }
-        if !v_rest.is_empty() {
-            let base = N - v_rest.len();
-            let mut s = [0.0f32; LANES];
-            let mut mask = settle_partial(v_rest, u_rest, &mut s, base, n_exc, exc, inh);
-            s_rest.copy_from_slice(&s[..s_rest.len()]);
-            while mask != 0 {
-                on_spike(base + mask.trailing_zeros() as usize);
-                mask &= mask - 1;
-            }
-        }
+        self.advance(current, n_exc, exc, inh, spiked);
+        for_each_spike(spiked, on_spike);
     }
 
-    /// The first pass of a step: v of every neuron integrated over the step with its input
-    /// current ([`integrate`]), in place. The second pass ([`settle_block`]) finishes the
-    /// step from this v.
+    /// [`step`](Self::step) without the callback, in two passes of plain loops over the
+    /// arrays, each of which the compiler vectorises for whatever width the target has:
+    /// 1. [`integrate`] for every neuron: v over the step's two half-steps, in place;
+    /// 2. [`settle`] for the excitatory range 0..n_exc with `exc`, then the inhibitory range
+    ///    with `inh`: u, the spike and its reset, the bounds; `spiked` gets 1.0 or 0.0.
     ///
-    /// Integration is a long chain of dependent operations that does not depend on the
-    /// neuron type, so it runs as a loop of its own: the loop is short, and the processor
-    /// keeps many neurons' chains in flight at once. (Fused with the rest of the step, the
-    /// waiting instructions of the second part filled the scheduler and the step ran at the
-    /// latency of a few chains at a time.)
-    #[inline(always)]
-    pub(crate) fn integrate(&mut self, current: &[f32; N]) {
+    /// Each lane does exactly the scalar arithmetic of [`izhikevich`], in the same order
+    /// (IEEE-754 add, multiply, compare and select are exact per lane), so the results are
+    /// bit-identical to a scalar loop on every target. Integration runs on its own because
+    /// it is a long chain of dependent operations: in a short loop the processor keeps many
+    /// neurons' chains in flight at once, where a loop that also settles and updates the
+    /// charge fills its scheduler with instructions waiting for the chain's end (measured:
+    /// the fused pass was slower).
+    pub fn advance(
+        &mut self,
+        current: &[f32; N],
+        n_exc: usize,
+        exc: &NeuronParams,
+        inh: &NeuronParams,
+        spiked: &mut [f32; N],
+    ) {
         for ((v, &u), &i) in self.v.iter_mut().zip(&self.u).zip(current) {
             *v = integrate(*v, u, i);
         }
+        let n_exc = n_exc.min(N);
+        let (v_exc, v_inh) = self.v.split_at_mut(n_exc);
+        let (u_exc, u_inh) = self.u.split_at_mut(n_exc);
+        let (s_exc, s_inh) = spiked.split_at_mut(n_exc);
+        settle_all(v_exc, u_exc, s_exc, exc);
+        settle_all(v_inh, u_inh, s_inh, inh);
     }
 }
 
-/// Neurons per block of [`Population::step`]: 8 f32 lanes fill a 256-bit vector, two
-/// 128-bit ones, or a quarter of a 512-bit one; on a scalar FPU it is just an unrolled loop.
-pub(crate) const LANES: usize = 8;
-
-/// Finishes the step of the neurons `base..base + LANES` (excitatory below `n_exc`), whose
-/// v has been integrated ([`Population::integrate`]); writes 1.0 or 0.0 into `s` and
-/// returns the lanes that fired as a bit mask. A block is all excitatory, all inhibitory,
-/// or (once) the boundary between them: the first two run with their parameters
-/// broadcast, the last selects per lane.
+/// [`settle`] over a range of neurons of one type.
 #[inline(always)]
-pub(crate) fn settle_block(
-    v: &mut [f32; LANES],
-    u: &mut [f32; LANES],
-    s: &mut [f32; LANES],
-    base: usize,
-    n_exc: usize,
-    exc: &NeuronParams,
-    inh: &NeuronParams,
-) -> u32 {
-    if base + LANES <= n_exc {
-        block(v, u, s, |_| *exc)
-    } else if base >= n_exc {
-        block(v, u, s, |_| *inh)
-    } else {
-        block(v, u, s, |l| params(base + l < n_exc, exc, inh))
+fn settle_all(v: &mut [f32], u: &mut [f32], spiked: &mut [f32], p: &NeuronParams) {
+    for ((v, u), s) in v.iter_mut().zip(u.iter_mut()).zip(spiked.iter_mut()) {
+        let (fired, nv, nu) = settle(*v, *u, p);
+        *v = nv;
+        *u = nu;
+        *s = if fired { 1.0 } else { 0.0 };
     }
 }
 
-/// [`settle_block`] for the last, short block of `v.len() < LANES` neurons (`u` has the
-/// same length): the neurons are copied into a full block whose other lanes hold a neuron
-/// at rest, finished together, and copied back. Every lane is independent, so the padding
-/// changes nothing; its spikes are masked off. `s[..v.len()]` receives the spikes.
+/// Calls `on_spike(i)` for each i with `spiked[i] != 0`, in index order. Spikes are rare
+/// (about one a step at 150 neurons), so blocks of 8 are tested with one vector OR and
+/// visited lane by lane only when one fired.
 #[inline(always)]
-pub(crate) fn settle_partial(
-    v: &mut [f32],
-    u: &mut [f32],
-    s: &mut [f32; LANES],
-    base: usize,
-    n_exc: usize,
-    exc: &NeuronParams,
-    inh: &NeuronParams,
-) -> u32 {
-    let len = v.len().min(u.len()).min(LANES);
-    let mut vb = [V_REST; LANES];
-    let mut ub = [0.0f32; LANES];
-    vb[..len].copy_from_slice(&v[..len]);
-    ub[..len].copy_from_slice(&u[..len]);
-    let mask = settle_block(&mut vb, &mut ub, s, base, n_exc, exc, inh);
-    v[..len].copy_from_slice(&vb[..len]);
-    u[..len].copy_from_slice(&ub[..len]);
-    mask & ((1u32 << len) - 1)
-}
-
-/// One block of [`settle_block`], lane by lane; `param(l)` gives lane l's parameters.
-#[inline(always)]
-fn block(
-    v: &mut [f32; LANES],
-    u: &mut [f32; LANES],
-    s: &mut [f32; LANES],
-    param: impl Fn(usize) -> NeuronParams,
-) -> u32 {
-    let mut mask = 0u32;
-    for l in 0..LANES {
-        let (fired, nv, nu) = settle(v[l], u[l], &param(l));
-        v[l] = nv;
-        u[l] = nu;
-        s[l] = if fired { 1.0 } else { 0.0 };
-        mask |= (fired as u32) << l;
+pub(crate) fn for_each_spike(spiked: &[f32], mut on_spike: impl FnMut(usize)) {
+    const BLOCK: usize = 8;
+    let (blocks, rest) = spiked.as_chunks::<BLOCK>();
+    for (k, b) in blocks.iter().enumerate() {
+        if b.iter().fold(0u32, |a, x| a | x.to_bits()) != 0 {
+            for (l, &x) in b.iter().enumerate() {
+                if x != 0.0 {
+                    on_spike(k * BLOCK + l);
+                }
+            }
+        }
     }
-    mask
-}
-
-/// The parameters of a lane, selected field by field (a blend, not a branch).
-#[inline(always)]
-fn params(excitatory: bool, exc: &NeuronParams, inh: &NeuronParams) -> NeuronParams {
-    NeuronParams {
-        a: if excitatory { exc.a } else { inh.a },
-        b: if excitatory { exc.b } else { inh.b },
-        c: if excitatory { exc.c } else { inh.c },
-        d: if excitatory { exc.d } else { inh.d },
+    let base = spiked.len() - rest.len();
+    for (l, &x) in rest.iter().enumerate() {
+        if x != 0.0 {
+            on_spike(base + l);
+        }
     }
 }
 
 /// One step of one neuron: returns (fired, v, u). It is [`integrate`] then [`settle`],
-/// the two passes of [`Population::step`].
+/// the two passes of [`Population::advance`].
 #[inline(always)]
 pub fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (bool, f32, f32) {
     settle(integrate(v, u, current), u, p)
