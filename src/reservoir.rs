@@ -355,7 +355,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     }
 
     /// [`currents`](Self::currents) for the step itself: it also clears `acc` for the next
-    /// step's drive (in the same pass), and it skips the input channels whose current per
+    /// step's drive, and it skips the input channels whose current per
     /// weight level is zero. Skipping them is exact for the step: every product of such a
     /// channel is a zero, and adding a zero to a current changes nothing but, possibly, the
     /// sign of a zero current (-0 + +0 = +0). The sign of a zero current is never seen:
@@ -364,10 +364,10 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// are the same value, bit for bit, whatever X is. During rest and for objects out of
     /// sight STO is exactly zero, so most channels are skipped most of the time.
     pub(crate) fn take_currents(&self, acc: &mut [i32; N], sto: &[f32], current: &mut [f32; N]) {
-        for (c, a) in current.iter_mut().zip(acc.iter_mut()) {
-            *c = *a as f32 * self.recurrent_scale;
-            *a = 0;
+        for (c, &a) in current.iter_mut().zip(acc.iter()) {
+            *c = a as f32 * self.recurrent_scale;
         }
+        acc.fill(0);
         self.add_inputs(sto, current, true);
     }
 
