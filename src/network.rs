@@ -318,24 +318,15 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
                     .value(self.t, self.config.tf, self.omega_in, self.omega_out);
         }
 
+        // Input currents; the integer drive is cleared for this step's spikes.
         let mut current = [0.0f32; N];
         self.reservoir
-            .currents(&self.recurrent, input, &mut current);
+            .take_currents(&mut self.recurrent, input, &mut current);
 
-        let mut fired = heapless::Vec::<u16, N>::new();
         let mut spiked = [0.0f32; N];
         let n_exc = self.reservoir.n_exc as usize;
-        self.neurons.step(
-            &current,
-            n_exc,
-            &EXCITATORY,
-            &INHIBITORY,
-            &mut spiked,
-            |i| {
-                // Capacity is N, one slot per neuron: the push cannot fail.
-                let _ = fired.push(i as u16);
-            },
-        );
+        self.neurons
+            .advance(&current, n_exc, &EXCITATORY, &INHIBITORY, &mut spiked);
 
         let (unit, leak) = (self.config.charge_unit, self.leak);
         let peak = if self.rule().has(bits::DECAY_LEAK) {
@@ -351,11 +342,20 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         if self.rule().has(bits::LEAKY_OUTPUT) {
             self.readout.decay(1.0 - rule::OUTPUT_DECAY);
         }
-        self.readout.accumulate(&fired);
-        self.reservoir.propagate(&fired, &mut self.recurrent);
+        // Eq. 8 and the push, spike by spike in index order (as `Readout::accumulate` and
+        // `Reservoir::propagate` would over the list of the neurons that fired).
+        let mut spikes = 0u64;
+        let (readout, reservoir, recurrent) =
+            (&mut self.readout, &self.reservoir, &mut self.recurrent);
+        crate::neuron::for_each_spike(&spiked, |j| {
+            readout.add(j);
+            reservoir.push(j, recurrent);
+            spikes += 1;
+        });
+        self.readout.saturate();
 
         self.stats.steps = self.stats.steps.wrapping_add(1);
-        self.stats.spikes = self.stats.spikes.wrapping_add(fired.len() as u64);
+        self.stats.spikes = self.stats.spikes.wrapping_add(spikes);
         self.stats.peak_charge = self.stats.peak_charge.max(peak);
         Ok(())
     }

@@ -43,12 +43,6 @@ impl<const N: usize> Population<N> {
     /// Advances every neuron by one step with input currents `current`. Writes 1.0 into
     /// `spiked[i]` for each neuron that fired (0.0 otherwise) and calls `on_spike(i)` for
     /// each, in index order.
-    ///
-    /// The neurons are processed in blocks of `LANES`: each lane of a block does exactly the
-    /// scalar arithmetic of [`izhikevich`], in the same order, and the neuron type is chosen
-    /// per lane with a select, so the compiler turns a block into vector instructions of
-    /// whatever width the target has. IEEE-754 add, multiply, compare and select are exact
-    /// per lane, so the results are bit-identical to the scalar loop on every target.
     pub fn step(
         &mut self,
         current: &[f32; N],
@@ -56,93 +50,102 @@ impl<const N: usize> Population<N> {
         exc: &NeuronParams,
         inh: &NeuronParams,
         spiked: &mut [f32; N],
-        mut on_spike: impl FnMut(usize),
+        on_spike: impl FnMut(usize),
     ) {
+        self.advance(current, n_exc, exc, inh, spiked);
+        for_each_spike(spiked, on_spike);
+    }
+
+    /// [`step`](Self::step) without the callback, in two passes of plain loops over the
+    /// arrays, each of which the compiler vectorises for whatever width the target has:
+    /// 1. [`integrate`] for every neuron: v over the step's two half-steps, in place;
+    /// 2. [`settle`] for the excitatory range 0..n_exc with `exc`, then the inhibitory range
+    ///    with `inh`: u, the spike and its reset, the bounds; `spiked` gets 1.0 or 0.0.
+    ///
+    /// Each lane does exactly the scalar arithmetic of [`izhikevich`], in the same order
+    /// (IEEE-754 add, multiply, compare and select are exact per lane), so the results are
+    /// bit-identical to a scalar loop on every target. Integration runs on its own because
+    /// it is a long chain of dependent operations: in a short loop the processor keeps many
+    /// neurons' chains in flight at once, where a loop that also settles and updates the
+    /// charge fills its scheduler with instructions waiting for the chain's end (measured:
+    /// the fused pass was slower).
+    pub fn advance(
+        &mut self,
+        current: &[f32; N],
+        n_exc: usize,
+        exc: &NeuronParams,
+        inh: &NeuronParams,
+        spiked: &mut [f32; N],
+    ) {
+        for ((v, &u), &i) in self.v.iter_mut().zip(&self.u).zip(current) {
+            *v = integrate(*v, u, i);
+        }
         let n_exc = n_exc.min(N);
-        let (v_blocks, v_rest) = self.v.as_chunks_mut::<LANES>();
-        let (u_blocks, u_rest) = self.u.as_chunks_mut::<LANES>();
-        let (i_blocks, i_rest) = current.as_chunks::<LANES>();
-        let (s_blocks, s_rest) = spiked.as_chunks_mut::<LANES>();
-        let blocks = v_blocks
-            .iter_mut()
-            .zip(u_blocks)
-            .zip(i_blocks)
-            .zip(s_blocks);
-        for (k, (((v, u), i), s)) in blocks.enumerate() {
-            let base = k * LANES;
-            // A block is all excitatory, all inhibitory, or (once) the boundary between them:
-            // the first two run with their parameters broadcast, the last selects per lane.
-            let mut mask = if base + LANES <= n_exc {
-                block(v, u, i, s, |_| *exc)
-            } else if base >= n_exc {
-                block(v, u, i, s, |_| *inh)
-            } else {
-                block(v, u, i, s, |l| params(base + l < n_exc, exc, inh))
-            };
-            // Spikes are rare (a few per step): visit only the lanes that fired.
-            while mask != 0 {
-                on_spike(base + mask.trailing_zeros() as usize);
-                mask &= mask - 1;
-            }
-        }
-        let base = N - v_rest.len();
-        let rest = v_rest.iter_mut().zip(u_rest).zip(i_rest).zip(s_rest);
-        for (l, (((v, u), &i), s)) in rest.enumerate() {
-            let p = params(base + l < n_exc, exc, inh);
-            let (fired, nv, nu) = izhikevich(*v, *u, i, &p);
-            *v = nv;
-            *u = nu;
-            *s = if fired { 1.0 } else { 0.0 };
-            if fired {
-                on_spike(base + l);
+        let (v_exc, v_inh) = self.v.split_at_mut(n_exc);
+        let (u_exc, u_inh) = self.u.split_at_mut(n_exc);
+        let (s_exc, s_inh) = spiked.split_at_mut(n_exc);
+        settle_all(v_exc, u_exc, s_exc, exc);
+        settle_all(v_inh, u_inh, s_inh, inh);
+    }
+}
+
+/// [`settle`] over a range of neurons of one type.
+#[inline(always)]
+fn settle_all(v: &mut [f32], u: &mut [f32], spiked: &mut [f32], p: &NeuronParams) {
+    for ((v, u), s) in v.iter_mut().zip(u.iter_mut()).zip(spiked.iter_mut()) {
+        let (fired, nv, nu) = settle(*v, *u, p);
+        *v = nv;
+        *u = nu;
+        *s = if fired { 1.0 } else { 0.0 };
+    }
+}
+
+/// Calls `on_spike(i)` for each i with `spiked[i] != 0`, in index order. Spikes are rare
+/// (about one a step at 150 neurons), so blocks of 8 are tested with one vector OR and
+/// visited lane by lane only when one fired.
+#[inline(always)]
+pub(crate) fn for_each_spike(spiked: &[f32], mut on_spike: impl FnMut(usize)) {
+    const BLOCK: usize = 8;
+    let (blocks, rest) = spiked.as_chunks::<BLOCK>();
+    for (k, b) in blocks.iter().enumerate() {
+        if b.iter().fold(0u32, |a, x| a | x.to_bits()) != 0 {
+            for (l, &x) in b.iter().enumerate() {
+                if x != 0.0 {
+                    on_spike(k * BLOCK + l);
+                }
             }
         }
     }
-}
-
-/// Neurons per block of [`Population::step`]: 8 f32 lanes fill a 256-bit vector, two
-/// 128-bit ones, or a quarter of a 512-bit one; on a scalar FPU it is just an unrolled loop.
-const LANES: usize = 8;
-
-/// One block of [`Population::step`], lane by lane; `param(l)` gives lane l's parameters.
-/// Returns the lanes that fired as a bit mask.
-#[inline(always)]
-fn block(
-    v: &mut [f32; LANES],
-    u: &mut [f32; LANES],
-    i: &[f32; LANES],
-    s: &mut [f32; LANES],
-    param: impl Fn(usize) -> NeuronParams,
-) -> u32 {
-    let mut mask = 0u32;
-    for l in 0..LANES {
-        let (fired, nv, nu) = izhikevich(v[l], u[l], i[l], &param(l));
-        v[l] = nv;
-        u[l] = nu;
-        s[l] = if fired { 1.0 } else { 0.0 };
-        mask |= (fired as u32) << l;
-    }
-    mask
-}
-
-/// The parameters of a lane, selected field by field (a blend, not a branch).
-#[inline(always)]
-fn params(excitatory: bool, exc: &NeuronParams, inh: &NeuronParams) -> NeuronParams {
-    NeuronParams {
-        a: if excitatory { exc.a } else { inh.a },
-        b: if excitatory { exc.b } else { inh.b },
-        c: if excitatory { exc.c } else { inh.c },
-        d: if excitatory { exc.d } else { inh.d },
+    let base = spiked.len() - rest.len();
+    for (l, &x) in rest.iter().enumerate() {
+        if x != 0.0 {
+            on_spike(base + l);
+        }
     }
 }
 
-/// One step of one neuron: returns (fired, v, u).
+/// One step of one neuron: returns (fired, v, u). It is [`integrate`] then [`settle`],
+/// the two passes of [`Population::advance`].
 #[inline(always)]
 pub fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (bool, f32, f32) {
+    settle(integrate(v, u, current), u, p)
+}
+
+/// The first part of [`izhikevich`]: v after the two half-steps with the clamped current.
+#[inline(always)]
+pub fn integrate(v: f32, u: f32, current: f32) -> f32 {
     let i = current.clamp(-bounds::CURRENT, bounds::CURRENT);
     let mut v = v;
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
+    v
+}
+
+/// The rest of [`izhikevich`] from the integrated `v` and the `u` of the step's start:
+/// u's update, the spike and its reset, and the saturation bounds. Returns (fired, v, u).
+#[inline(always)]
+pub fn settle(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
+    let mut v = v;
     let mut u = u + p.a * (p.b * v - u);
     let fired = v >= V_PEAK;
     if fired {
