@@ -73,7 +73,10 @@ impl Tables<N, M, F, FI> for FlashTables {
         (seed == SEED).then(|| Xoshiro128PlusPlus::from_seed(generated::RNG_AFTER))
     }
     fn known_spectral_radius(&self, n_exc: usize) -> Option<f32> {
-        (n_exc == DEFAULT_N_EXC).then_some(Self::DEFAULT_RAW_SPECTRAL_RADIUS)
+        // Under Miri the power iteration is shortened (reservoir.rs), so the value that the
+        // full iteration gave at build time would make the flash network a different model
+        // from the owned one; there the flash network runs the iteration too.
+        (n_exc == DEFAULT_N_EXC && !cfg!(miri)).then_some(Self::DEFAULT_RAW_SPECTRAL_RADIUS)
     }
     fn accepts_seed(seed: u64) -> bool {
         seed == SEED
@@ -109,16 +112,19 @@ mod tests {
         assert_eq!(r.tables.input_targets, INPUT_TARGETS);
         assert_eq!(r.tables.input_weights, INPUT_WEIGHTS);
         assert_eq!(r.n_exc as usize, DEFAULT_N_EXC);
-        assert_eq!(
-            r.raw_spectral_radius.to_bits(),
-            FlashTables::DEFAULT_RAW_SPECTRAL_RADIUS.to_bits()
-        );
-        // The precomputed value is what the power iteration over the flash tables gives.
         let flash = FlashNetwork::new(&cfg).unwrap();
-        assert_eq!(
-            flash.reservoir().estimate_spectral_radius().to_bits(),
-            FlashTables::DEFAULT_RAW_SPECTRAL_RADIUS.to_bits()
-        );
+        // The precomputed value is what the full power iteration over the flash tables
+        // gives (Miri shortens the iteration, so it is compared only natively).
+        if !cfg!(miri) {
+            assert_eq!(
+                r.raw_spectral_radius.to_bits(),
+                FlashTables::DEFAULT_RAW_SPECTRAL_RADIUS.to_bits()
+            );
+            assert_eq!(
+                flash.reservoir().estimate_spectral_radius().to_bits(),
+                FlashTables::DEFAULT_RAW_SPECTRAL_RADIUS.to_bits()
+            );
+        }
         assert_eq!(flash.reservoir().recurrent_scale, r.recurrent_scale);
         assert_eq!(flash.reservoir().input_scale, r.input_scale);
     }
@@ -180,6 +186,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // two networks for hundreds of steps: too long interpreted
     fn same_model_as_network_bit_for_bit() {
         let mut cfg = Config {
             n_objects: 4,
@@ -193,6 +200,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // two networks for hundreds of steps: too long interpreted
     fn rule_options_are_the_same_model_too() {
         for rule in [
             bits::DECAY_LEAK,

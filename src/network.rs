@@ -739,6 +739,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // hundreds of steps per rule: too long interpreted
     fn reset_charge_clears_after_a_reward() {
         let mut a = with_rule(bits::RESET_CHARGE, 2);
         a.set_target(Some(0)).unwrap();
@@ -797,6 +798,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // hundreds of steps per rule: too long interpreted
     fn leaky_output_forgets_the_start_of_a_reach() {
         // Drive object 0's inputs first, then object 1's: with the paper's sum OUT keeps
         // both phases; the leaky sum keeps mostly the recent one.

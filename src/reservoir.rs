@@ -393,12 +393,14 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // builds several reservoirs: too long interpreted
     fn same_seed_same_network_other_seed_other_network() {
         assert_eq!(build(7), build(7));
         assert_ne!(build(7).tables.targets, build(8).tables.targets);
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // builds several reservoirs: too long interpreted
     fn synapses_are_distinct_and_never_self() {
         let r = build(3);
         for (j, t) in r.tables.targets.iter().enumerate() {
