@@ -23,21 +23,19 @@ if [ ${#missing[@]} -gt 0 ]; then
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-# ---- BEGIN firmware (issue 4): the firmware Makefile and bench/embedded.sh also need make
-# and python3 (map-file parsing); the ARM tools and targets are installed above. ----
+# The firmware Makefile and bench/embedded.sh need make and python3 (map-file parsing);
+# bench/icount.sh, run by scripts/test.sh, needs valgrind.
 need=()
 command -v make >/dev/null || need+=(make)
 command -v python3 >/dev/null || need+=(python3)
+command -v valgrind >/dev/null || need+=(valgrind)
 if [ ${#need[@]} -gt 0 ]; then
   as_root apt-get update -q
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${need[@]}"
 fi
-# ---- END firmware ----
-# ---- BEGIN trust (issue 5): miri, cargo-fuzz, sanitizers ----
 # Miri (cargo +nightly miri test --features soft-float) and cargo-fuzz (bench/fuzz.sh) need
 # the nightly toolchain; the sanitizer test (tests/sanitizers.rs) needs gcc's libasan and
 # libubsan (pulled in by gcc) and readelf (binutils), installed above.
 rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
 rustup component add miri rust-src --toolchain nightly
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --version 0.13.2 --locked
-# ---- END trust ----

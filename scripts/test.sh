@@ -20,8 +20,11 @@ for target in thumbv7em-none-eabihf thumbv6m-none-eabi; do
   cargo build --release -p alsm --target "$target"
   cargo build --release --manifest-path capi/Cargo.toml --target "$target"
 done
-# ---- BEGIN trust (issue 5): miri, fuzzing, the 10^7-step soak ----
+
+echo "== the work per step: instructions under callgrind against bench/icount.baseline"
+bash bench/icount.sh
+
+# Miri, fuzzing and the 10^7-step soak (docs/reliability.md).
 bash scripts/trust.sh
-# ---- END trust ----
 
 echo "== all passed"

@@ -6,15 +6,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # Miri interprets every step, so a test that runs thousands of network steps takes hours
-# under it. CI runs the unit tests of the FFI module (the only unsafe code) and of the
-# equation modules; tests marked #[cfg_attr(miri, ignore)] are the long behavioural ones,
-# which run natively in `cargo test`. MIRI_ALL=1 runs every unit and integration test.
-echo "== miri (FFI and equation unit tests)"
+# under it. CI runs every unit test of the core and of the FFI module (the only unsafe
+# code); the long behavioural ones are marked #[cfg_attr(miri, ignore)] with their reason
+# and run natively in `cargo test`. MIRI_ALL=1 runs the ignored ones too (hours).
+echo "== miri (the core's and the FFI's unit tests)"
 if [ "${MIRI_ALL:-0}" = 1 ]; then
-  cargo +nightly miri test --features soft-float --lib --tests
+  cargo +nightly miri test -p alsm --features soft-float --lib -- --include-ignored
 else
-  cargo +nightly miri test -p alsm --features soft-float --lib -- \
-    ffi:: ambiguity:: charge:: schedule:: readout:: rule::
+  cargo +nightly miri test -p alsm --features soft-float --lib
 fi
 
 echo "== fuzz: each target for ${FUZZ_SECONDS:-60} s"
