@@ -128,12 +128,6 @@
 #define ALSM_ERR_CORRUPT -14
 
 /**
- * `alsm_save`: the state uses ALSM_ARITHMETIC_FIXED, whose state cannot be saved yet (only
- * f32 states can).
- */
-#define ALSM_ERR_UNSUPPORTED -15
-
-/**
  * Reward kind: the prediction was right (Cr(i) = 0.1, Cr(j) = -0.1).
  */
 #define ALSM_REWARD_POS_KNOWN 0
@@ -178,11 +172,13 @@
 #define ALSM_ARITHMETIC_FIXED 1
 
 /**
- * Largest blob `alsm_save` writes (all ALSM_MAX_OBJECTS objects in use); a flash slot of
- * this size holds any saved state of this build. The blob of n objects is
- * 208 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 2) bytes.
+ * Largest blob `alsm_save` writes (all ALSM_MAX_OBJECTS objects in use, in either
+ * arithmetic); a flash slot of this size holds any saved state of this build. The blob of
+ * n objects is 212 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 2) bytes for
+ * ALSM_ARITHMETIC_F32 (at most 7476) and 212 + 16 * ALSM_NEURONS + 4 * n * (2 * ALSM_NEURONS
+ * + 3) bytes for ALSM_ARITHMETIC_FIXED (its readout is 64-bit; at most 12308).
  */
-#define ALSM_SAVE_MAX_SIZE 7472
+#define ALSM_SAVE_MAX_SIZE 12308
 
 /**
  * The least `alsm_load` must be given to read a blob's magic, version and length.
@@ -191,9 +187,11 @@
 
 /**
  * Version of the saved-state format, separate from the library version (as littlefs keeps
- * LFS_DISK_VERSION). `alsm_load` reads this version only.
+ * LFS_DISK_VERSION). `alsm_load` reads this version only. Version 2 records the arithmetic
+ * and saves fixed-point states; version 1 blobs (f32 only) are refused with
+ * ALSM_ERR_FORMAT_VERSION.
  */
-#define ALSM_SAVE_FORMAT_VERSION 1
+#define ALSM_SAVE_FORMAT_VERSION 2
 
 /**
  * Rule option: multiplicative charge decay, ACh = ACh * (1 - 0.001 CL) + Cu * spike,
@@ -493,21 +491,22 @@ int32_t alsm_checksum(const struct alsm_t *net, uint32_t *checksum);
  * @param[out] buf      receives the blob; written only on success.
  * @param[in]  len      the length of `buf`: ALSM_SAVE_MAX_SIZE is always enough.
  * @param[out] written  the length of the blob, on success.
- * Only f32 states can be saved: a state initialised with ALSM_ARITHMETIC_FIXED is refused
- * with ALSM_ERR_UNSUPPORTED (its integer state has no saved format yet).
+ * States of both arithmetics are saved, each in its own representation (the blob records
+ * which); a fixed-point blob is larger (see ALSM_SAVE_MAX_SIZE).
  *
- * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_UNSUPPORTED (a
- *         fixed-arithmetic state), ALSM_ERR_INVALID_ARG (`buf` overlaps `net`), or
- *         ALSM_ERR_BUFFER_TOO_SMALL.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_INVALID_ARG (`buf`
+ *         overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
  */
 int32_t alsm_save(const struct alsm_t *net, uint8_t *buf, size_t len, size_t *written);
 
 /**
  * Restores a state saved by `alsm_save`, rebuilding the reservoir from the stored seed
- * (which must be the library's, `alsm_reservoir_seed()`). The restored state uses
- * ALSM_ARITHMETIC_F32, whatever `net` held before. `net` need not be initialised: this is
- * how firmware starts after a reset. The blob is checked completely first; on any error
- * `net` is left exactly as it was.
+ * (which must be the library's, `alsm_reservoir_seed()`). The load replaces the whole state:
+ * the restored state has the arithmetic the blob records (ALSM_ARITHMETIC_F32 or
+ * ALSM_ARITHMETIC_FIXED), whatever `net` held before; `alsm_stats` and the results of the
+ * next steps are those of that arithmetic. `net` need not be initialised: this is how
+ * firmware starts after a reset. The blob is checked completely first; on any error `net`
+ * is left exactly as it was.
  *
  * @param[out] net  the state to restore into, ALSM_STATE_SIZE bytes.
  * @param[in]  buf  the blob; bytes after its declared length are ignored, so a whole flash

@@ -78,9 +78,44 @@ pub const ALSM_ERR_INCOMPATIBLE: i32 = -13;
 /// `alsm_load`: the CRC matches, but the contents are inconsistent or a value is out of its
 /// documented bounds (a crafted blob).
 pub const ALSM_ERR_CORRUPT: i32 = -14;
-/// `alsm_save`: the state uses ALSM_ARITHMETIC_FIXED, whose state cannot be saved yet (only
-/// f32 states can).
-pub const ALSM_ERR_UNSUPPORTED: i32 = -15;
+// -15 was ALSM_ERR_UNSUPPORTED (`alsm_save` of a fixed-point state, before format version
+// 2); it is retired and not reused.
+
+/// Every status code the C API returns, `ALSM_OK` first: for Rust tests and fuzzers, which
+/// check each return code against it (not part of the C header; tests/header.rs checks that
+/// it holds exactly the header's codes).
+pub const ALSM_STATUS_CODES: [i32; 15] = [
+    ALSM_OK,
+    ALSM_ERR_NULL,
+    ALSM_ERR_INVALID_ARG,
+    ALSM_ERR_NOT_INITIALISED,
+    ALSM_ERR_NON_FINITE,
+    ALSM_ERR_LENGTH,
+    ALSM_ERR_OBJECT_RANGE,
+    ALSM_ERR_CONFIG,
+    ALSM_ERR_BUFFER_TOO_SMALL,
+    ALSM_ERR_TRUNCATED,
+    ALSM_ERR_BAD_MAGIC,
+    ALSM_ERR_FORMAT_VERSION,
+    ALSM_ERR_CRC,
+    ALSM_ERR_INCOMPATIBLE,
+    ALSM_ERR_CORRUPT,
+];
+
+/// The codes `alsm_load` returns, as its documentation lists them (Rust only, as
+/// `ALSM_STATUS_CODES`).
+pub const ALSM_LOAD_CODES: [i32; 10] = [
+    ALSM_OK,
+    ALSM_ERR_NULL,
+    ALSM_ERR_INVALID_ARG,
+    ALSM_ERR_BUFFER_TOO_SMALL,
+    ALSM_ERR_TRUNCATED,
+    ALSM_ERR_BAD_MAGIC,
+    ALSM_ERR_FORMAT_VERSION,
+    ALSM_ERR_CRC,
+    ALSM_ERR_INCOMPATIBLE,
+    ALSM_ERR_CORRUPT,
+];
 
 /// Reward kind: the prediction was right (Cr(i) = 0.1, Cr(j) = -0.1).
 pub const ALSM_REWARD_POS_KNOWN: i32 = 0;
@@ -107,15 +142,19 @@ pub const ALSM_ARITHMETIC_F32: u32 = 0;
 /// instructions only (no soft-float calls on Cortex-M0). Not bit-identical to the f32 step;
 /// identical on every target. The float arguments of the API are converted exactly.
 pub const ALSM_ARITHMETIC_FIXED: u32 = 1;
-/// Largest blob `alsm_save` writes (all ALSM_MAX_OBJECTS objects in use); a flash slot of
-/// this size holds any saved state of this build. The blob of n objects is
-/// 208 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 2) bytes.
-pub const ALSM_SAVE_MAX_SIZE: usize = 7472;
+/// Largest blob `alsm_save` writes (all ALSM_MAX_OBJECTS objects in use, in either
+/// arithmetic); a flash slot of this size holds any saved state of this build. The blob of
+/// n objects is 212 + 16 * ALSM_NEURONS + 4 * n * (ALSM_NEURONS + 2) bytes for
+/// ALSM_ARITHMETIC_F32 (at most 7476) and 212 + 16 * ALSM_NEURONS + 4 * n * (2 * ALSM_NEURONS
+/// + 3) bytes for ALSM_ARITHMETIC_FIXED (its readout is 64-bit; at most 12308).
+pub const ALSM_SAVE_MAX_SIZE: usize = 12308;
 /// The least `alsm_load` must be given to read a blob's magic, version and length.
 pub const ALSM_SAVE_PREFIX_SIZE: usize = 12;
 /// Version of the saved-state format, separate from the library version (as littlefs keeps
-/// LFS_DISK_VERSION). `alsm_load` reads this version only.
-pub const ALSM_SAVE_FORMAT_VERSION: u32 = 1;
+/// LFS_DISK_VERSION). `alsm_load` reads this version only. Version 2 records the arithmetic
+/// and saves fixed-point states; version 1 blobs (f32 only) are refused with
+/// ALSM_ERR_FORMAT_VERSION.
+pub const ALSM_SAVE_FORMAT_VERSION: u32 = 2;
 
 /// Rule option: multiplicative charge decay, ACh = ACh * (1 - 0.001 CL) + Cu * spike,
 /// instead of the paper's subtractive leak.
@@ -286,7 +325,15 @@ const _: () = assert!(
 );
 const _: () = assert!(align_of::<State>() <= align_of::<alsm_t>());
 const _: () = assert!(size_of::<alsm_t>() == ALSM_STATE_SIZE);
-const _: () = assert!(ALSM_SAVE_MAX_SIZE == FlashNetwork::SAVE_MAX_SIZE);
+const _: () = assert!(
+    ALSM_SAVE_MAX_SIZE == FixedNetwork::SAVE_MAX_SIZE
+        && ALSM_SAVE_MAX_SIZE >= FlashNetwork::SAVE_MAX_SIZE,
+    "ALSM_SAVE_MAX_SIZE is the larger blob of the two arithmetics"
+);
+const _: () = assert!(
+    persist::ARITHMETIC_F32 == ALSM_ARITHMETIC_F32
+        && persist::ARITHMETIC_FIXED == ALSM_ARITHMETIC_FIXED
+);
 const _: () = assert!(ALSM_SAVE_PREFIX_SIZE == persist::PREFIX_SIZE);
 const _: () = assert!(ALSM_SAVE_FORMAT_VERSION == persist::FORMAT_VERSION);
 
@@ -333,6 +380,16 @@ impl alsm_t {
         match state_ref(self).ok()?.net() {
             Net::Float(n) => Some(n),
             Net::Fixed(_) => None,
+        }
+    }
+
+    /// The fixed-point network in this state, if it was initialised (by `alsm_init` or
+    /// `alsm_load`) with ALSM_ARITHMETIC_FIXED: for Rust callers and tests, e.g. to check
+    /// `FixedNetwork::check_invariants`. None for an uninitialised or f32 state.
+    pub fn fixed_network(&self) -> Option<&FixedNetwork> {
+        match state_ref(self).ok()?.net() {
+            Net::Fixed(n) => Some(n),
+            Net::Float(_) => None,
         }
     }
 
@@ -432,6 +489,18 @@ fn write_out<T>(out: *mut T, value: T) -> Result<(), i32> {
     }
     // SAFETY: `out` is non-null and, by the API contract, points to writable memory for one T.
     unsafe { out.write(value) };
+    Ok(())
+}
+
+/// The NULL and length checks of a caller's buffer of one value per object (the inputs of
+/// `alsm_step`, the outputs of `alsm_outputs`).
+fn check_object_buffer<T>(s: &State, buf: *const T, n: usize) -> Result<(), i32> {
+    if buf.is_null() {
+        return Err(ALSM_ERR_NULL);
+    }
+    if n != s.n_objects() {
+        return Err(ALSM_ERR_LENGTH);
+    }
     Ok(())
 }
 
@@ -594,12 +663,7 @@ pub extern "C" fn alsm_set_target(net: *mut alsm_t, object: i32) -> i32 {
 pub extern "C" fn alsm_step(net: *mut alsm_t, sto: *const f32, n: usize) -> i32 {
     run(|| {
         let s = state_mut(net)?;
-        if sto.is_null() {
-            return Err(ALSM_ERR_NULL);
-        }
-        if n != s.n_objects() {
-            return Err(ALSM_ERR_LENGTH);
-        }
+        check_object_buffer(s, sto, n)?;
         // SAFETY: `sto` is non-null and points to `n` floats by the API contract, and n is at
         // most ALSM_MAX_OBJECTS (checked against the configuration above).
         let sto = unsafe { core::slice::from_raw_parts(sto, n) };
@@ -675,12 +739,7 @@ pub extern "C" fn alsm_clear_outputs(net: *mut alsm_t) -> i32 {
 pub extern "C" fn alsm_outputs(net: *const alsm_t, out: *mut f32, n: usize) -> i32 {
     run(|| {
         let s = state_ref(net)?;
-        if out.is_null() {
-            return Err(ALSM_ERR_NULL);
-        }
-        if n != s.n_objects() {
-            return Err(ALSM_ERR_LENGTH);
-        }
+        check_object_buffer(s, out.cast_const(), n)?;
         // SAFETY: `out` is non-null and points to `n` writable floats by the API contract;
         // n equals the number of outputs, and a caller's buffer cannot overlap the state.
         let out = unsafe { core::slice::from_raw_parts_mut(out, n) };
@@ -793,12 +852,11 @@ pub extern "C" fn alsm_checksum(net: *const alsm_t, checksum: *mut u32) -> i32 {
 /// @param[out] buf      receives the blob; written only on success.
 /// @param[in]  len      the length of `buf`: ALSM_SAVE_MAX_SIZE is always enough.
 /// @param[out] written  the length of the blob, on success.
-/// Only f32 states can be saved: a state initialised with ALSM_ARITHMETIC_FIXED is refused
-/// with ALSM_ERR_UNSUPPORTED (its integer state has no saved format yet).
+/// States of both arithmetics are saved, each in its own representation (the blob records
+/// which); a fixed-point blob is larger (see ALSM_SAVE_MAX_SIZE).
 ///
-/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_UNSUPPORTED (a
-///         fixed-arithmetic state), ALSM_ERR_INVALID_ARG (`buf` overlaps `net`), or
-///         ALSM_ERR_BUFFER_TOO_SMALL.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_INVALID_ARG (`buf`
+///         overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
 #[no_mangle]
 pub extern "C" fn alsm_save(
     net: *const alsm_t,
@@ -811,10 +869,10 @@ pub extern "C" fn alsm_save(
         if buf.is_null() || written.is_null() {
             return Err(ALSM_ERR_NULL);
         }
-        let Net::Float(s) = s.net() else {
-            return Err(ALSM_ERR_UNSUPPORTED);
+        let size = match s.net() {
+            Net::Float(n) => n.save_size(),
+            Net::Fixed(n) => n.save_size(),
         };
-        let size = s.save_size();
         if len < size {
             return Err(ALSM_ERR_BUFFER_TOO_SMALL);
         }
@@ -825,16 +883,22 @@ pub extern "C" fn alsm_save(
         // the slice covers only the first `size <= len` of them, and it does not overlap the
         // state read through `s` (checked above).
         let out = unsafe { core::slice::from_raw_parts_mut(buf, size) };
-        let n = s.save(out).map_err(persist_code)?;
+        let n = match s.net() {
+            Net::Float(n) => n.save(out),
+            Net::Fixed(n) => n.save(out),
+        }
+        .map_err(persist_code)?;
         write_out(written, n)
     })
 }
 
 /// Restores a state saved by `alsm_save`, rebuilding the reservoir from the stored seed
-/// (which must be the library's, `alsm_reservoir_seed()`). The restored state uses
-/// ALSM_ARITHMETIC_F32, whatever `net` held before. `net` need not be initialised: this is
-/// how firmware starts after a reset. The blob is checked completely first; on any error
-/// `net` is left exactly as it was.
+/// (which must be the library's, `alsm_reservoir_seed()`). The load replaces the whole state:
+/// the restored state has the arithmetic the blob records (ALSM_ARITHMETIC_F32 or
+/// ALSM_ARITHMETIC_FIXED), whatever `net` held before; `alsm_stats` and the results of the
+/// next steps are those of that arithmetic. `net` need not be initialised: this is how
+/// firmware starts after a reset. The blob is checked completely first; on any error `net`
+/// is left exactly as it was.
 ///
 /// @param[out] net  the state to restore into, ALSM_STATE_SIZE bytes.
 /// @param[in]  buf  the blob; bytes after its declared length are ignored, so a whole flash
@@ -858,7 +922,14 @@ pub extern "C" fn alsm_load(net: *mut alsm_t, buf: *const u8, len: usize) -> i32
         // SAFETY: `buf` is non-null and points to `len` readable bytes by the API contract,
         // len <= isize::MAX, and the bytes do not overlap the state written below.
         let blob = unsafe { core::slice::from_raw_parts(buf, len) };
-        FlashNetwork::verify(blob).map_err(persist_code)?;
+        // The arithmetic word only picks the reader; each reader checks it again.
+        let fixed = persist::stored_arithmetic(blob) == Some(ALSM_ARITHMETIC_FIXED);
+        if fixed {
+            FixedNetwork::verify(blob)
+        } else {
+            FlashNetwork::verify(blob)
+        }
+        .map_err(persist_code)?;
         // SAFETY: as in alsm_init: `net` is non-null and points to ALSM_STATE_SIZE writable
         // bytes; zeroing them makes an all-zero State, a valid value.
         let state = unsafe {
@@ -866,13 +937,23 @@ pub extern "C" fn alsm_load(net: *mut alsm_t, buf: *const u8, len: usize) -> i32
             &mut *net.cast::<State>()
         };
         // The blob was verified, so the load cannot fail; the magic word is written last.
-        state.arithmetic = ALSM_ARITHMETIC_F32;
-        // SAFETY: writing a union field is safe; the bytes are zeroed, a valid FlashNetwork
-        // (plain integers and floats; its tables type is zero-sized), and the tag now names
-        // it. The load fills it in place.
-        unsafe { &mut state.body.float }
-            .load(blob)
-            .map_err(persist_code)?;
+        if fixed {
+            state.arithmetic = ALSM_ARITHMETIC_FIXED;
+            // SAFETY: writing a union field is safe; the bytes are zeroed, a valid
+            // FixedNetwork (plain integers), and the tag now names it. The load fills it in
+            // place.
+            unsafe { &mut state.body.fixed }
+                .load(blob)
+                .map_err(persist_code)?;
+        } else {
+            state.arithmetic = ALSM_ARITHMETIC_F32;
+            // SAFETY: writing a union field is safe; the bytes are zeroed, a valid
+            // FlashNetwork (plain integers and floats; its tables type is zero-sized), and
+            // the tag now names it. The load fills it in place.
+            unsafe { &mut state.body.float }
+                .load(blob)
+                .map_err(persist_code)?;
+        }
         state.magic = MAGIC;
         Ok(())
     })
@@ -1114,7 +1195,7 @@ mod tests {
         let steps = if cfg!(miri) { 20 } else { 10_000 };
         let mut a = learned(3, if cfg!(miri) { 100 } else { 3000 });
         let (blob, len) = save(&mut a);
-        assert_eq!(len, 208 + 16 * 150 + 4 * 3 * 152);
+        assert_eq!(len, 212 + 16 * 150 + 4 * 3 * 152);
         let mut b = fresh(); // never initialised, as after a reset
         assert_eq!(alsm_load(b.ptr(), blob.as_ptr(), len), ALSM_OK);
         for k in 0..steps {
@@ -1178,9 +1259,9 @@ mod tests {
         expect(&edited(1, b'X'), len, ALSM_ERR_BAD_MAGIC);
         expect(&recrc(edited(4, 9)), len, ALSM_ERR_FORMAT_VERSION);
         expect(&edited(len / 2, good[len / 2] ^ 4), len, ALSM_ERR_CRC);
-        expect(&recrc(edited(16, 9)), len, ALSM_ERR_INCOMPATIBLE); // 9 objects > 8
-        expect(&recrc(edited(12, 151)), len, ALSM_ERR_INCOMPATIBLE); // 151 neurons
-        expect(&recrc(edited(207, 0x7F)), len, ALSM_ERR_CORRUPT); // v[0] = NaN
+        expect(&recrc(edited(20, 9)), len, ALSM_ERR_INCOMPATIBLE); // 9 objects > 8
+        expect(&recrc(edited(16, 151)), len, ALSM_ERR_INCOMPATIBLE); // 151 neurons
+        expect(&recrc(edited(211, 0x7F)), len, ALSM_ERR_CORRUPT); // v[0] = NaN
         assert_eq!(tried, 8);
         let mut null_target = |blob: *const u8| {
             assert_eq!(alsm_load(target.ptr(), blob, len), ALSM_ERR_NULL);
@@ -1200,33 +1281,236 @@ mod tests {
         assert!(bytes(&target) != before);
     }
 
-    #[test]
-    fn fixed_states_cannot_be_saved() {
+    /// A fixed-point state that has learned something, as `learned`.
+    fn learned_fixed(n: u32, steps: usize) -> Fresh {
         let mut s = fresh();
-        let mut c = cfg(2);
+        let mut c = cfg(n);
         c.arithmetic = ALSM_ARITHMETIC_FIXED;
         assert_eq!(alsm_init(s.ptr(), &c), ALSM_OK);
+        assert_eq!(alsm_set_target(s.ptr(), 0), ALSM_OK);
+        let sto = [250.0f32, -40.0, 10.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for k in 0..steps {
+            assert_eq!(alsm_step(s.ptr(), sto.as_ptr(), n as usize), ALSM_OK);
+            if k % 97 == 96 {
+                assert_eq!(alsm_reward(s.ptr(), ALSM_REWARD_AUTO, 0), ALSM_OK);
+            }
+        }
+        s
+    }
+
+    fn checksum(s: &mut Fresh) -> u32 {
+        let mut sum = 0;
+        assert_eq!(alsm_checksum(s.ptr(), &mut sum), ALSM_OK);
+        sum
+    }
+
+    /// The fixed-point twin of `save_load_through_the_c_abi_continues_bit_identically`: the
+    /// outputs agree at every step, and from the first reward on (which clears OUT, whose
+    /// rows past the objects in use are not saved) the whole state, byte for byte.
+    #[test]
+    fn fixed_save_load_through_the_c_abi_continues_bit_identically() {
+        let steps = if cfg!(miri) { 12 } else { 10_000 };
+        let every = if cfg!(miri) { 5 } else { 500 };
+        let mut a = learned_fixed(3, if cfg!(miri) { 20 } else { 3000 });
+        let (blob, len) = save(&mut a);
+        assert_eq!(len, 212 + 16 * 150 + 4 * 3 * (2 * 150 + 3));
+        let mut b = fresh(); // never initialised, as after a reset
+        assert_eq!(alsm_load(b.ptr(), blob.as_ptr(), len), ALSM_OK);
+        // SAFETY (test): alsm_load returned OK, so the state is initialised.
+        assert!(unsafe { &*b.ptr() }.fixed_network().is_some());
+        let mut same_bytes = 0;
+        for k in 0..steps {
+            let x = (k % 700) as f32 - 200.0;
+            let sto = [x, 300.0 - x, -x];
+            assert_eq!(alsm_step(a.ptr(), sto.as_ptr(), 3), ALSM_OK);
+            assert_eq!(alsm_step(b.ptr(), sto.as_ptr(), 3), ALSM_OK);
+            if k % every == every - 1 {
+                let kind = [
+                    ALSM_REWARD_POS_KNOWN,
+                    ALSM_REWARD_NEG_KNOWN,
+                    ALSM_REWARD_ALL_NEG,
+                    ALSM_REWARD_AUTO,
+                ][(k / every) % 4];
+                assert_eq!(alsm_reward(a.ptr(), kind, 1), ALSM_OK);
+                assert_eq!(alsm_reward(b.ptr(), kind, 1), ALSM_OK);
+            }
+            let (mut oa, mut ob) = ([0f32; 3], [0f32; 3]);
+            assert_eq!(alsm_outputs(a.ptr(), oa.as_mut_ptr(), 3), ALSM_OK);
+            assert_eq!(alsm_outputs(b.ptr(), ob.as_mut_ptr(), 3), ALSM_OK);
+            assert_eq!(oa.map(f32::to_bits), ob.map(f32::to_bits), "step {k}");
+            if k >= every - 1 {
+                assert_eq!(checksum(&mut a), checksum(&mut b), "checksum at step {k}");
+                assert!(bytes(&a) == bytes(&b), "state bytes differ at step {k}");
+                same_bytes += 1;
+            }
+        }
+        assert_eq!(same_bytes, steps - every + 1);
+        let (ba, la) = save(&mut a);
+        let (bb, lb) = save(&mut b);
+        assert_eq!(
+            ba[..la],
+            bb[..lb],
+            "the saved states differ after {steps} steps"
+        );
+        let (mut sa, mut sb) = (alsm_stats_t::default(), alsm_stats_t::default());
+        assert_eq!(alsm_stats(a.ptr(), &mut sa), ALSM_OK);
+        assert_eq!(alsm_stats(b.ptr(), &mut sb), ALSM_OK);
+        assert_eq!(sa, sb);
+        assert!(sa.spikes > 0);
+    }
+
+    #[test]
+    fn every_load_error_on_a_fixed_blob_leaves_the_state_bytes_untouched() {
+        let mut src = learned_fixed(2, if cfg!(miri) { 10 } else { 400 });
+        let (good, len) = save(&mut src);
+        assert_eq!(
+            persist::stored_arithmetic(&good),
+            Some(ALSM_ARITHMETIC_FIXED)
+        );
+        // Fix the CRC after an edit, as a crafted blob would.
+        let recrc = |mut b: [u8; ALSM_SAVE_MAX_SIZE]| {
+            let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&b[..len - 4]);
+            b[len - 4..len].copy_from_slice(&crc.to_le_bytes());
+            b
+        };
+        let put = |at: usize, value: &[u8]| {
+            let mut b = good;
+            b[at..at + value.len()].copy_from_slice(value);
+            recrc(b)
+        };
+        let mut flipped = good;
+        flipped[len / 2] ^= 4;
+        let w_last = 208 + 16 * 150 + 8 * (2 * 150 - 1);
+        let cases: [(&str, [u8; ALSM_SAVE_MAX_SIZE], usize, i32); 12] = [
+            (
+                "prefix",
+                good,
+                ALSM_SAVE_PREFIX_SIZE - 1,
+                ALSM_ERR_BUFFER_TOO_SMALL,
+            ),
+            ("truncated", good, len - 1, ALSM_ERR_TRUNCATED),
+            ("magic", put(0, b"aLSq"), len, ALSM_ERR_BAD_MAGIC),
+            ("version 1", put(4, &[1]), len, ALSM_ERR_FORMAT_VERSION),
+            ("crc", flipped, len, ALSM_ERR_CRC),
+            ("objects", put(20, &[9]), len, ALSM_ERR_INCOMPATIBLE),
+            (
+                "seed",
+                put(32, &[ALSM_RESERVOIR_SEED as u8 ^ 1]),
+                len,
+                ALSM_ERR_INCOMPATIBLE,
+            ),
+            ("arithmetic", put(12, &[2]), len, ALSM_ERR_INCOMPATIBLE),
+            // Read as an f32 blob, it has the f32 reader's wrong length.
+            ("as f32", put(12, &[0]), len, ALSM_ERR_CORRUPT),
+            (
+                "v[0] at V_PEAK",
+                put(208, &(30i32 << 16).to_le_bytes()),
+                len,
+                ALSM_ERR_CORRUPT,
+            ),
+            (
+                "W_o",
+                put(w_last, &i64::MAX.to_le_bytes()),
+                len,
+                ALSM_ERR_CORRUPT,
+            ),
+            (
+                "charge",
+                put(208 + 1800, &u32::MAX.to_le_bytes()),
+                len,
+                ALSM_ERR_CORRUPT,
+            ),
+        ];
+        // Into a fixed state, an f32 state and a state never initialised.
+        let targets = [learned_fixed(3, 5), learned(2, 5), fresh()];
+        for mut target in targets {
+            let before = bytes(&target);
+            for (name, blob, n, code) in &cases {
+                assert_eq!(alsm_load(target.ptr(), blob.as_ptr(), *n), *code, "{name}");
+                assert!(bytes(&target) == before, "{name}: the state changed");
+            }
+            assert_eq!(
+                alsm_load(target.ptr(), core::ptr::null(), len),
+                ALSM_ERR_NULL
+            );
+            let own = target.ptr().cast::<u8>().cast_const();
+            assert_eq!(alsm_load(target.ptr(), own, 64), ALSM_ERR_INVALID_ARG);
+            assert!(bytes(&target) == before);
+            // And the good blob loads, as a fixed-point state whatever the target was.
+            assert_eq!(alsm_load(target.ptr(), good.as_ptr(), len), ALSM_OK);
+            assert!(bytes(&target) != before);
+            // SAFETY (test): alsm_load returned OK, so the state is initialised.
+            assert!(unsafe { &*target.ptr() }.fixed_network().is_some());
+        }
+    }
+
+    #[test]
+    fn each_arithmetic_restores_over_either() {
+        // A fixed blob over an f32 state gives a fixed state, and the other way round; each
+        // saves back to the bytes it was loaded from.
+        let mut f32_src = learned(2, if cfg!(miri) { 5 } else { 50 });
+        let mut fixed_src = learned_fixed(2, if cfg!(miri) { 5 } else { 50 });
+        let (f32_blob, f32_len) = save(&mut f32_src);
+        let (fixed_blob, fixed_len) = save(&mut fixed_src);
+        assert_eq!(f32_len, 212 + 16 * 150 + 4 * 2 * 152);
+        assert_eq!(fixed_len, 212 + 16 * 150 + 4 * 2 * 303);
+        let mut s = learned(2, 5);
+        assert_eq!(alsm_load(s.ptr(), fixed_blob.as_ptr(), fixed_len), ALSM_OK);
+        // SAFETY (test): alsm_load returned OK.
+        assert!(unsafe { &*s.ptr() }.fixed_network().is_some());
+        let (again, len) = save(&mut s);
+        assert_eq!(fixed_blob[..fixed_len], again[..len]);
+        assert_eq!(alsm_load(s.ptr(), f32_blob.as_ptr(), f32_len), ALSM_OK);
+        // SAFETY (test): alsm_load returned OK.
+        assert!(unsafe { &*s.ptr() }.network().is_some());
+        let (again, len) = save(&mut s);
+        assert_eq!(f32_blob[..f32_len], again[..len]);
+    }
+
+    #[test]
+    fn fixed_save_errors_write_nothing() {
+        let mut s = learned_fixed(2, 5);
         let mut buf = [0x5Au8; ALSM_SAVE_MAX_SIZE];
         let mut written = 12345usize;
+        let needed = 212 + 16 * 150 + 4 * 2 * 303;
         assert_eq!(
-            alsm_save(s.ptr(), buf.as_mut_ptr(), buf.len(), &mut written),
-            ALSM_ERR_UNSUPPORTED
+            alsm_save(s.ptr(), buf.as_mut_ptr(), needed - 1, &mut written),
+            ALSM_ERR_BUFFER_TOO_SMALL
+        );
+        assert_eq!(
+            alsm_save(s.ptr(), buf.as_mut_ptr(), buf.len(), core::ptr::null_mut()),
+            ALSM_ERR_NULL
         );
         assert!(buf.iter().all(|&b| b == 0x5A) && written == 12345);
-        // An f32 blob loads over a fixed state, which then runs in f32.
-        let mut src = learned(2, 50);
-        let (good, len) = save(&mut src);
-        assert_eq!(alsm_load(s.ptr(), good.as_ptr(), len), ALSM_OK);
-        let (again, len2) = save(&mut s);
-        assert_eq!(good[..len], again[..len2]);
+        assert_eq!(
+            alsm_save(s.ptr(), buf.as_mut_ptr(), needed, &mut written),
+            ALSM_OK
+        );
+        assert_eq!(written, needed);
+        assert!(buf[needed..].iter().all(|&b| b == 0x5A));
+        // The largest blob is a fixed-point one of ALSM_MAX_OBJECTS objects.
+        let mut full = learned_fixed(ALSM_MAX_OBJECTS, 2);
+        let (_, len) = save(&mut full);
+        assert_eq!(len, ALSM_SAVE_MAX_SIZE);
+    }
+
+    #[test]
+    fn the_status_code_lists_are_the_documented_codes() {
+        // Distinct, ALSM_OK and then every error from -1 down, without a gap.
+        for (i, &c) in ALSM_STATUS_CODES.iter().enumerate() {
+            assert_eq!(c, -(i as i32));
+        }
+        assert!(ALSM_LOAD_CODES
+            .iter()
+            .all(|c| ALSM_STATUS_CODES.contains(c)));
     }
 
     #[test]
     fn a_blob_of_another_seed_is_incompatible() {
         let mut src = learned(2, 50);
         let (mut blob, len) = save(&mut src);
-        // The seed is at offset 28: make it another, with a valid CRC.
-        blob[28] ^= 1;
+        // The seed is at offset 32: make it another, with a valid CRC.
+        blob[32] ^= 1;
         let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&blob[..len - 4]);
         blob[len - 4..len].copy_from_slice(&crc.to_le_bytes());
         let mut target = learned(2, 5);
@@ -1243,7 +1527,7 @@ mod tests {
         let mut s = learned(2, 5);
         let mut buf = [0x5Au8; ALSM_SAVE_MAX_SIZE];
         let mut written = 12345usize;
-        let needed = 208 + 16 * 150 + 4 * 2 * 152;
+        let needed = 212 + 16 * 150 + 4 * 2 * 152;
         assert_eq!(
             alsm_save(s.ptr(), buf.as_mut_ptr(), needed - 1, &mut written),
             ALSM_ERR_BUFFER_TOO_SMALL

@@ -75,14 +75,14 @@ pub const W_FRAC: u32 = 32;
 pub const OMEGA_FRAC: u32 = 16;
 
 const ONE_Q32: u64 = 1 << 32;
-const V_PEAK_Q: i32 = (V_PEAK as i32) << V_FRAC;
-const V_FLOOR_Q: i32 = (bounds::V_FLOOR as i32) << V_FRAC;
-const U_Q: i32 = (bounds::U as i32) << V_FRAC;
+pub(crate) const V_PEAK_Q: i32 = (V_PEAK as i32) << V_FRAC;
+pub(crate) const V_FLOOR_Q: i32 = (bounds::V_FLOOR as i32) << V_FRAC;
+pub(crate) const U_Q: i32 = (bounds::U as i32) << V_FRAC;
 const CURRENT_Q: i32 = (bounds::CURRENT as i32) << V_FRAC;
 const INPUT_Q: i32 = (bounds::INPUT as i32) << STO_FRAC;
-const CHARGE_Q: u32 = (bounds::CHARGE as u32) << CHARGE_FRAC;
-const READOUT_Q: i64 = (bounds::READOUT as i64) << W_FRAC;
-const OMEGA_MAX_Q: u32 = (OMEGA_MAX as u32) << OMEGA_FRAC;
+pub(crate) const CHARGE_Q: u32 = (bounds::CHARGE as u32) << CHARGE_FRAC;
+pub(crate) const READOUT_Q: i64 = (bounds::READOUT as i64) << W_FRAC;
+pub(crate) const OMEGA_MAX_Q: u32 = (OMEGA_MAX as u32) << OMEGA_FRAC;
 /// 140 mV/ms of the Izhikevich equation, in Q16.16.
 const C140: i64 = 140 << V_FRAC;
 /// Cr of Sec. II.B in Q0.32: 0.1 and 0.05.
@@ -93,7 +93,7 @@ const DECAY_PER_UNIT_LEAK_Q32: u64 = q32(DECAY_PER_UNIT_LEAK) as u64;
 /// `rule::OUTPUT_DECAY` in Q0.32 (`bits::LEAKY_OUTPUT`).
 const OUTPUT_DECAY_Q32: i64 = q32(OUTPUT_DECAY);
 /// The reach sums of `bits::REACH_AMBIGUITY` stay within +-SUM_LIMIT (Q23.8).
-const SUM_LIMIT: u64 = 1 << 30;
+pub(crate) const SUM_LIMIT: u64 = 1 << 30;
 
 const _: () = assert!(
     bounds::CHARGE * 256.0 < 4.294_967e9,
@@ -207,13 +207,17 @@ pub fn to_fixed(x: f32, frac: u32, limit: i64) -> Option<i64> {
     Some(v.clamp(-limit, limit))
 }
 
-/// A scale factor, value = m * 2^-shift, m signed with |m| < 2^31.
+/// A scale factor, value = m * 2^-shift, m signed with |m| < 2^31. `shift` is a u64 so
+/// that the struct has no padding: every byte of a state that holds one is initialised,
+/// and `alsm_t::as_bytes` may read them all.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(C)]
 pub struct Scale {
     pub m: i64,
-    pub shift: u32,
+    pub shift: u64,
 }
+
+const _: () = assert!(core::mem::size_of::<Scale>() == 16, "Scale has no padding");
 
 impl Scale {
     /// x * 2^frac as m * 2^-shift, exact from the f32's bits. A factor too large for a
@@ -231,14 +235,14 @@ impl Scale {
                 shift: 0,
             }
         } else {
-            Scale { m, shift: s as u32 }
+            Scale { m, shift: s as u64 }
         }
     }
 
     /// x * value, rounded to nearest.
     #[inline]
     pub fn apply(self, x: i64) -> i64 {
-        shr_round(x.saturating_mul(self.m), self.shift)
+        shr_round(x.saturating_mul(self.m), self.shift as u32)
     }
 }
 
@@ -402,28 +406,28 @@ pub struct FixedStats {
 #[derive(Clone, Debug, PartialEq)]
 #[repr(C)]
 pub struct FixedNetwork {
-    v: [i32; N],
-    u: [i32; N],
-    recurrent: [i32; N],
-    charges: [u32; N],
+    pub(crate) v: [i32; N],
+    pub(crate) u: [i32; N],
+    pub(crate) recurrent: [i32; N],
+    pub(crate) charges: [u32; N],
     /// W_o, column-major as `Readout`: weights[j][k] from neuron j to output k.
-    weights: [[i64; M]; N],
-    out: [i64; M],
-    stats: FixedStats,
-    config: Stored,
+    pub(crate) weights: [[i64; M]; N],
+    pub(crate) out: [i64; M],
+    pub(crate) stats: FixedStats,
+    pub(crate) config: Stored,
     /// The flash reservoir and its f32 scalars, built as the f32 network builds them. The
     /// step reads the scales exactly from their bits (`Scale::of`, integer operations only).
-    reservoir: Reservoir<N, M, F, FI, FlashTables>,
-    eta: Scale,
-    charge_unit: u32,
-    t: u32,
-    target: i32,
-    leak: u32,
-    omega_in: u32,
-    omega_out: u32,
+    pub(crate) reservoir: Reservoir<N, M, F, FI, FlashTables>,
+    pub(crate) eta: Scale,
+    pub(crate) charge_unit: u32,
+    pub(crate) t: u32,
+    pub(crate) target: i32,
+    pub(crate) leak: u32,
+    pub(crate) omega_in: u32,
+    pub(crate) omega_out: u32,
     /// STO (Q23.8) summed since the last reward, for `bits::REACH_AMBIGUITY` (see
     /// `accumulate_input`).
-    input_sum: [i32; M],
+    pub(crate) input_sum: [i32; M],
 }
 
 impl FixedNetwork {

@@ -3,42 +3,54 @@
 //! A robot learns for minutes and is then switched off; the blob carries everything that
 //! learning and stepping changed, so that a restored network continues bit for bit as the
 //! original would have. The fixed reservoir is not stored: it is rebuilt from the seed.
+//! Both arithmetics are saved: the f32 [`Network`] (and [`crate::flash::FlashNetwork`]) and
+//! the fixed-point [`FixedNetwork`], each in its own representation; the arithmetic word at
+//! offset 12 says which a blob holds.
 //!
-//! # Layout (format version 1; every field little-endian)
+//! # Layout (format version 2; every field little-endian)
 //! | offset | size | field |
 //! |---|---|---|
 //! | 0 | 4 | magic `"aLSb"` (0x62534C61 as u32) |
 //! | 4 | 4 | format version ([`FORMAT_VERSION`]; separate from the library version) |
 //! | 8 | 4 | total length of the blob in bytes, CRC included |
-//! | 12 | 16 | u32 neuron count N, object count n, fan-out F, input fan-out FI |
-//! | 28 | 8 | u64 seed |
-//! | 36 | 16 | u32 LR setting, CL setting, tf, rule options (`rule::bits`) |
-//! | 52 | 28 | f32 eta, Cu, inhibitory ratio, spectral radius, recurrent gain, input gain, readout init |
-//! | 80 | 72 | f32 model constants of the build ([`model_constants`]): RS and FS a, b, c, d; V_PEAK; V_REST; the seven `bounds`; `rule::DECAY_PER_UNIT_LEAK` |
-//! | 152 | 20 | u32 t, i32 target (-1 unknown), f32 leak, Omega(IN), Omega(OUT) |
-//! | 172 | 32 | u64 steps, u64 spikes, u32 rewards PosKnown, NegKnown, AllNeg, f32 peak charge |
-//! | 204 | 16 N | f32 v[N], f32 u[N], i32 recurrent drive[N], f32 charge[N] |
-//! | . | 4 n N | f32 W_o, neuron by neuron: W_o(0, j) .. W_o(n-1, j) for j = 0..N |
-//! | . | 4 n | f32 OUT[n] |
-//! | . | 4 n | f32 STO summed since the last reward[n] (`rule::bits::REACH_AMBIGUITY`) |
+//! | 12 | 4 | u32 arithmetic: [`ARITHMETIC_F32`] (0) or [`ARITHMETIC_FIXED`] (1), the values of `ALSM_ARITHMETIC_*` |
+//! | 16 | 16 | u32 neuron count N, object count n, fan-out F, input fan-out FI |
+//! | 32 | 8 | u64 seed |
+//! | 40 | 16 | u32 LR setting, CL setting, tf, rule options (`rule::bits`) |
+//! | 56 | 28 | f32 eta, Cu, inhibitory ratio, spectral radius, recurrent gain, input gain, readout init |
+//! | 84 | 72 | f32 model constants of the build ([`model_constants`]): RS and FS a, b, c, d; V_PEAK; V_REST; the seven `bounds`; `rule::DECAY_PER_UNIT_LEAK` |
+//! | 156 | 20 | u32 t, i32 target (-1 unknown), then leak, Omega(IN), Omega(OUT) (f32; fixed: u32 Q24.8, Q16.16, Q16.16) |
+//! | 176 | 32 | u64 steps, u64 spikes, u32 rewards PosKnown, NegKnown, AllNeg, peak charge (f32; fixed: u32 Q24.8) |
+//! | 208 | 16 N | v[N], u[N] (f32; fixed: i32 Q16.16), i32 recurrent drive[N], charge[N] (f32; fixed: u32 Q24.8) |
+//! | . | 4 n N (fixed: 8 n N) | W_o, neuron by neuron: W_o(0, j) .. W_o(n-1, j) for j = 0..N (f32; fixed: i64 Q31.32) |
+//! | . | 4 n (fixed: 8 n) | OUT[n] (f32; fixed: i64 Q31.32) |
+//! | . | 4 n | STO summed since the last reward[n] (`rule::bits::REACH_AMBIGUITY`; f32; fixed: i32 Q23.8) |
 //! | . | 4 | CRC-32 (ISO-HDLC, as zlib) of every byte before it |
 //!
-//! The size is [`blob_size`]`(N, n)` = 208 + 16 N + 4 n (N + 2).
+//! The size is [`blob_size`]`(N, n)` = 212 + 16 N + 4 n (N + 2) for f32, and
+//! [`fixed_blob_size`]`(N, n)` = 212 + 16 N + 4 n (2 N + 3) for fixed point (its W_o and OUT are
+//! 64-bit). Neither network has a random generator after init (the generator is used only to
+//! draw the reservoir and the initial readout), so there is none to store.
 //!
 //! # Loading
-//! [`Network::load`] checks the blob completely before it changes anything: on any error
-//! the network is untouched. A build refuses a blob made with other sizes, settings it does
-//! not know, other model constants, or (for a network whose reservoir tables are fixed at
-//! build time, such as [`crate::flash::FlashNetwork`]) another seed
+//! [`Network::load`] and [`FixedNetwork::load`] check the blob completely before they change
+//! anything: on any error the network is untouched. A network refuses a blob of the other
+//! arithmetic, of other sizes, of settings it does not know, of other model constants, or
+//! (for a network whose reservoir tables are fixed at build time, such as
+//! [`crate::flash::FlashNetwork`] and [`FixedNetwork`]) of another seed
 //! ([`PersistError::Incompatible`]): the next steps would not be the ones the saving build would have taken. Values outside the documented bounds
 //! (see [`crate::invariant`]) are refused even under a valid CRC ([`PersistError::Corrupt`]).
 //! A buffer longer than the blob is accepted (a flash slot is usually larger); the bytes
-//! after the blob's length are ignored.
+//! after the blob's length are ignored. The C ABI's `alsm_load` reads the arithmetic word
+//! ([`stored_arithmetic`]) and restores whichever arithmetic the blob holds.
 //!
-//! A change of this layout, or of how the reservoir is generated from the seed, must bump
-//! [`FORMAT_VERSION`].
+//! A change of this layout, of the fixed-point formats, or of how the reservoir is generated
+//! from the seed, must bump [`FORMAT_VERSION`]. Version 1 (f32 only, without the arithmetic
+//! word) is no longer read: its blobs are refused with [`PersistError::FormatVersion`].
 
 use crate::config::{bounds, Config, EXCITATORY, INHIBITORY, V_PEAK, V_REST};
+use crate::fixed::{FixedNetwork, CHARGE_FRAC, OMEGA_FRAC, STO_FRAC, V_FRAC, W_FRAC};
+use crate::flash::FlashTables;
 use crate::invariant;
 use crate::network::Network;
 use crate::reservoir::Tables;
@@ -48,21 +60,48 @@ use crc::{Crc, CRC_32_ISO_HDLC};
 /// The blob's magic number, the bytes `"aLSb"`.
 pub const MAGIC: u32 = u32::from_le_bytes(*b"aLSb");
 /// The on-disk format version, as littlefs keeps `LFS_DISK_VERSION` apart from its version.
-pub const FORMAT_VERSION: u32 = 1;
+/// 2: the arithmetic word and fixed-point blobs (1 was f32 only).
+pub const FORMAT_VERSION: u32 = 2;
 /// Bytes of magic, format version and length: the least a buffer must hold to be read.
 pub const PREFIX_SIZE: usize = 12;
-/// Bytes of the blob that do not depend on the sizes (prefix, configuration, constants,
-/// scalars, statistics, CRC).
-const FIXED_SIZE: usize = 208;
+/// The arithmetic word of a blob of the f32 [`Network`] (`ALSM_ARITHMETIC_F32`).
+pub const ARITHMETIC_F32: u32 = 0;
+/// The arithmetic word of a blob of the fixed-point [`FixedNetwork`] (`ALSM_ARITHMETIC_FIXED`).
+pub const ARITHMETIC_FIXED: u32 = 1;
+/// Bytes of the blob that do not depend on the sizes (prefix, arithmetic, configuration,
+/// constants, scalars, statistics, CRC).
+const FIXED_SIZE: usize = 212;
 /// Number of model constants recorded.
 const MODEL_CONSTANTS: usize = 18;
+
+// The fixed-point blob stores the values in these formats: changing one changes the format.
+const _: () = assert!(
+    V_FRAC == 16 && STO_FRAC == 8 && CHARGE_FRAC == 8 && W_FRAC == 32 && OMEGA_FRAC == 16,
+    "a fixed-point format changed: bump FORMAT_VERSION and update the layout"
+);
 
 /// The CRC-32 used by the blob (the ISO-HDLC polynomial of zlib, Ethernet and PNG).
 static CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
 
-/// Size in bytes of the blob of a network of `neurons` neurons and `objects` objects in use.
+/// Size in bytes of the f32 blob of a network of `neurons` neurons and `objects` objects in
+/// use.
 pub const fn blob_size(neurons: usize, objects: usize) -> usize {
     FIXED_SIZE + 16 * neurons + 4 * objects * (neurons + 2)
+}
+
+/// Size in bytes of the fixed-point blob of a network of `neurons` neurons and `objects`
+/// objects in use (W_o and OUT are 64-bit).
+pub const fn fixed_blob_size(neurons: usize, objects: usize) -> usize {
+    FIXED_SIZE + 16 * neurons + 4 * objects * (2 * neurons + 3)
+}
+
+/// The arithmetic word of a blob ([`ARITHMETIC_F32`] or [`ARITHMETIC_FIXED`] in a valid
+/// one), read without any check: which network's `load` to give the blob to. None for a
+/// buffer too short to hold it. The load itself checks everything, this word included.
+pub fn stored_arithmetic(buf: &[u8]) -> Option<u32> {
+    buf.get(PREFIX_SIZE..)
+        .and_then(|s| s.first_chunk::<4>())
+        .map(|b| u32::from_le_bytes(*b))
 }
 
 /// Why a save or a load was refused. A refused call changes nothing.
@@ -137,8 +176,40 @@ impl Writer<'_> {
     fn u64(&mut self, x: u64) {
         self.bytes(x.to_le_bytes());
     }
+    fn i64(&mut self, x: i64) {
+        self.bytes(x.to_le_bytes());
+    }
     fn f32(&mut self, x: f32) {
         self.bytes(x.to_bits().to_le_bytes());
+    }
+
+    /// Everything before the state section: prefix, arithmetic, configuration, constants.
+    fn header(&mut self, arithmetic: u32, size: usize, sizes: [usize; 4], c: &Config) {
+        self.u32(MAGIC);
+        self.u32(FORMAT_VERSION);
+        self.u32(size as u32);
+        self.u32(arithmetic);
+        for x in sizes {
+            self.u32(x as u32);
+        }
+        self.u64(c.seed);
+        for x in [c.lr.index(), c.cl.index(), c.tf, c.rule.0] {
+            self.u32(x);
+        }
+        for x in [
+            c.eta,
+            c.charge_unit,
+            c.inhibitory_ratio,
+            c.spectral_radius,
+            c.recurrent_gain,
+            c.input_gain,
+            c.readout_init,
+        ] {
+            self.f32(x);
+        }
+        for x in model_constants() {
+            self.f32(x);
+        }
     }
 }
 
@@ -170,6 +241,9 @@ impl Reader<'_> {
     fn u64(&mut self) -> u64 {
         u64::from_le_bytes(self.bytes())
     }
+    fn i64(&mut self) -> i64 {
+        i64::from_le_bytes(self.bytes())
+    }
     fn f32(&mut self) -> f32 {
         f32::from_bits(self.u32())
     }
@@ -184,11 +258,127 @@ impl Reader<'_> {
     }
 }
 
+/// Reads `count` values with `read`, refusing the blob if `ok` rejects one, and stores them
+/// into `dst` when it is given.
+fn fill<'b, X: Copy>(
+    r: &mut Reader<'b>,
+    mut dst: Option<&mut [X]>,
+    count: usize,
+    read: fn(&mut Reader<'b>) -> X,
+    ok: fn(X) -> bool,
+) -> Result<(), PersistError> {
+    for i in 0..count {
+        let x = read(r);
+        if !ok(x) {
+            return Err(PersistError::Corrupt);
+        }
+        if let Some(slot) = dst.as_deref_mut().and_then(|d| d.get_mut(i)) {
+            *slot = x;
+        }
+    }
+    Ok(())
+}
+
 /// What the blob's header says, once every check before the state section has passed.
 struct Header<'a> {
     config: Config,
     /// The state section: from the scalars to OUT.
     state: Reader<'a>,
+}
+
+/// The network type a blob is checked against.
+struct Kind {
+    arithmetic: u32,
+    /// N, M (the most objects), F, FI.
+    sizes: [usize; 4],
+    /// The blob's size for N neurons and n objects.
+    size: fn(usize, usize) -> usize,
+    /// Whether the network's reservoir tables can be those of this seed.
+    accepts_seed: fn(u64) -> bool,
+}
+
+/// Every check up to the state section: length, magic, version, CRC, arithmetic,
+/// configuration.
+fn check_header<'a>(buf: &'a [u8], kind: &Kind) -> Result<Header<'a>, PersistError> {
+    let mut r = Reader { buf, pos: 0 };
+    if buf.len() < PREFIX_SIZE {
+        return Err(PersistError::BufferTooSmall);
+    }
+    if r.u32() != MAGIC {
+        return Err(PersistError::BadMagic);
+    }
+    if r.u32() != FORMAT_VERSION {
+        return Err(PersistError::FormatVersion);
+    }
+    let declared = r.u32() as usize;
+    if declared > buf.len() {
+        return Err(PersistError::Truncated);
+    }
+    let blob = buf.get(..declared).ok_or(PersistError::Truncated)?;
+    let (body, crc) = blob
+        .split_last_chunk::<4>()
+        .filter(|(body, _)| body.len() >= PREFIX_SIZE)
+        .ok_or(PersistError::Corrupt)?;
+    if CRC32.checksum(body) != u32::from_le_bytes(*crc) {
+        return Err(PersistError::Crc);
+    }
+    let mut r = Reader {
+        buf: body,
+        pos: PREFIX_SIZE,
+    };
+    if r.u32() != kind.arithmetic {
+        return Err(PersistError::Incompatible);
+    }
+    let [n_max, m_max, f_max, fi_max] = kind.sizes;
+    let sizes = [r.u32(), r.u32(), r.u32(), r.u32()];
+    let n = sizes[1] as usize;
+    if sizes[0] as usize != n_max
+        || sizes[2] as usize != f_max
+        || sizes[3] as usize != fi_max
+        || n == 0
+        || n > m_max
+    {
+        return Err(PersistError::Incompatible);
+    }
+    let seed = r.u64();
+    let lr = LrSetting::from_index(r.u32());
+    let cl = ClSetting::from_index(r.u32());
+    let tf = r.u32();
+    let rule = crate::rule::Rule(r.u32());
+    let (Some(lr), Some(cl)) = (lr, cl) else {
+        return Err(PersistError::Incompatible);
+    };
+    let config = Config {
+        n_objects: n,
+        seed,
+        lr,
+        cl,
+        tf,
+        eta: r.f32(),
+        charge_unit: r.f32(),
+        inhibitory_ratio: r.f32(),
+        spectral_radius: r.f32(),
+        recurrent_gain: r.f32(),
+        input_gain: r.f32(),
+        readout_init: r.f32(),
+        rule,
+    };
+    config
+        .validate(m_max)
+        .map_err(|_| PersistError::Incompatible)?;
+    // Tables fixed at build time (flash) are those of one seed only.
+    if !(kind.accepts_seed)(config.seed) {
+        return Err(PersistError::Incompatible);
+    }
+    for k in model_constants() {
+        if r.f32().to_bits() != k.to_bits() {
+            return Err(PersistError::Incompatible);
+        }
+    }
+    if declared != (kind.size)(n_max, n) {
+        return Err(PersistError::Corrupt);
+    }
+    Ok(Header { config, state: r })
 }
 
 impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<N, M, F, FI>>
@@ -212,31 +402,12 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
             .ok_or(PersistError::BufferTooSmall)?;
         let mut w = Writer { buf: body, pos: 0 };
         let n = self.n_objects();
-        let c = &self.config;
-        w.u32(MAGIC);
-        w.u32(FORMAT_VERSION);
-        w.u32(size as u32);
-        for x in [N, n, F, FI] {
-            w.u32(x as u32);
-        }
-        w.u64(c.seed);
-        for x in [c.lr, c.cl, c.tf, c.rule] {
-            w.u32(x);
-        }
-        for x in [
-            c.eta,
-            c.charge_unit,
-            c.inhibitory_ratio,
-            c.spectral_radius,
-            c.recurrent_gain,
-            c.input_gain,
-            c.readout_init,
-        ] {
-            w.f32(x);
-        }
-        for x in model_constants() {
-            w.f32(x);
-        }
+        w.header(
+            ARITHMETIC_F32,
+            size,
+            [N, n, F, FI],
+            &self.config.to_config(),
+        );
         w.u32(self.t);
         w.i32(self.target);
         for x in [self.leak, self.omega_in, self.omega_out] {
@@ -293,81 +464,16 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         Self::state_section(&mut { header.state }, header.config.n_objects, None)
     }
 
-    /// Every check up to the state section: length, magic, version, CRC, configuration.
+    /// What this network type reads.
+    const KIND: Kind = Kind {
+        arithmetic: ARITHMETIC_F32,
+        sizes: [N, M, F, FI],
+        size: blob_size,
+        accepts_seed: T::accepts_seed,
+    };
+
     fn check_header(buf: &[u8]) -> Result<Header<'_>, PersistError> {
-        let mut r = Reader { buf, pos: 0 };
-        if buf.len() < PREFIX_SIZE {
-            return Err(PersistError::BufferTooSmall);
-        }
-        if r.u32() != MAGIC {
-            return Err(PersistError::BadMagic);
-        }
-        if r.u32() != FORMAT_VERSION {
-            return Err(PersistError::FormatVersion);
-        }
-        let declared = r.u32() as usize;
-        if declared > buf.len() {
-            return Err(PersistError::Truncated);
-        }
-        let blob = buf.get(..declared).ok_or(PersistError::Truncated)?;
-        let (body, crc) = blob
-            .split_last_chunk::<4>()
-            .filter(|(body, _)| body.len() >= PREFIX_SIZE)
-            .ok_or(PersistError::Corrupt)?;
-        if CRC32.checksum(body) != u32::from_le_bytes(*crc) {
-            return Err(PersistError::Crc);
-        }
-        let mut r = Reader {
-            buf: body,
-            pos: PREFIX_SIZE,
-        };
-        let sizes = [r.u32(), r.u32(), r.u32(), r.u32()];
-        let n = sizes[1] as usize;
-        if sizes[0] as usize != N
-            || sizes[2] as usize != F
-            || sizes[3] as usize != FI
-            || n == 0
-            || n > M
-        {
-            return Err(PersistError::Incompatible);
-        }
-        let seed = r.u64();
-        let lr = LrSetting::from_index(r.u32());
-        let cl = ClSetting::from_index(r.u32());
-        let tf = r.u32();
-        let rule = crate::rule::Rule(r.u32());
-        let (Some(lr), Some(cl)) = (lr, cl) else {
-            return Err(PersistError::Incompatible);
-        };
-        let config = Config {
-            n_objects: n,
-            seed,
-            lr,
-            cl,
-            tf,
-            eta: r.f32(),
-            charge_unit: r.f32(),
-            inhibitory_ratio: r.f32(),
-            spectral_radius: r.f32(),
-            recurrent_gain: r.f32(),
-            input_gain: r.f32(),
-            readout_init: r.f32(),
-            rule,
-        };
-        config.validate(M).map_err(|_| PersistError::Incompatible)?;
-        // Tables fixed at build time (flash) are those of one seed only.
-        if !T::accepts_seed(config.seed) {
-            return Err(PersistError::Incompatible);
-        }
-        for k in model_constants() {
-            if r.f32().to_bits() != k.to_bits() {
-                return Err(PersistError::Incompatible);
-            }
-        }
-        if declared != blob_size(N, n) {
-            return Err(PersistError::Corrupt);
-        }
-        Ok(Header { config, state: r })
+        check_header(buf, &Self::KIND)
     }
 
     /// Reads the state section, checking every value against its bound; stores the values in
@@ -463,8 +569,194 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     }
 }
 
+impl FixedNetwork {
+    /// The largest blob a fixed-point network saves (all M objects in use).
+    pub const SAVE_MAX_SIZE: usize = fixed_blob_size(crate::flash::N, crate::flash::M);
+
+    /// What this network type reads.
+    const KIND: Kind = Kind {
+        arithmetic: ARITHMETIC_FIXED,
+        sizes: [
+            crate::flash::N,
+            crate::flash::M,
+            crate::flash::F,
+            crate::flash::FI,
+        ],
+        size: fixed_blob_size,
+        accepts_seed: <FlashTables as Tables<
+            { crate::flash::N },
+            { crate::flash::M },
+            { crate::flash::F },
+            { crate::flash::FI },
+        >>::accepts_seed,
+    };
+
+    /// Size of the blob this network saves now.
+    pub fn save_size(&self) -> usize {
+        fixed_blob_size(crate::flash::N, self.n_objects())
+    }
+
+    /// Writes the fixed-point blob (see the module docs: the f32 layout, with every value in
+    /// its fixed-point format) into the start of `buf` and returns its length. On error `buf`
+    /// is untouched.
+    pub fn save(&self, buf: &mut [u8]) -> Result<usize, PersistError> {
+        use crate::flash::{F, FI, N};
+        let size = self.save_size();
+        let blob = buf.get_mut(..size).ok_or(PersistError::BufferTooSmall)?;
+        let (body, crc) = blob
+            .split_last_chunk_mut::<4>()
+            .ok_or(PersistError::BufferTooSmall)?;
+        let mut w = Writer { buf: body, pos: 0 };
+        let n = self.n_objects();
+        w.header(ARITHMETIC_FIXED, size, [N, n, F, FI], &self.config());
+        w.u32(self.t);
+        w.i32(self.target);
+        for x in [self.leak, self.omega_in, self.omega_out] {
+            w.u32(x);
+        }
+        let s = &self.stats;
+        w.u64(s.steps);
+        w.u64(s.spikes);
+        for x in s.rewards {
+            w.u32(x);
+        }
+        w.u32(s.peak_charge);
+        for &x in self.v.iter().chain(&self.u).chain(&self.recurrent) {
+            w.i32(x);
+        }
+        for &x in &self.charges {
+            w.u32(x);
+        }
+        for column in &self.weights {
+            for &x in column.iter().take(n) {
+                w.i64(x);
+            }
+        }
+        for &x in self.out.iter().take(n) {
+            w.i64(x);
+        }
+        for &x in self.input_sum.iter().take(n) {
+            w.i32(x);
+        }
+        *crc = CRC32.checksum(body).to_le_bytes();
+        Ok(size)
+    }
+
+    /// Restores the network from a fixed-point blob made by `save`, rebuilding the reservoir
+    /// from the stored seed (which must be the flash tables'). The blob is checked completely
+    /// first: on error (an f32 blob is [`PersistError::Incompatible`]) the network is
+    /// untouched.
+    pub fn load(&mut self, buf: &[u8]) -> Result<(), PersistError> {
+        let mut header = check_header(buf, &Self::KIND)?;
+        let n = header.config.n_objects;
+        // Pass 1 checks every value; pass 2 (after init) stores them.
+        Self::state_section(&mut header.state.clone(), n, None)?;
+        self.init(&header.config)
+            .map_err(|_| PersistError::Incompatible)?;
+        // Cannot fail: the same bytes passed the same checks in pass 1.
+        Self::state_section(&mut header.state, n, Some(self))
+    }
+
+    /// Checks a fixed-point blob without loading it: Ok when `load` would accept it.
+    pub fn verify(buf: &[u8]) -> Result<(), PersistError> {
+        let header = check_header(buf, &Self::KIND)?;
+        Self::state_section(&mut { header.state }, header.config.n_objects, None)
+    }
+
+    /// Reads the fixed-point state section, checking every value against its bound
+    /// (`invariant::*_q_ok`); stores the values in `net` when it is given.
+    fn state_section(
+        r: &mut Reader<'_>,
+        n: usize,
+        mut net: Option<&mut Self>,
+    ) -> Result<(), PersistError> {
+        use crate::flash::N;
+        use invariant::*;
+        let t = r.u32();
+        let target = r.i32();
+        if !target_ok(target, n) {
+            return Err(PersistError::Corrupt);
+        }
+        let [leak, omega_in, omega_out] = [r.u32(), r.u32(), r.u32()];
+        if !leak_q_ok(leak) || !omega_q_ok(omega_in) || !omega_q_ok(omega_out) {
+            return Err(PersistError::Corrupt);
+        }
+        let steps = r.u64();
+        let spikes = r.u64();
+        let rewards = [r.u32(), r.u32(), r.u32()];
+        let peak_charge = r.u32();
+        if !charge_q_ok(peak_charge) {
+            return Err(PersistError::Corrupt);
+        }
+        if let Some(net) = net.as_deref_mut() {
+            net.t = t;
+            net.target = target;
+            net.leak = leak;
+            net.omega_in = omega_in;
+            net.omega_out = omega_out;
+            net.stats.steps = steps;
+            net.stats.spikes = spikes;
+            net.stats.rewards = rewards;
+            net.stats.peak_charge = peak_charge;
+        }
+        let any = |_: i32| true;
+        fill(
+            r,
+            net.as_deref_mut().map(|x| &mut x.v[..]),
+            N,
+            Reader::i32,
+            potential_q_ok,
+        )?;
+        fill(
+            r,
+            net.as_deref_mut().map(|x| &mut x.u[..]),
+            N,
+            Reader::i32,
+            recovery_q_ok,
+        )?;
+        fill(
+            r,
+            net.as_deref_mut().map(|x| &mut x.recurrent[..]),
+            N,
+            Reader::i32,
+            any,
+        )?;
+        fill(
+            r,
+            net.as_deref_mut().map(|x| &mut x.charges[..]),
+            N,
+            Reader::u32,
+            charge_q_ok,
+        )?;
+        for j in 0..N {
+            let column = net
+                .as_deref_mut()
+                .and_then(|x| x.weights.get_mut(j))
+                .map(|c| &mut c[..]);
+            fill(r, column, n, Reader::i64, readout_q_ok)?;
+        }
+        // OUT saturates at the ends of i64: every value is one it can hold.
+        fill(
+            r,
+            net.as_deref_mut().map(|x| &mut x.out[..]),
+            n,
+            Reader::i64,
+            |_| true,
+        )?;
+        fill(
+            r,
+            net.as_deref_mut().map(|x| &mut x.input_sum[..]),
+            n,
+            Reader::i32,
+            input_sum_q_ok,
+        )?;
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
     use crate::readout::Reward;
     use rand_core::{Rng, SeedableRng};
@@ -486,34 +778,86 @@ mod tests {
         net
     }
 
+    /// What `drive` needs of a network, in either arithmetic.
+    trait Learner {
+        fn objects(&self) -> usize;
+        fn aim(&mut self, target: Option<usize>);
+        fn go(&mut self, sto: &[f32]);
+        /// A reward of `kind`, or the automatic one for None.
+        fn rewarded(&mut self, kind: Option<Reward>, correct: usize);
+    }
+
+    impl<const N: usize, const M: usize, const F: usize, const FI: usize> Learner
+        for Network<N, M, F, FI>
+    {
+        fn objects(&self) -> usize {
+            self.n_objects()
+        }
+        fn aim(&mut self, target: Option<usize>) {
+            self.set_target(target).unwrap();
+        }
+        fn go(&mut self, sto: &[f32]) {
+            self.step(sto).unwrap();
+        }
+        fn rewarded(&mut self, kind: Option<Reward>, correct: usize) {
+            match kind {
+                Some(Reward::AllNeg) => self.reward(Reward::AllNeg, None).unwrap(),
+                Some(k) => self.reward(k, Some(correct)).unwrap(),
+                None => {
+                    self.reward_auto(correct).unwrap();
+                }
+            }
+        }
+    }
+
+    impl Learner for FixedNetwork {
+        fn objects(&self) -> usize {
+            self.n_objects()
+        }
+        fn aim(&mut self, target: Option<usize>) {
+            self.set_target(target).unwrap();
+        }
+        fn go(&mut self, sto: &[f32]) {
+            self.step(sto).unwrap();
+        }
+        fn rewarded(&mut self, kind: Option<Reward>, correct: usize) {
+            match kind {
+                Some(Reward::AllNeg) => self.reward(Reward::AllNeg, None).unwrap(),
+                Some(k) => self.reward(k, Some(correct)).unwrap(),
+                None => self
+                    .reward(self.auto_reward(correct), Some(correct))
+                    .unwrap(),
+            }
+        }
+    }
+
     /// Steps `net` with random inputs, targets and rewards, calling `each` after every step.
-    fn drive<const N: usize, const M: usize, const F: usize, const FI: usize>(
-        net: &mut Network<N, M, F, FI>,
+    fn drive<L: Learner>(
+        net: &mut L,
         steps: usize,
         rng: &mut Xoshiro128PlusPlus,
-        mut each: impl FnMut(usize, &Network<N, M, F, FI>),
+        mut each: impl FnMut(usize, &L),
     ) {
-        let n = net.n_objects();
-        let mut sto = [0.0f32; M];
+        let n = net.objects();
+        let mut sto = [0.0f32; 8];
         for k in 0..steps {
             if rng.next_u32().is_multiple_of(200) {
                 let t = rng.next_u32() as usize % (n + 1);
-                net.set_target(if t == n { None } else { Some(t) }).unwrap();
+                net.aim(if t == n { None } else { Some(t) });
             }
             for s in sto.iter_mut().take(n) {
                 *s = (rng.next_u32() % 1000) as f32 - 300.0;
             }
-            net.step(&sto[..n]).unwrap();
+            net.go(&sto[..n]);
             if rng.next_u32().is_multiple_of(150) {
                 let correct = rng.next_u32() as usize % n;
-                match rng.next_u32() % 4 {
-                    0 => net.reward(Reward::PosKnown, Some(correct)).unwrap(),
-                    1 => net.reward(Reward::NegKnown, Some(correct)).unwrap(),
-                    2 => net.reward(Reward::AllNeg, None).unwrap(),
-                    _ => {
-                        net.reward_auto(correct).unwrap();
-                    }
-                }
+                let kind = match rng.next_u32() % 4 {
+                    0 => Some(Reward::PosKnown),
+                    1 => Some(Reward::NegKnown),
+                    2 => Some(Reward::AllNeg),
+                    _ => None,
+                };
+                net.rewarded(kind, correct);
             }
             each(k, net);
         }
@@ -544,7 +888,7 @@ mod tests {
         let net: Small = learned(&cfg, 50, &mut rng);
         let mut buf = [0u8; Small::SAVE_MAX_SIZE + 8];
         assert_eq!(net.save(&mut buf), Ok(blob_size(24, 3)));
-        assert_eq!(blob_size(24, 3), 208 + 16 * 24 + 4 * 3 * 26);
+        assert_eq!(blob_size(24, 3), 212 + 16 * 24 + 4 * 3 * 26);
         assert!(
             buf[blob_size(24, 3)..].iter().all(|&b| b == 0),
             "wrote past the blob"
@@ -656,29 +1000,37 @@ mod tests {
         check("truncated half", &good[..len / 2], PersistError::Truncated);
         let b = edit(&|b| b[0] ^= 1, false);
         check("magic", &b[..len], PersistError::BadMagic);
-        let b = edit(&|b| b[4] = 2, true);
+        let b = edit(&|b| b[4] = 3, true);
         check("version", &b[..len], PersistError::FormatVersion);
+        let b = edit(&|b| b[12] = 1, true);
+        check(
+            "fixed-point arithmetic",
+            &b[..len],
+            PersistError::Incompatible,
+        );
+        let b = edit(&|b| b[12] = 2, true);
+        check("unknown arithmetic", &b[..len], PersistError::Incompatible);
         let b = edit(&|b| b[300] ^= 0x10, false);
         check("crc", &b[..len], PersistError::Crc);
         let b = edit(&|b| b[len - 1] ^= 0x80, false);
         check("crc byte", &b[..len], PersistError::Crc);
         // Configurations this build cannot take.
-        let b = edit(&|b| b[12] = 25, true);
+        let b = edit(&|b| b[16] = 25, true);
         check("neuron count", &b[..len], PersistError::Incompatible);
-        let b = edit(&|b| b[16] = 4, true);
+        let b = edit(&|b| b[20] = 4, true);
         check("object count", &b[..len], PersistError::Incompatible);
-        let b = edit(&|b| b[24] = 5, true);
+        let b = edit(&|b| b[28] = 5, true);
         check("input fan-out", &b[..len], PersistError::Incompatible);
-        let b = edit(&|b| b[36] = 7, true);
+        let b = edit(&|b| b[40] = 7, true);
         check("LR setting", &b[..len], PersistError::Incompatible);
-        let b = edit(&|b| b[50] = 0x40, true);
+        let b = edit(&|b| b[54] = 0x40, true);
         check("unknown rule bit", &b[..len], PersistError::Incompatible);
         let b = edit(
-            &|b| b[52..56].copy_from_slice(&f32::NAN.to_le_bytes()),
+            &|b| b[56..60].copy_from_slice(&f32::NAN.to_le_bytes()),
             true,
         );
         check("eta", &b[..len], PersistError::Incompatible);
-        let b = edit(&|b| b[80..84].copy_from_slice(&0.03f32.to_le_bytes()), true);
+        let b = edit(&|b| b[84..88].copy_from_slice(&0.03f32.to_le_bytes()), true);
         check("model constant", &b[..len], PersistError::Incompatible);
         // Valid CRC, inconsistent or out-of-bounds contents.
         let b = edit(
@@ -690,10 +1042,10 @@ mod tests {
         check("length field", &short[..len - 4], PersistError::Corrupt);
         let b = edit(&|b| b[8..12].copy_from_slice(&3u32.to_le_bytes()), false);
         check("length below the prefix", &b[..len], PersistError::Corrupt);
-        let b = edit(&|b| b[156..160].copy_from_slice(&5i32.to_le_bytes()), true);
+        let b = edit(&|b| b[160..164].copy_from_slice(&5i32.to_le_bytes()), true);
         check("target", &b[..len], PersistError::Corrupt);
         let b = edit(
-            &|b| b[204..208].copy_from_slice(&f32::NAN.to_le_bytes()),
+            &|b| b[208..212].copy_from_slice(&f32::NAN.to_le_bytes()),
             true,
         );
         check("v", &b[..len], PersistError::Corrupt);
@@ -730,5 +1082,266 @@ mod tests {
             net.save(&mut exact[..blob_size(24, 2) - 1]),
             Err(PersistError::BufferTooSmall)
         );
+    }
+
+    // ---- the fixed-point blob ----
+
+    fn fixed_config(objects: usize, lr: LrSetting, cl: ClSetting, rule: u32) -> Config {
+        Config {
+            n_objects: objects,
+            lr,
+            cl,
+            rule: crate::rule::Rule(rule),
+            seed: crate::flash::SEED,
+            ..Config::default()
+        }
+    }
+
+    /// A learned fixed-point network: random inputs, targets and rewards.
+    fn learned_fixed(config: &Config, steps: usize, rng: &mut Xoshiro128PlusPlus) -> FixedNetwork {
+        let mut net = FixedNetwork::new(config).unwrap();
+        drive(&mut net, steps, rng, |_, _| {});
+        net
+    }
+
+    /// `assert_same` for the fixed-point network.
+    fn assert_same_fixed(a: &FixedNetwork, b: &FixedNetwork) {
+        let (mut a, mut b) = (a.clone(), b.clone());
+        for k in a.n_objects()..crate::flash::M {
+            a.out[k] = 0;
+            b.out[k] = 0;
+        }
+        assert!(a == b, "the networks differ");
+    }
+
+    #[test]
+    fn fixed_size_formula_matches_what_save_writes() {
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(3);
+        let cfg = fixed_config(3, LrSetting::R6, ClSetting::L6, 0);
+        let net = learned_fixed(&cfg, if cfg!(miri) { 5 } else { 50 }, &mut rng);
+        let mut buf = [0u8; FixedNetwork::SAVE_MAX_SIZE + 8];
+        assert_eq!(net.save(&mut buf), Ok(fixed_blob_size(150, 3)));
+        assert_eq!(fixed_blob_size(150, 3), 212 + 16 * 150 + 4 * 3 * 303);
+        assert_eq!(FixedNetwork::SAVE_MAX_SIZE, 12_308);
+        assert!(
+            buf[fixed_blob_size(150, 3)..].iter().all(|&b| b == 0),
+            "wrote past the blob"
+        );
+        assert_eq!(&buf[..4], b"aLSb");
+        assert_eq!(stored_arithmetic(&buf), Some(ARITHMETIC_FIXED));
+        assert_eq!(FixedNetwork::verify(&buf), Ok(()));
+        // Each arithmetic refuses the other's blob, and a short buffer writes nothing.
+        assert_eq!(
+            crate::flash::FlashNetwork::verify(&buf),
+            Err(PersistError::Incompatible)
+        );
+        let mut short = [0xA5u8; 64];
+        assert_eq!(net.save(&mut short), Err(PersistError::BufferTooSmall));
+        assert!(short.iter().all(|&b| b == 0xA5));
+    }
+
+    #[test]
+    fn fixed_save_load_continues_bit_identically_for_10000_steps() {
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(12);
+        use crate::rule::bits;
+        let cases = [
+            (2, LrSetting::R6, ClSetting::L6, 0),
+            (
+                3,
+                LrSetting::R5,
+                ClSetting::L5,
+                bits::REACH_AMBIGUITY | bits::LEAKY_OUTPUT,
+            ),
+            (8, LrSetting::R0, ClSetting::L1, bits::ALL),
+            (1, LrSetting::R3, ClSetting::L0, bits::DECAY_LEAK),
+        ];
+        // Under miri one case, few steps: the network is 150 neurons.
+        let cases = &cases[..if cfg!(miri) { 1 } else { cases.len() }];
+        let steps = if cfg!(miri) { 30 } else { STEPS };
+        for &(objects, lr, cl, rule) in cases {
+            let cfg = fixed_config(objects, lr, cl, rule);
+            let mut original = learned_fixed(&cfg, if cfg!(miri) { 20 } else { 2_000 }, &mut rng);
+            let mut buf = [0u8; FixedNetwork::SAVE_MAX_SIZE];
+            let len = original.save(&mut buf).unwrap();
+            assert_eq!(len, fixed_blob_size(150, objects));
+            // Load into a network that holds something else entirely.
+            let other = fixed_config(2, LrSetting::R1, ClSetting::L2, bits::RESET_CHARGE);
+            let mut restored = learned_fixed(&other, 10, &mut rng);
+            restored.load(&buf[..len]).unwrap();
+            assert_same_fixed(&original, &restored);
+            // Both continue on the same random inputs and rewards, checked every step; after
+            // the first reward (which clears OUT) the whole networks are equal.
+            let mut rng_a = Xoshiro128PlusPlus::seed_from_u64(6);
+            let mut rng_b = Xoshiro128PlusPlus::seed_from_u64(6);
+            let mut trace = std::vec![([0i64; 8], 0u32); steps];
+            drive(&mut original, steps, &mut rng_a, |k, n| {
+                trace[k].0[..n.n_objects()].copy_from_slice(n.outputs());
+                trace[k].1 = n.checksum();
+            });
+            let mut rewarded = false;
+            drive(&mut restored, steps, &mut rng_b, |k, n| {
+                let rewards: u32 = n.stats().rewards.iter().sum();
+                assert_eq!(&trace[k].0[..n.n_objects()], n.outputs(), "step {k}");
+                rewarded |= rewards > original_rewards(&buf[..len]);
+                if rewarded {
+                    assert_eq!(trace[k].1, n.checksum(), "checksum at step {k}");
+                }
+            });
+            assert!(original == restored, "the networks differ at the end");
+            assert!(rewarded || cfg!(miri), "no reward in {steps} steps");
+            assert!(original.stats().spikes > 0);
+            // And they save to the same bytes.
+            let mut again = [0u8; FixedNetwork::SAVE_MAX_SIZE];
+            let mut twice = [0u8; FixedNetwork::SAVE_MAX_SIZE];
+            assert_eq!(original.save(&mut again), restored.save(&mut twice));
+            assert!(again == twice);
+        }
+    }
+
+    /// The rewards counted in a fixed-point blob (offset 192: after t, target, leak, the
+    /// ambiguities, steps and spikes).
+    fn original_rewards(blob: &[u8]) -> u32 {
+        (0..3)
+            .map(|i| u32::from_le_bytes(blob[192 + 4 * i..196 + 4 * i].try_into().unwrap()))
+            .sum()
+    }
+
+    #[test]
+    fn every_fixed_refusal_has_its_reason_and_changes_nothing() {
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(10);
+        let cfg = fixed_config(2, LrSetting::R6, ClSetting::L6, 0);
+        let source = learned_fixed(&cfg, if cfg!(miri) { 10 } else { 300 }, &mut rng);
+        let mut good = std::vec![0u8; FixedNetwork::SAVE_MAX_SIZE];
+        let len = source.save(&mut good).unwrap();
+        let good = &good[..len];
+        let other = fixed_config(3, LrSetting::R0, ClSetting::L1, 0);
+        let target = learned_fixed(&other, if cfg!(miri) { 10 } else { 400 }, &mut rng);
+
+        let check = |name: &str, blob: &[u8], expected: PersistError| {
+            let mut t = target.clone();
+            assert_eq!(t.load(blob), Err(expected), "{name}");
+            assert_eq!(FixedNetwork::verify(blob), Err(expected), "{name}");
+            assert!(t == target, "{name}: the network changed");
+        };
+        let edit = |f: &dyn Fn(&mut [u8]), crc: bool| {
+            let mut b = good.to_vec();
+            f(&mut b);
+            if crc {
+                recrc(&mut b);
+            }
+            b
+        };
+        let put = |at: usize, bytes: &[u8]| {
+            let bytes = bytes.to_vec();
+            edit(
+                &move |b| b[at..at + bytes.len()].copy_from_slice(&bytes),
+                true,
+            )
+        };
+        check("empty", &[], PersistError::BufferTooSmall);
+        check(
+            "prefix only",
+            &good[..PREFIX_SIZE - 1],
+            PersistError::BufferTooSmall,
+        );
+        check("truncated", &good[..len - 1], PersistError::Truncated);
+        check("truncated half", &good[..len / 2], PersistError::Truncated);
+        check(
+            "magic",
+            &edit(&|b| b[3] ^= 1, false),
+            PersistError::BadMagic,
+        );
+        check("version", &put(4, &[1]), PersistError::FormatVersion);
+        check("crc", &edit(&|b| b[3000] ^= 0x10, false), PersistError::Crc);
+        check(
+            "crc byte",
+            &edit(&|b| b[len - 1] ^= 0x80, false),
+            PersistError::Crc,
+        );
+        check("f32 arithmetic", &put(12, &[0]), PersistError::Incompatible);
+        check(
+            "unknown arithmetic",
+            &put(12, &[7]),
+            PersistError::Incompatible,
+        );
+        check("neuron count", &put(16, &[151]), PersistError::Incompatible);
+        check("object count", &put(20, &[9]), PersistError::Incompatible);
+        check(
+            "seed",
+            &put(32, &[crate::flash::SEED as u8 ^ 1]),
+            PersistError::Incompatible,
+        );
+        check("CL setting", &put(44, &[7]), PersistError::Incompatible);
+        check(
+            "model constant",
+            &put(84, &0.03f32.to_le_bytes()),
+            PersistError::Incompatible,
+        );
+        // Valid CRC, inconsistent or out-of-bounds contents.
+        let mut short = edit(
+            &|b| b[8..12].copy_from_slice(&(len as u32 - 8).to_le_bytes()),
+            false,
+        );
+        short.truncate(len - 8);
+        recrc(&mut short);
+        check("length field", &short, PersistError::Corrupt);
+        check(
+            "target",
+            &put(160, &5i32.to_le_bytes()),
+            PersistError::Corrupt,
+        );
+        check(
+            "leak",
+            &put(164, &769u32.to_le_bytes()),
+            PersistError::Corrupt,
+        );
+        check(
+            "omega",
+            &put(172, &(101u32 << 16).to_le_bytes()),
+            PersistError::Corrupt,
+        );
+        check(
+            "peak charge",
+            &put(204, &u32::MAX.to_le_bytes()),
+            PersistError::Corrupt,
+        );
+        check(
+            "v",
+            &put(208, &(30i32 << 16).to_le_bytes()),
+            PersistError::Corrupt,
+        );
+        check(
+            "u",
+            &put(208 + 600, &i32::MIN.to_le_bytes()),
+            PersistError::Corrupt,
+        );
+        let charge = 208 + 12 * 150;
+        check(
+            "charge",
+            &put(charge + 4, &u32::MAX.to_le_bytes()),
+            PersistError::Corrupt,
+        );
+        let w = 208 + 16 * 150;
+        let over = crate::fixed::READOUT_Q + 1;
+        check(
+            "W_o",
+            &put(w + 8 * 2 * 149 + 8, &over.to_le_bytes()),
+            PersistError::Corrupt,
+        );
+        let sum = len - 4 - 4;
+        check(
+            "input sum",
+            &put(sum, &i32::MAX.to_le_bytes()),
+            PersistError::Corrupt,
+        );
+
+        // The good blob loads, from a longer buffer too (a flash slot).
+        let mut slot = std::vec![0xFFu8; len + 64];
+        slot[..len].copy_from_slice(good);
+        let mut t = target.clone();
+        t.load(&slot).unwrap();
+        assert_same_fixed(&t, &source);
+        // The edits above are the only differences: an unedited copy passes every check.
+        assert_eq!(FixedNetwork::verify(&edit(&|_| {}, true)), Ok(()));
     }
 }

@@ -56,3 +56,23 @@ fn header_holds_only_the_c_api() {
         assert!(header.contains(f), "{f} missing");
     }
 }
+
+/// `ALSM_STATUS_CODES`, the Rust-only list the fuzzers and tests check return codes against,
+/// holds exactly the status codes the header defines (ALSM_OK and every ALSM_ERR_*).
+#[test]
+#[cfg_attr(miri, ignore)]
+fn the_status_code_list_is_the_headers() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let header = std::fs::read_to_string(root.join("include/alsm.h")).unwrap();
+    let mut defined: Vec<i32> = header
+        .lines()
+        .filter_map(|l| l.strip_prefix("#define "))
+        .filter(|d| d.starts_with("ALSM_ERR_") || d.starts_with("ALSM_OK "))
+        .map(|d| d.split_whitespace().nth(1).unwrap().parse().unwrap())
+        .collect();
+    defined.sort_unstable();
+    let mut listed = alsm::ffi::ALSM_STATUS_CODES.to_vec();
+    listed.sort_unstable();
+    assert_eq!(defined, listed);
+    assert!(defined.len() > 10, "{defined:?}");
+}
