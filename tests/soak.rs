@@ -1,7 +1,11 @@
 //! Long runs: every LR/CL setting, random in-range inputs, rewards of every kind at random
 //! moments, save/load round trips; every charge, weight and potential stays finite and
-//! inside `config::bounds` (`Network::check_invariants`). And the saturation itself: charge
-//! and W_o reach their bounds and stay there.
+//! inside `config::bounds` (`Network::check_invariants`), in f32 and in fixed point
+//! (`FixedNetwork::check_invariants`, the same bounds in its formats). And the saturation
+//! itself: charge and W_o reach their bounds and stay there, in both arithmetics; in fixed
+//! point nothing wraps around (every reward moves each weight only the way its Cr says, see
+//! tests/support/soak.rs, and in the debug suite Rust's overflow checks are on: an i32 or
+//! i64 overflow panics).
 //!
 //! The 10^7-step soak is `#[ignore]`d in the debug suite; run it in release:
 //!   cargo test --release --test soak -- --ignored soak
@@ -12,8 +16,12 @@
 mod soak;
 
 use alsm::config::bounds;
+use alsm::fixed::FixedNetwork;
 use alsm::{ClSetting, Config, DefaultNetwork, LrSetting};
-use soak::{Drive, Subject};
+use soak::{Drive, Report, Subject};
+
+const CHARGE: f64 = bounds::CHARGE as f64;
+const READOUT: f64 = bounds::READOUT as f64;
 
 #[test]
 fn every_setting_short_soak() {
@@ -36,7 +44,31 @@ fn soak_ten_million_steps() {
     ));
     println!("{total:?}");
     assert!(total.steps >= 10_000_000, "{total:?}");
-    assert!(total.max_charge <= bounds::CHARGE && total.max_weight <= bounds::READOUT);
+    assert!(total.max_charge <= CHARGE && total.max_weight <= READOUT);
+    // And fixed point: every setting and rule combination at the paper's Cu and eta, then
+    // every LR x CL setting driven into saturation.
+    let fixed = soak::every_setting::<FixedNetwork>(FIXED_LONG_EACH, 9, Drive::Extreme);
+    println!("fixed point: {fixed:?}");
+    assert!(fixed.max_charge <= CHARGE && fixed.max_weight <= READOUT);
+    let saturated = fixed_saturation(&soak::all_settings(), FIXED_LONG_EACH);
+    println!("fixed point, saturating: {saturated:?}");
+}
+
+/// Steps per setting of the fixed-point part of the long soaks (49 settings, twice).
+const FIXED_LONG_EACH: u64 = 40_000;
+
+/// Runs `settings` under `soak::saturating_config` and checks that in every one of them
+/// charge and W_o reached their bounds exactly (and never passed them: `Subject::check`),
+/// and that outputs saturated at the ends of i64. Returns the sum of the reports.
+fn fixed_saturation(settings: &[(LrSetting, ClSetting)], steps_each: u64) -> Report {
+    let mut total = Report::default();
+    for ((lr, cl), r) in soak::saturate::<FixedNetwork>(settings, steps_each, 21) {
+        assert_eq!(r.max_charge, CHARGE, "{lr:?}/{cl:?}: charge {r:?}");
+        assert_eq!(r.max_weight, READOUT, "{lr:?}/{cl:?}: W_o {r:?}");
+        total.add(&r);
+    }
+    assert!(total.outputs_saturated > 0, "{total:?}");
+    total
 }
 
 /// The 10^8 steps of bench/soak.sh, with the step count from ALSM_SOAK_STEPS.
@@ -56,6 +88,39 @@ fn soak_from_env() {
     ));
     println!("soak: {total:?}");
     assert!(total.steps >= steps);
+    // Fixed point, a tenth of the steps (its step is slower): half at the paper's Cu and
+    // eta, half driven into saturation.
+    let fixed_each = (steps / 10).div_ceil(2 * 49).max(FIXED_LONG_EACH);
+    let mut fixed = soak::every_setting::<FixedNetwork>(fixed_each, 19, Drive::Extreme);
+    fixed.add(&fixed_saturation(&soak::all_settings(), fixed_each));
+    println!("soak fixed point: {fixed:?}");
+    assert!(fixed.max_charge <= CHARGE && fixed.max_weight <= READOUT);
+}
+
+/// Fixed point: every LR x CL setting and every combination of the rule options, the
+/// paper's Cu and eta, inputs with bursts at the clamp, rewards of every kind, round trips.
+#[test]
+fn fixed_every_setting_short_soak() {
+    let r = soak::every_setting::<FixedNetwork>(2_000, 2, Drive::Extreme);
+    println!("{r:?}");
+    assert_eq!(r.steps, 49 * 2_000);
+    assert!(r.rewards > 49 && r.round_trips >= 49 * 2, "{r:?}");
+    assert!(r.max_charge <= CHARGE && r.max_weight <= READOUT);
+}
+
+/// Fixed point, the saturation itself: with the largest Cu and eta, charge and W_o reach
+/// their bounds exactly under each LR setting and each CL setting (the seven settings
+/// R0/L0, R1/L1, .., R6/L6; `soak_ten` runs all 49), with rewards of every kind, and stay
+/// there without wrapping; outputs saturate at the ends of i64.
+#[test]
+fn fixed_charge_and_readout_saturate_under_every_setting() {
+    let diagonal: Vec<_> = LrSetting::all()
+        .into_iter()
+        .zip(ClSetting::all())
+        .collect();
+    let r = fixed_saturation(&diagonal, 20_000);
+    println!("{r:?}");
+    assert!(r.rewards >= 7 && r.round_trips >= 7 * 2, "{r:?}");
 }
 
 /// The saturation itself: with the largest charge unit and no leak (L0) the charge of the
@@ -73,12 +138,12 @@ fn charge_and_readout_saturate_at_their_bounds_and_stay_there() {
     };
     let mut net = DefaultNetwork::new(&config).unwrap();
     let first = soak::run(&mut net, 40_000, 3, Drive::Extreme, 0);
-    assert_eq!(first.max_charge, bounds::CHARGE, "{first:?}");
-    assert_eq!(first.max_weight, bounds::READOUT, "{first:?}");
+    assert_eq!(first.max_charge, CHARGE, "{first:?}");
+    assert_eq!(first.max_weight, READOUT, "{first:?}");
     // Keep going, far past saturation: the bounds hold, with round trips on the way.
     let long = soak::run(&mut net, 200_000, 4, Drive::Extreme, 50_000);
-    assert_eq!(long.max_charge, bounds::CHARGE);
-    assert_eq!(long.max_weight, bounds::READOUT);
+    assert_eq!(long.max_charge, CHARGE);
+    assert_eq!(long.max_weight, READOUT);
     let saturated = net
         .charges()
         .iter()
@@ -115,7 +180,7 @@ fn a_paper_faithful_three_minute_run_stays_far_below_the_bounds() {
         let mut net = DefaultNetwork::new(&config).unwrap();
         let r = soak::run(&mut net, 180_000, 5, Drive::Reach, 0);
         println!("{lr:?}/{cl:?}: {r:?}");
-        assert!(r.max_charge < bounds::CHARGE / 10.0, "{r:?}");
-        assert!(r.max_weight < bounds::READOUT / 10.0, "{r:?}");
+        assert!(r.max_charge < CHARGE / 10.0, "{r:?}");
+        assert!(r.max_weight < READOUT / 10.0, "{r:?}");
     }
 }

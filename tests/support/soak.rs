@@ -2,11 +2,11 @@
 //! moments, rewards of every kind at random moments, and periodic save/load round trips,
 //! checking the invariants throughout. Shared by `tests/soak.rs` and `bench/soak.sh`.
 //!
-//! It drives anything that implements [`Subject`]; the f32 `Network` does. A further
-//! arithmetic (e.g. a fixed-point step) joins the soak by implementing `Subject` and adding
-//! a line to the callers.
+//! It drives anything that implements [`Subject`]: the f32 `Network` and the fixed-point
+//! `FixedNetwork` do.
 
 use alsm::config::bounds;
+use alsm::fixed::FixedNetwork;
 use alsm::{ClSetting, Config, LrSetting, Network, Reward};
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -20,8 +20,14 @@ pub trait Subject: Sized {
     fn reward(&mut self, kind: Option<Reward>, correct: usize);
     /// Every invariant; a description of the first one broken.
     fn check(&self) -> Result<(), String>;
-    /// Largest charge and largest |W_o| now.
-    fn extremes(&self) -> (f32, f32);
+    /// Largest charge and largest |W_o| now, exactly (f64 holds every f32 and every
+    /// fixed-point value in range).
+    fn extremes(&self) -> (f64, f64);
+    /// Whether an output is saturated now (fixed point: at an end of i64; f32 never is in
+    /// practice, and says no).
+    fn output_saturated(&self) -> bool {
+        false
+    }
     /// Save, load into a fresh network, check it is the same, and continue from the copy.
     fn round_trip(&mut self);
 }
@@ -52,13 +58,13 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Subject
     fn check(&self) -> Result<(), String> {
         self.check_invariants().map_err(|v| format!("{v:?}"))
     }
-    fn extremes(&self) -> (f32, f32) {
+    fn extremes(&self) -> (f64, f64) {
         let c = self.charges().iter().fold(0.0f32, |a, &b| a.max(b));
         let w = self
             .readout_weights()
             .iter()
             .fold(0.0f32, |a, &b| a.max(b.abs()));
-        (c, w)
+        (c as f64, w as f64)
     }
     fn round_trip(&mut self) {
         let mut buf = vec![0u8; Self::SAVE_MAX_SIZE];
@@ -72,14 +78,86 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Subject
     }
 }
 
+/// The fixed-point network in the soak. Every reward is also checked for wrap-around: Cr
+/// is >= 0 for the correct object (for every object under AllNeg) and <= 0 for the others,
+/// with or without `CENTRED_READOUT`, and eta, LR and the charges are >= 0, so every weight
+/// moves only that way or stays (at its bound); a weight that wrapped past an end of i64,
+/// or past its bound, would move the other way.
+impl Subject for FixedNetwork {
+    fn build(config: &Config) -> Self {
+        // Its reservoir is the flash tables', of one seed.
+        let config = Config {
+            seed: alsm::flash::SEED,
+            ..*config
+        };
+        FixedNetwork::new(&config).expect("valid config")
+    }
+    fn n_objects(&self) -> usize {
+        FixedNetwork::n_objects(self)
+    }
+    fn step(&mut self, sto: &[f32]) {
+        FixedNetwork::step(self, sto).expect("step refused in-range input");
+    }
+    fn set_target(&mut self, target: Option<usize>) {
+        FixedNetwork::set_target(self, target).expect("target in range");
+    }
+    fn reward(&mut self, kind: Option<Reward>, correct: usize) {
+        let kind = kind.unwrap_or_else(|| self.auto_reward(correct));
+        let before = *self.readout_weights();
+        FixedNetwork::reward(self, kind, Some(correct)).expect("reward");
+        let n = self.n_objects();
+        for (j, (new, old)) in self.readout_weights().iter().zip(&before).enumerate() {
+            for k in 0..n {
+                let up = kind == Reward::AllNeg || k == correct;
+                let (a, b) = (old[k], new[k]);
+                assert!(
+                    if up { b >= a } else { b <= a },
+                    "{kind:?} for {correct}: W_o({k}, {j}) moved the wrong way, {a} -> {b}"
+                );
+            }
+        }
+    }
+    fn check(&self) -> Result<(), String> {
+        self.check_invariants().map_err(|v| format!("{v:?}"))
+    }
+    fn extremes(&self) -> (f64, f64) {
+        let c = self.charges().iter().copied().max().unwrap_or(0);
+        let w = self
+            .readout_weights()
+            .iter()
+            .flatten()
+            .map(|w| w.unsigned_abs())
+            .max()
+            .unwrap_or(0);
+        (c as f64 / 256.0, w as f64 / 4_294_967_296.0)
+    }
+    fn output_saturated(&self) -> bool {
+        self.outputs()
+            .iter()
+            .any(|&o| o == i64::MAX || o == i64::MIN)
+    }
+    fn round_trip(&mut self) {
+        let mut buf = vec![0u8; Self::SAVE_MAX_SIZE];
+        let len = self.save(&mut buf).expect("save");
+        let mut copy = Box::new(Self::zeroed());
+        copy.load(&buf[..len]).expect("a reachable state loads");
+        let mut again = vec![0u8; Self::SAVE_MAX_SIZE];
+        assert_eq!(copy.save(&mut again), Ok(len));
+        assert_eq!(buf[..len], again[..len], "round trip changed the state");
+        *self = *copy;
+    }
+}
+
 /// What a soak saw.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Report {
     pub steps: u64,
     pub rewards: u64,
     pub round_trips: u64,
-    pub max_charge: f32,
-    pub max_weight: f32,
+    pub max_charge: f64,
+    pub max_weight: f64,
+    /// Checks (every 64 steps) that found an output saturated.
+    pub outputs_saturated: u64,
 }
 
 impl Report {
@@ -89,6 +167,7 @@ impl Report {
         self.round_trips += o.round_trips;
         self.max_charge = self.max_charge.max(o.max_charge);
         self.max_weight = self.max_weight.max(o.max_weight);
+        self.outputs_saturated += o.outputs_saturated;
     }
 }
 
@@ -167,6 +246,7 @@ pub fn run<S: Subject>(
             let (c, w) = net.extremes();
             report.max_charge = report.max_charge.max(c);
             report.max_weight = report.max_weight.max(w);
+            report.outputs_saturated += net.output_saturated() as u64;
         }
         if round_trip_every > 0 && k % round_trip_every == round_trip_every - 1 {
             net.round_trip();
@@ -216,4 +296,67 @@ pub fn every_setting<S: Subject>(steps_each: u64, seed: u64, drive: Drive) -> Re
         }
     }
     total
+}
+
+/// The learning-rule options that leave the charge free to grow: the subsets of
+/// `CENTRED_READOUT`, `REACH_AMBIGUITY` and `LEAKY_OUTPUT` (`DECAY_LEAK` caps the charge
+/// below its bound, `RESET_CHARGE` clears it at every reward, and `NORMALISED_UPDATE` caps
+/// an update at eta * LR * Cr).
+pub fn saturating_rule(i: u64) -> u32 {
+    use alsm::rule::bits;
+    let options = [bits::CENTRED_READOUT, bits::REACH_AMBIGUITY, bits::LEAKY_OUTPUT];
+    options
+        .iter()
+        .enumerate()
+        .filter(|&(b, _)| i & (1 << b) != 0)
+        .fold(0, |r, (_, &o)| r | o)
+}
+
+/// The configuration that drives charge and W_o into their bounds under an LR/CL setting:
+/// the largest charge unit and eta `Config::validate` allows, and tf = 20,000, so that the
+/// time schedules (R3, R4, L3, L4) are far from 0 within a short run.
+pub fn saturating_config(lr: LrSetting, cl: ClSetting, i: u64) -> Config {
+    Config {
+        n_objects: 1 + (i % 8) as usize,
+        lr,
+        cl,
+        tf: 20_000,
+        charge_unit: 1.0e4,
+        eta: 1.0e3,
+        rule: alsm::rule::Rule(saturating_rule(i)),
+        ..Config::default()
+    }
+}
+
+/// `settings` (LR, CL) pairs, `steps_each` steps each, under `saturating_config`, with bursts
+/// at the input clamp and save/load round trips: returns each setting's report.
+pub fn saturate<S: Subject>(
+    settings: &[(LrSetting, ClSetting)],
+    steps_each: u64,
+    seed: u64,
+) -> Vec<((LrSetting, ClSetting), Report)> {
+    settings
+        .iter()
+        .enumerate()
+        .map(|(i, &(lr, cl))| {
+            let config = saturating_config(lr, cl, i as u64);
+            let mut net = S::build(&config);
+            let r = run(
+                &mut net,
+                steps_each,
+                seed ^ ((i as u64) << 32),
+                Drive::Extreme,
+                steps_each / 3 + 1,
+            );
+            ((lr, cl), r)
+        })
+        .collect()
+}
+
+/// Every LR x CL setting of Table I.
+pub fn all_settings() -> Vec<(LrSetting, ClSetting)> {
+    LrSetting::all()
+        .into_iter()
+        .flat_map(|lr| ClSetting::all().into_iter().map(move |cl| (lr, cl)))
+        .collect()
 }
