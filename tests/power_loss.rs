@@ -7,8 +7,12 @@
 //! A slot is an 8-byte header {sequence, !sequence} followed by the blob; a save erases the
 //! slot not holding the newest state, programs the blob, verifies it, and programs the header
 //! last (the switch).
+//!
+//! Both arithmetics: the f32 `Network` and the fixed-point `FixedNetwork` (whose blob is
+//! larger: its readout is 64-bit).
 
-use alsm::{Config, Network, Reward};
+use alsm::fixed::FixedNetwork;
+use alsm::{Config, Network, PersistError, Reward};
 
 const HEADER: usize = 8;
 
@@ -66,12 +70,80 @@ impl Flash {
     }
 }
 
-fn save_two_slot<const N: usize, const M: usize, const F: usize, const FI: usize>(
-    net: &Network<N, M, F, FI>,
-    flash: &mut Flash,
-) -> Result<(), ()> {
-    let mut blob = vec![0u8; Network::<N, M, F, FI>::SAVE_MAX_SIZE];
-    let len = net.save(&mut blob).unwrap();
+/// What the test needs of a network, in either arithmetic.
+trait Saved: Clone + PartialEq {
+    const SAVE_MAX_SIZE: usize;
+    fn build(objects: usize) -> Self;
+    fn empty() -> Self;
+    fn save_to(&self, buf: &mut [u8]) -> Result<usize, PersistError>;
+    fn load_from(&mut self, buf: &[u8]) -> Result<(), PersistError>;
+    fn learn(&mut self, steps: usize, drive: f32);
+}
+
+impl<const N: usize, const M: usize, const F: usize, const FI: usize> Saved
+    for Network<N, M, F, FI>
+{
+    const SAVE_MAX_SIZE: usize = Network::<N, M, F, FI>::SAVE_MAX_SIZE;
+    fn build(objects: usize) -> Self {
+        let config = Config {
+            n_objects: objects,
+            ..Config::default()
+        };
+        Network::new(&config).unwrap()
+    }
+    fn empty() -> Self {
+        Network::zeroed()
+    }
+    fn save_to(&self, buf: &mut [u8]) -> Result<usize, PersistError> {
+        self.save(buf)
+    }
+    fn load_from(&mut self, buf: &[u8]) -> Result<(), PersistError> {
+        self.load(buf)
+    }
+    fn learn(&mut self, steps: usize, drive: f32) {
+        let n = self.n_objects();
+        self.set_target(Some(0)).unwrap();
+        let sto = [drive, -drive / 3.0, 40.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for _ in 0..steps {
+            self.step(&sto[..n]).unwrap();
+        }
+        self.reward(Reward::PosKnown, Some(0)).unwrap();
+    }
+}
+
+impl Saved for FixedNetwork {
+    const SAVE_MAX_SIZE: usize = FixedNetwork::SAVE_MAX_SIZE;
+    fn build(objects: usize) -> Self {
+        let config = Config {
+            n_objects: objects,
+            seed: alsm::flash::SEED,
+            ..Config::default()
+        };
+        FixedNetwork::new(&config).unwrap()
+    }
+    fn empty() -> Self {
+        FixedNetwork::zeroed()
+    }
+    fn save_to(&self, buf: &mut [u8]) -> Result<usize, PersistError> {
+        self.save(buf)
+    }
+    fn load_from(&mut self, buf: &[u8]) -> Result<(), PersistError> {
+        self.load(buf)
+    }
+    fn learn(&mut self, steps: usize, drive: f32) {
+        let n = self.n_objects();
+        self.set_target(Some(0)).unwrap();
+        let sto = [drive, -drive / 3.0, 40.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for _ in 0..steps {
+            self.step(&sto[..n]).unwrap();
+        }
+        self.reward(Reward::PosKnown, Some(0)).unwrap();
+    }
+}
+
+fn save_two_slot<S: Saved>(net: &S, flash: &mut Flash) -> Result<(), ()> {
+    let mut blob = vec![0u8; S::SAVE_MAX_SIZE];
+    let len = net.save_to(&mut blob).unwrap();
     let order = flash.order();
     let slot = match order.first() {
         Some(&(s, _)) => 1 - s,
@@ -90,58 +162,35 @@ fn save_two_slot<const N: usize, const M: usize, const F: usize, const FI: usize
     flash.program(slot, 0, &header)
 }
 
-fn restore<const N: usize, const M: usize, const F: usize, const FI: usize>(
-    flash: &Flash,
-) -> Option<Network<N, M, F, FI>> {
+fn restore<S: Saved>(flash: &Flash) -> Option<Box<S>> {
     for (slot, _) in flash.order() {
-        let mut net = Network::<N, M, F, FI>::zeroed();
-        if net.load(&flash.slots[slot][HEADER..]).is_ok() {
+        let mut net = Box::new(S::empty());
+        if net.load_from(&flash.slots[slot][HEADER..]).is_ok() {
             return Some(net);
         }
     }
     None
 }
 
-fn learn<const N: usize, const M: usize, const F: usize, const FI: usize>(
-    net: &mut Network<N, M, F, FI>,
-    steps: usize,
-    drive: f32,
-) {
-    let n = net.n_objects();
-    net.set_target(Some(0)).unwrap();
-    let sto = [drive, -drive / 3.0, 40.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-    for _ in 0..steps {
-        net.step(&sto[..n]).unwrap();
-    }
-    net.reward(Reward::PosKnown, Some(0)).unwrap();
-}
-
 /// Cuts the power after every `stride`-th byte operation of a save of the new state over
 /// the old one, and restores after each. Returns (cuts, old restored, new restored).
-fn every_cut<const N: usize, const M: usize, const F: usize, const FI: usize>(
-    objects: usize,
-    stride: usize,
-) -> (usize, usize, usize) {
-    let config = Config {
-        n_objects: objects,
-        ..Config::default()
-    };
-    let mut net = Network::<N, M, F, FI>::new(&config).unwrap();
-    let slot = HEADER + Network::<N, M, F, FI>::SAVE_MAX_SIZE;
+fn every_cut<S: Saved>(objects: usize, stride: usize) -> (usize, usize, usize) {
+    let mut net = Box::new(S::build(objects));
+    let slot = HEADER + S::SAVE_MAX_SIZE;
     let mut flash = Flash {
         slots: [vec![0xFF; slot], vec![0xFF; slot]],
         budget: None,
         ops: 0,
     };
-    learn(&mut net, 300, 300.0);
-    save_two_slot(&net, &mut flash).unwrap();
+    net.learn(300, 300.0);
+    save_two_slot(&*net, &mut flash).unwrap();
     let old = net.clone();
     let after_old = flash.slots.clone();
-    learn(&mut net, 300, 250.0);
+    net.learn(300, 250.0);
     let new = net.clone();
     assert!(old != new);
     flash.ops = 0;
-    save_two_slot(&new, &mut flash).unwrap();
+    save_two_slot(&*new, &mut flash).unwrap();
     let total = flash.ops;
 
     let (mut cuts, mut got_old, mut got_new) = (0, 0, 0);
@@ -149,17 +198,17 @@ fn every_cut<const N: usize, const M: usize, const F: usize, const FI: usize>(
     while budget <= total {
         flash.slots = after_old.clone();
         flash.budget = Some(budget);
-        let done = save_two_slot(&new, &mut flash).is_ok();
+        let done = save_two_slot(&*new, &mut flash).is_ok();
         flash.budget = None;
         assert_eq!(done, budget == total, "cut at {budget} of {total}");
-        let back = restore::<N, M, F, FI>(&flash)
+        let back = restore::<S>(&flash)
             .unwrap_or_else(|| panic!("cut at {budget} of {total}: nothing restored"));
         // Compare through the blob: it holds everything that matters.
         let (mut a, mut b) = (vec![0u8; slot], vec![0u8; slot]);
-        let len = back.save(&mut a).unwrap();
-        if old.save(&mut b) == Ok(len) && a[..len] == b[..len] {
+        let len = back.save_to(&mut a).unwrap();
+        if old.save_to(&mut b) == Ok(len) && a[..len] == b[..len] {
             got_old += 1;
-        } else if new.save(&mut b) == Ok(len) && a[..len] == b[..len] {
+        } else if new.save_to(&mut b) == Ok(len) && a[..len] == b[..len] {
             got_new += 1;
         } else {
             panic!("cut at {budget} of {total}: restored a third state");
@@ -172,7 +221,8 @@ fn every_cut<const N: usize, const M: usize, const F: usize, const FI: usize>(
             budget + stride
         };
     }
-    println!("{N} neurons, {objects} objects: {cuts} cuts over {total} byte operations: {got_old} old, {got_new} new, 0 other");
+    let name = std::any::type_name::<S>();
+    println!("{name}, {objects} objects: {cuts} cuts over {total} byte operations: {got_old} old, {got_new} new, 0 other");
     assert!(got_old > 0 && got_new > 0);
     (cuts, got_old, got_new)
 }
@@ -181,7 +231,7 @@ fn every_cut<const N: usize, const M: usize, const F: usize, const FI: usize>(
 fn power_loss_at_every_byte_restores_old_or_new() {
     // A small network, so that every single byte can be cut and fully loaded.
     let stride = if cfg!(miri) { 211 } else { 1 };
-    let (cuts, old, _) = every_cut::<32, 2, 4, 4>(2, stride);
+    let (cuts, old, _) = every_cut::<Network<32, 2, 4, 4>>(2, stride);
     if !cfg!(miri) {
         let blob = alsm::persist::blob_size(32, 2);
         let slot = HEADER + Network::<32, 2, 4, 4>::SAVE_MAX_SIZE;
@@ -197,5 +247,22 @@ fn power_loss_at_every_byte_restores_old_or_new() {
 #[cfg_attr(miri, ignore)] // the paper-sized reservoir is too slow to rebuild under miri
 fn power_loss_during_a_paper_sized_save_restores_old_or_new() {
     let stride = if cfg!(debug_assertions) { 509 } else { 13 };
-    every_cut::<150, 8, 16, 32>(8, stride);
+    every_cut::<Network<150, 8, 16, 32>>(8, stride);
+}
+
+/// The fixed-point network (150 neurons: it has the C library's sizes only), its blob for
+/// one object cut at every byte operation in release, and at every 7th (plus each of the
+/// last 16) in the debug suite; then eight objects, its largest blob, more sparsely.
+#[test]
+#[cfg_attr(miri, ignore)] // the 150-neuron reservoir is too slow to rebuild under miri
+fn power_loss_during_a_fixed_point_save_restores_old_or_new() {
+    let stride = if cfg!(debug_assertions) { 7 } else { 1 };
+    let (cuts, old, _) = every_cut::<FixedNetwork>(1, stride);
+    if stride == 1 {
+        let blob = alsm::persist::fixed_blob_size(150, 1);
+        let slot = HEADER + FixedNetwork::SAVE_MAX_SIZE;
+        assert_eq!(cuts, slot + blob + blob + HEADER + 1);
+        assert!(old > slot + 2 * blob, "{old}");
+    }
+    every_cut::<FixedNetwork>(8, if cfg!(debug_assertions) { 509 } else { 13 });
 }
