@@ -20,9 +20,11 @@ fn random_call_sequences_keep_every_invariant() {
         let mut data = vec![0u8; BYTES];
         rng.fill_bytes(&mut data);
         // Start most sequences with an init of state 0 with a valid config, so the rest of
-        // the calls reach an initialised network.
+        // the calls reach an initialised network: in f32 (arithmetic byte 1) for even
+        // seeds, in fixed point (9) for odd ones.
         if !seed.is_multiple_of(4) {
-            data[..8].copy_from_slice(&[0, 0, 1, 3, 5, 1, 7, 1]);
+            let arithmetic = if seed % 2 == 0 { 1 } else { 9 };
+            data[..9].copy_from_slice(&[0, 0, 1, 3, 5, 1, 7, arithmetic, 1]);
         }
         let o = calls::run(&data);
         total.calls += o.calls;
@@ -30,6 +32,8 @@ fn random_call_sequences_keep_every_invariant() {
         total.refused += o.refused;
         total.saves += o.saves;
         total.loads_ok += o.loads_ok;
+        total.fixed_saves += o.fixed_saves;
+        total.fixed_loads_ok += o.fixed_loads_ok;
     }
     println!("{total:?}");
     // The driver must reach both outcomes and the persistence paths, or it tests little.
@@ -37,5 +41,11 @@ fn random_call_sequences_keep_every_invariant() {
     assert!(total.refused > total.calls / 10, "{total:?}");
     if !cfg!(miri) {
         assert!(total.saves > 0 && total.loads_ok > 0, "{total:?}");
+        // Both arithmetics: fixed-point states are saved and restored too.
+        assert!(
+            total.saves > total.fixed_saves && total.fixed_saves > 0,
+            "{total:?}"
+        );
+        assert!(total.fixed_loads_ok > 0, "{total:?}");
     }
 }

@@ -114,10 +114,7 @@ fn fixed_every_setting_short_soak() {
 /// there without wrapping; outputs saturate at the ends of i64.
 #[test]
 fn fixed_charge_and_readout_saturate_under_every_setting() {
-    let diagonal: Vec<_> = LrSetting::all()
-        .into_iter()
-        .zip(ClSetting::all())
-        .collect();
+    let diagonal: Vec<_> = LrSetting::all().into_iter().zip(ClSetting::all()).collect();
     let r = fixed_saturation(&diagonal, 20_000);
     println!("{r:?}");
     assert!(r.rewards >= 7 && r.round_trips >= 7 * 2, "{r:?}");

@@ -1,30 +1,31 @@
-//! `alsm_load` on arbitrary bytes, into a fresh or an initialised state.
+//! `alsm_load` on arbitrary bytes, into a fresh or an initialised state, of either
+//! arithmetic; the blobs are of either arithmetic too (the seed corpus holds both).
 //!
 //! Invariants: the return code is documented; on error the state's bytes are unchanged and
-//! the Rust `verify` agrees; on success the network keeps its invariants while it steps, and
+//! neither arithmetic's Rust `verify` accepts the blob; on success one of them does, the
+//! state has the blob's arithmetic, the network keeps its invariants while it steps, and
 //! saving it again gives back exactly the bytes that were loaded.
 //!
 //! The first byte picks the mode: bit 0 set means "fix the CRC" (the harness rewrites the
 //! CRC at the declared length, so the fuzzer gets past it to the configuration and value
-//! checks); bit 1 set means load into an initialised state instead of a zeroed one.
+//! checks); bit 1 set means load into an initialised state instead of a zeroed one, and bit
+//! 2 that this state is a fixed-point one.
 #![no_main]
 
 use alsm::ffi::*;
+use alsm::fixed::FixedNetwork;
 use alsm::flash::FlashNetwork;
 use crc::{Crc, CRC_32_ISO_HDLC};
 use libfuzzer_sys::fuzz_target;
 
-const DOCUMENTED: [i32; 9] = [
-    ALSM_OK,
-    ALSM_ERR_NULL,
-    ALSM_ERR_BUFFER_TOO_SMALL,
-    ALSM_ERR_TRUNCATED,
-    ALSM_ERR_BAD_MAGIC,
-    ALSM_ERR_FORMAT_VERSION,
-    ALSM_ERR_CRC,
-    ALSM_ERR_INCOMPATIBLE,
-    ALSM_ERR_CORRUPT,
-];
+/// The invariants of whichever network the state holds.
+fn check(net: &alsm_t) {
+    match (net.network(), net.fixed_network()) {
+        (Some(n), _) => n.check_invariants().unwrap(),
+        (_, Some(n)) => n.check_invariants().unwrap(),
+        _ => panic!("not initialised"),
+    }
+}
 
 fuzz_target!(|input: &[u8]| {
     let Some((&mode, rest)) = input.split_first() else {
@@ -42,23 +43,36 @@ fuzz_target!(|input: &[u8]| {
     if mode & 2 == 2 {
         let mut c = alsm_config_t::from(&alsm::Config::default());
         c.n_objects = 3;
+        if mode & 4 == 4 {
+            c.arithmetic = ALSM_ARITHMETIC_FIXED;
+        }
         assert_eq!(alsm_init(&mut *net, &c), ALSM_OK);
     }
     let before = *net.as_bytes();
     let code = alsm_load(&mut *net, blob.as_ptr(), blob.len());
-    assert!(DOCUMENTED.contains(&code), "undocumented code {code}");
-    let verified = FlashNetwork::verify(&blob);
+    assert!(ALSM_LOAD_CODES.contains(&code), "undocumented code {code}");
+    let as_f32 = FlashNetwork::verify(&blob);
+    let as_fixed = FixedNetwork::verify(&blob);
+    assert!(
+        as_f32.is_err() || as_fixed.is_err(),
+        "both arithmetics read it"
+    );
     assert_eq!(
         code == ALSM_OK,
-        verified.is_ok(),
-        "load {code}, verify {verified:?}"
+        as_f32.is_ok() || as_fixed.is_ok(),
+        "load {code}, verify {as_f32:?} / {as_fixed:?}"
     );
     if code != ALSM_OK {
         assert!(*net.as_bytes() == before, "code {code} changed the state");
         return;
     }
-    let n = net.network().map(|n| n.n_objects()).expect("loaded");
-    net.network().unwrap().check_invariants().unwrap();
+    assert_eq!(net.fixed_network().is_some(), as_fixed.is_ok(), "arithmetic");
+    let n = match (net.network(), net.fixed_network()) {
+        (Some(x), _) => x.n_objects(),
+        (_, Some(x)) => x.n_objects(),
+        _ => panic!("loaded but not initialised"),
+    };
+    check(&net);
     // Saving again gives back the bytes that were loaded.
     let mut again = vec![0u8; ALSM_SAVE_MAX_SIZE];
     let mut written = 0;
@@ -79,5 +93,5 @@ fuzz_target!(|input: &[u8]| {
             assert_eq!(alsm_reward(&mut *net, ALSM_REWARD_AUTO, 0), ALSM_OK);
         }
     }
-    net.network().unwrap().check_invariants().unwrap();
+    check(&net);
 });

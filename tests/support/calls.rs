@@ -7,12 +7,14 @@
 //! - every return code is one the header documents for that function;
 //! - a refused call leaves the bytes of both states, and every output argument, unchanged;
 //! - an initialised state keeps every invariant of `Network::check_invariants` (finite and
-//!   inside `config::bounds`), and every output, prediction and statistic read is finite;
+//!   inside `config::bounds`), or of `FixedNetwork::check_invariants` for a fixed-point
+//!   state, and every output, prediction and statistic read is finite;
 //! - a state that was never initialised answers ALSM_ERR_NOT_INITIALISED.
 //!
 //! Pointers are NULL or valid (the C contract leaves nothing else defined), lengths are
 //! random but never beyond the real buffer, and floats come from a list of hostile values
-//! (NaN, infinities, huge, subnormal, signed zero) or from raw bits.
+//! (NaN, infinities, huge, subnormal, signed zero) or from raw bits. Init picks either
+//! arithmetic (or now and then an unknown one), so saves and loads cover both blobs.
 
 use alsm::ffi::*;
 
@@ -94,12 +96,20 @@ pub struct Outcome {
     pub refused: usize,
     pub saves: usize,
     pub loads_ok: usize,
+    /// Of those, the saves and successful loads of fixed-point states.
+    pub fixed_saves: usize,
+    pub fixed_loads_ok: usize,
 }
 
 fn check_network(s: &alsm_t) {
     if let Some(net) = s.network() {
         if let Err(v) = net.check_invariants() {
             panic!("invariant broken: {v:?}");
+        }
+    }
+    if let Some(net) = s.fixed_network() {
+        if let Err(v) = net.check_invariants() {
+            panic!("fixed-point invariant broken: {v:?}");
         }
     }
 }
@@ -132,7 +142,7 @@ pub fn run(data: &[u8]) -> Outcome {
         let which = (b.u8() % 2) as usize;
         let null_state = b.null();
         let before = [*h.states[0].as_bytes(), *h.states[1].as_bytes()];
-        let initialised = h.states[which].network().is_some();
+        let initialised = h.states[which].is_initialised();
         let ptr: *mut alsm_t = if null_state {
             core::ptr::null_mut()
         } else {
@@ -164,6 +174,11 @@ pub fn run(data: &[u8]) -> Outcome {
                     6 => c.rule = b.int(0, 40) as u32,
                     _ => {}
                 }
+                c.arithmetic = match b.u8() % 16 {
+                    0..=7 => ALSM_ARITHMETIC_F32,
+                    8..=14 => ALSM_ARITHMETIC_FIXED,
+                    _ => b.u32(), // almost always unknown: ALSM_ERR_CONFIG
+                };
                 let cfg: *const alsm_config_t = if b.null() { core::ptr::null() } else { &c };
                 (
                     alsm_init(ptr, cfg),
@@ -343,6 +358,7 @@ pub fn run(data: &[u8]) -> Outcome {
                     );
                     h.blob = buf[..written].to_vec();
                     out.saves += 1;
+                    out.fixed_saves += h.states[which].fixed_network().is_some() as usize;
                 } else {
                     assert!(
                         written == 31337 && buf.iter().all(|&x| x == 0xEE),
@@ -386,25 +402,13 @@ pub fn run(data: &[u8]) -> Outcome {
                 let code = alsm_load(ptr, p, blob.len());
                 if code == ALSM_OK {
                     out.loads_ok += 1;
+                    out.fixed_loads_ok += h.states[which].fixed_network().is_some() as usize;
                 }
-                (
-                    code,
-                    &[
-                        ALSM_OK,
-                        ALSM_ERR_NULL,
-                        ALSM_ERR_BUFFER_TOO_SMALL,
-                        ALSM_ERR_TRUNCATED,
-                        ALSM_ERR_BAD_MAGIC,
-                        ALSM_ERR_FORMAT_VERSION,
-                        ALSM_ERR_CRC,
-                        ALSM_ERR_INCOMPATIBLE,
-                        ALSM_ERR_CORRUPT,
-                    ],
-                )
+                (code, &ALSM_LOAD_CODES)
             }
         };
         assert!(
-            allowed.contains(&code),
+            allowed.contains(&code) && ALSM_STATUS_CODES.contains(&code),
             "op {op}: undocumented return code {code}"
         );
         // Every function but init and load needs an initialised state.
@@ -430,5 +434,9 @@ pub fn run(data: &[u8]) -> Outcome {
 
 /// The number of objects the state is configured with (2 if it is not initialised).
 fn stated_objects(s: &alsm_t) -> usize {
-    s.network().map_or(2, |n| n.n_objects())
+    match (s.network(), s.fixed_network()) {
+        (Some(n), _) => n.n_objects(),
+        (_, Some(n)) => n.n_objects(),
+        _ => 2,
+    }
 }

@@ -304,7 +304,11 @@ pub fn every_setting<S: Subject>(steps_each: u64, seed: u64, drive: Drive) -> Re
 /// an update at eta * LR * Cr).
 pub fn saturating_rule(i: u64) -> u32 {
     use alsm::rule::bits;
-    let options = [bits::CENTRED_READOUT, bits::REACH_AMBIGUITY, bits::LEAKY_OUTPUT];
+    let options = [
+        bits::CENTRED_READOUT,
+        bits::REACH_AMBIGUITY,
+        bits::LEAKY_OUTPUT,
+    ];
     options
         .iter()
         .enumerate()

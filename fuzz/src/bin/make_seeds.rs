@@ -1,16 +1,18 @@
-//! Writes valid blobs (1, 2 and 8 objects, after some learning) into the directory given
-//! as the first argument: the seed corpus of the `load` target. Each file starts with the
-//! target's mode byte.
+//! Writes valid blobs (1, 2 and 8 objects, after some learning, in each arithmetic) into the
+//! directory given as the first argument: the seed corpus of the `load` target. Each file
+//! starts with the target's mode byte.
 use alsm::ffi::*;
 use std::io::Write;
 
 fn main() {
     let dir = std::env::args().nth(1).expect("usage: make_seeds DIR");
     std::fs::create_dir_all(&dir).unwrap();
-    for (n, mode) in [(1u32, 0u8), (2, 1), (8, 3)] {
+    let cases = [(1u32, 0u8, 0u32), (2, 1, 0), (8, 3, 0), (1, 2, 1), (2, 5, 1), (8, 7, 1)];
+    for (n, mode, arithmetic) in cases {
         let mut net = Box::new(alsm_t::zeroed());
         let mut c = alsm_config_t::from(&alsm::Config::default());
         c.n_objects = n;
+        c.arithmetic = arithmetic;
         assert_eq!(alsm_init(&mut *net, &c), ALSM_OK);
         assert_eq!(alsm_set_target(&mut *net, 0), ALSM_OK);
         let sto = [300.0f32; 8];
@@ -23,7 +25,12 @@ fn main() {
             alsm_save(&*net, buf.as_mut_ptr(), buf.len(), &mut written),
             ALSM_OK
         );
-        let mut f = std::fs::File::create(format!("{dir}/blob-{n}")).unwrap();
+        let name = if arithmetic == ALSM_ARITHMETIC_FIXED {
+            "fixed"
+        } else {
+            "f32"
+        };
+        let mut f = std::fs::File::create(format!("{dir}/blob-{name}-{n}")).unwrap();
         f.write_all(&[mode]).unwrap();
         f.write_all(&buf[..written]).unwrap();
     }
