@@ -55,7 +55,7 @@ fn soak_ten_million_steps() {
 }
 
 /// Steps per setting of the fixed-point part of the long soaks (49 settings, twice).
-const FIXED_LONG_EACH: u64 = 40_000;
+const FIXED_LONG_EACH: u64 = 100_000;
 
 /// Runs `settings` under `soak::saturating_config` and checks that in every one of them
 /// charge and W_o reached their bounds exactly (and never passed them: `Subject::check`),

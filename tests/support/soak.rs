@@ -318,10 +318,11 @@ pub fn saturating_rule(i: u64) -> u32 {
 
 /// The configuration that drives charge and W_o into their bounds under an LR/CL setting:
 /// the largest charge unit and eta `Config::validate` allows, and tf = 20,000, so that the
-/// time schedules (R3, R4, L3, L4) are far from 0 within a short run.
+/// time schedules (R3, R4, L3, L4) are far from 0 within a short run; 2 to 8 objects (with
+/// one, Omega(OUT) is 0 whenever OUT > 0, and R6 = 0.01 Omega(OUT) would not learn).
 pub fn saturating_config(lr: LrSetting, cl: ClSetting, i: u64) -> Config {
     Config {
-        n_objects: 1 + (i % 8) as usize,
+        n_objects: 2 + (i % 7) as usize,
         lr,
         cl,
         tf: 20_000,
