@@ -66,7 +66,11 @@ fuzz_target!(|input: &[u8]| {
         assert!(*net.as_bytes() == before, "code {code} changed the state");
         return;
     }
-    assert_eq!(net.fixed_network().is_some(), as_fixed.is_ok(), "arithmetic");
+    assert_eq!(
+        net.fixed_network().is_some(),
+        as_fixed.is_ok(),
+        "arithmetic"
+    );
     let n = match (net.network(), net.fixed_network()) {
         (Some(x), _) => x.n_objects(),
         (_, Some(x)) => x.n_objects(),

@@ -7,7 +7,14 @@ use std::io::Write;
 fn main() {
     let dir = std::env::args().nth(1).expect("usage: make_seeds DIR");
     std::fs::create_dir_all(&dir).unwrap();
-    let cases = [(1u32, 0u8, 0u32), (2, 1, 0), (8, 3, 0), (1, 2, 1), (2, 5, 1), (8, 7, 1)];
+    let cases = [
+        (1u32, 0u8, 0u32),
+        (2, 1, 0),
+        (8, 3, 0),
+        (1, 2, 1),
+        (2, 5, 1),
+        (8, 7, 1),
+    ];
     for (n, mode, arithmetic) in cases {
         let mut net = Box::new(alsm_t::zeroed());
         let mut c = alsm_config_t::from(&alsm::Config::default());
