@@ -745,7 +745,7 @@ impl FixedNetwork {
         )?;
         fill(
             r,
-            net.as_deref_mut().map(|x| &mut x.input_sum[..]),
+            net.map(|x| &mut x.input_sum[..]),
             n,
             Reader::i32,
             input_sum_q_ok,
