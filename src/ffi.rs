@@ -744,7 +744,9 @@ pub extern "C" fn alsm_outputs(net: *const alsm_t, out: *mut f32, n: usize) -> i
         // n equals the number of outputs, and a caller's buffer cannot overlap the state.
         let out = unsafe { core::slice::from_raw_parts_mut(out, n) };
         match s.net() {
-            Net::Float(net) => out.copy_from_slice(net.outputs()),
+            // Element by element (the lengths are equal, checked above): `copy_from_slice`
+            // would link its length-mismatch panic when the optimiser cannot see that.
+            Net::Float(net) => out.iter_mut().zip(net.outputs()).for_each(|(o, &x)| *o = x),
             Net::Fixed(net) => net.outputs_f32(out),
         }
         Ok(())
