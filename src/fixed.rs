@@ -1074,6 +1074,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // 2 x 20,000 steps: far too long interpreted
     fn decay_leak_is_multiplicative_and_bounds_a_fast_neuron() {
         // CL = 1 keeps 0.999 of the charge: 1000 loses 1; CL = 0 does not decay.
         assert_eq!(decay_loss(1000 << 8, decay_q32(1 << 8)), 1 << 8);
@@ -1094,6 +1095,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // hundreds to thousands of steps: too long interpreted
     fn reset_charge_clears_after_a_reward() {
         for (rule, cleared) in [(bits::RESET_CHARGE, true), (0, false)] {
             let mut a = with_rule(rule, 2);
@@ -1152,6 +1154,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // hundreds to thousands of steps: too long interpreted
     fn reach_ambiguity_uses_the_summed_inputs() {
         let mut a = with_rule(bits::REACH_AMBIGUITY, 2);
         a.set_target(Some(0)).unwrap();
@@ -1184,6 +1187,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // hundreds to thousands of steps: too long interpreted
     fn leaky_output_forgets_the_start_of_a_reach() {
         // 0.5 % of 1000 (0.005f32 = 0.005 - 1.1e-10).
         assert!((q(leak_output(1000 << W_FRAC)) - 995.0).abs() < 1e-6);
@@ -1215,6 +1219,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // hundreds to thousands of steps: too long interpreted
     fn learns_like_the_f32_network_on_a_simple_task() {
         // Two objects, the hand closing on one of them: after learning, both arithmetics
         // predict the reached object on held-out reaches.

@@ -899,11 +899,13 @@ mod tests {
     #[test]
     fn save_load_continues_bit_identically_for_10000_steps() {
         let mut rng = Xoshiro128PlusPlus::seed_from_u64(11);
-        for (objects, lr, cl) in [
+        let cases = [
             (2, LrSetting::R6, ClSetting::L6),
             (3, LrSetting::R5, ClSetting::L5),
             (1, LrSetting::R3, ClSetting::L0),
-        ] {
+        ];
+        // Under miri one case: the network is 150 neurons and every step is interpreted.
+        for &(objects, lr, cl) in &cases[..if cfg!(miri) { 1 } else { cases.len() }] {
             let cfg = Config {
                 n_objects: objects,
                 lr,
