@@ -19,7 +19,9 @@
 //! 6. [`network`]: [`Network`] ties them together into `step`, `reward` and `predict`.
 //! 7. [`persist`]: the learned state as a CRC-checked little-endian blob, for flash; and
 //!    [`invariant`], the bounds every reachable state stays in.
-//! 8. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code. It runs
+//! 8. [`learner`]: [`Learner`], the calls both arithmetics take, for code that drives
+//!    either network.
+//! 9. [`ffi`]: the C ABI (`include/alsm.h`), the only module with `unsafe` code. It runs
 //!    [`flash::FlashNetwork`] (f32) or [`fixed::FixedNetwork`] (integer, for cores without an
 //!    FPU), both on the flash tables.
 //!
@@ -49,6 +51,7 @@ pub mod ffi;
 pub mod fixed;
 pub mod flash;
 pub mod invariant;
+pub mod learner;
 pub mod network;
 pub mod neuron;
 pub mod persist;
@@ -58,6 +61,7 @@ pub mod rule;
 pub mod schedule;
 
 pub use config::Config;
+pub use learner::Learner;
 pub use network::{Network, Prediction, Stats};
 pub use persist::PersistError;
 pub use readout::Reward;

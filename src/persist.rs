@@ -759,6 +759,7 @@ mod tests {
     extern crate std;
     use super::*;
     use crate::readout::Reward;
+    use crate::Learner;
     use rand_core::{Rng, SeedableRng};
     use rand_xoshiro::Xoshiro128PlusPlus;
 
@@ -778,59 +779,6 @@ mod tests {
         net
     }
 
-    /// What `drive` needs of a network, in either arithmetic.
-    trait Learner {
-        fn objects(&self) -> usize;
-        fn aim(&mut self, target: Option<usize>);
-        fn go(&mut self, sto: &[f32]);
-        /// A reward of `kind`, or the automatic one for None.
-        fn rewarded(&mut self, kind: Option<Reward>, correct: usize);
-    }
-
-    impl<const N: usize, const M: usize, const F: usize, const FI: usize> Learner
-        for Network<N, M, F, FI>
-    {
-        fn objects(&self) -> usize {
-            self.n_objects()
-        }
-        fn aim(&mut self, target: Option<usize>) {
-            self.set_target(target).unwrap();
-        }
-        fn go(&mut self, sto: &[f32]) {
-            self.step(sto).unwrap();
-        }
-        fn rewarded(&mut self, kind: Option<Reward>, correct: usize) {
-            match kind {
-                Some(Reward::AllNeg) => self.reward(Reward::AllNeg, None).unwrap(),
-                Some(k) => self.reward(k, Some(correct)).unwrap(),
-                None => {
-                    self.reward_auto(correct).unwrap();
-                }
-            }
-        }
-    }
-
-    impl Learner for FixedNetwork {
-        fn objects(&self) -> usize {
-            self.n_objects()
-        }
-        fn aim(&mut self, target: Option<usize>) {
-            self.set_target(target).unwrap();
-        }
-        fn go(&mut self, sto: &[f32]) {
-            self.step(sto).unwrap();
-        }
-        fn rewarded(&mut self, kind: Option<Reward>, correct: usize) {
-            match kind {
-                Some(Reward::AllNeg) => self.reward(Reward::AllNeg, None).unwrap(),
-                Some(k) => self.reward(k, Some(correct)).unwrap(),
-                None => self
-                    .reward(self.auto_reward(correct), Some(correct))
-                    .unwrap(),
-            }
-        }
-    }
-
     /// Steps `net` with random inputs, targets and rewards, calling `each` after every step.
     fn drive<L: Learner>(
         net: &mut L,
@@ -838,26 +786,27 @@ mod tests {
         rng: &mut Xoshiro128PlusPlus,
         mut each: impl FnMut(usize, &L),
     ) {
-        let n = net.objects();
+        let n = net.n_objects();
         let mut sto = [0.0f32; 8];
         for k in 0..steps {
             if rng.next_u32().is_multiple_of(200) {
                 let t = rng.next_u32() as usize % (n + 1);
-                net.aim(if t == n { None } else { Some(t) });
+                net.set_target(if t == n { None } else { Some(t) }).unwrap();
             }
             for s in sto.iter_mut().take(n) {
                 *s = (rng.next_u32() % 1000) as f32 - 300.0;
             }
-            net.go(&sto[..n]);
+            net.step(&sto[..n]).unwrap();
             if rng.next_u32().is_multiple_of(150) {
                 let correct = rng.next_u32() as usize % n;
-                let kind = match rng.next_u32() % 4 {
-                    0 => Some(Reward::PosKnown),
-                    1 => Some(Reward::NegKnown),
-                    2 => Some(Reward::AllNeg),
-                    _ => None,
-                };
-                net.rewarded(kind, correct);
+                match rng.next_u32() % 4 {
+                    0 => net.reward(Reward::PosKnown, Some(correct)).unwrap(),
+                    1 => net.reward(Reward::NegKnown, Some(correct)).unwrap(),
+                    2 => net.reward(Reward::AllNeg, None).unwrap(),
+                    _ => {
+                        net.reward_auto(correct).unwrap();
+                    }
+                }
             }
             each(k, net);
         }

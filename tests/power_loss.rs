@@ -12,7 +12,7 @@
 //! larger: its readout is 64-bit).
 
 use alsm::fixed::FixedNetwork;
-use alsm::{Config, Network, PersistError, Reward};
+use alsm::{Config, Learner, Network, Reward};
 
 const HEADER: usize = 8;
 
@@ -70,80 +70,35 @@ impl Flash {
     }
 }
 
-/// What the test needs of a network, in either arithmetic.
-trait Saved: Clone + PartialEq {
-    const SAVE_MAX_SIZE: usize;
-    fn build(objects: usize) -> Self;
-    fn empty() -> Self;
-    fn save_to(&self, buf: &mut [u8]) -> Result<usize, PersistError>;
-    fn load_from(&mut self, buf: &[u8]) -> Result<(), PersistError>;
-    fn learn(&mut self, steps: usize, drive: f32);
+/// What the test needs of a network: either arithmetic ([`Learner`]), compared whole.
+trait Saved: Learner + Clone + PartialEq {}
+impl<S: Learner + Clone + PartialEq> Saved for S {}
+
+/// A network of `objects` objects (the fixed-point one runs on the flash tables, of one seed;
+/// the f32 one takes the same seed).
+fn build<S: Saved>(objects: usize) -> S {
+    let config = Config {
+        n_objects: objects,
+        seed: alsm::flash::SEED,
+        ..Config::default()
+    };
+    S::new(&config).unwrap()
 }
 
-impl<const N: usize, const M: usize, const F: usize, const FI: usize> Saved
-    for Network<N, M, F, FI>
-{
-    const SAVE_MAX_SIZE: usize = Network::<N, M, F, FI>::SAVE_MAX_SIZE;
-    fn build(objects: usize) -> Self {
-        let config = Config {
-            n_objects: objects,
-            ..Config::default()
-        };
-        Network::new(&config).unwrap()
+/// A reach toward object 0 of `steps` steps and its reward.
+fn learn<S: Saved>(net: &mut S, steps: usize, drive: f32) {
+    let n = net.n_objects();
+    net.set_target(Some(0)).unwrap();
+    let sto = [drive, -drive / 3.0, 40.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    for _ in 0..steps {
+        net.step(&sto[..n]).unwrap();
     }
-    fn empty() -> Self {
-        Network::zeroed()
-    }
-    fn save_to(&self, buf: &mut [u8]) -> Result<usize, PersistError> {
-        self.save(buf)
-    }
-    fn load_from(&mut self, buf: &[u8]) -> Result<(), PersistError> {
-        self.load(buf)
-    }
-    fn learn(&mut self, steps: usize, drive: f32) {
-        let n = self.n_objects();
-        self.set_target(Some(0)).unwrap();
-        let sto = [drive, -drive / 3.0, 40.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        for _ in 0..steps {
-            self.step(&sto[..n]).unwrap();
-        }
-        self.reward(Reward::PosKnown, Some(0)).unwrap();
-    }
-}
-
-impl Saved for FixedNetwork {
-    const SAVE_MAX_SIZE: usize = FixedNetwork::SAVE_MAX_SIZE;
-    fn build(objects: usize) -> Self {
-        let config = Config {
-            n_objects: objects,
-            seed: alsm::flash::SEED,
-            ..Config::default()
-        };
-        FixedNetwork::new(&config).unwrap()
-    }
-    fn empty() -> Self {
-        FixedNetwork::zeroed()
-    }
-    fn save_to(&self, buf: &mut [u8]) -> Result<usize, PersistError> {
-        self.save(buf)
-    }
-    fn load_from(&mut self, buf: &[u8]) -> Result<(), PersistError> {
-        self.load(buf)
-    }
-    fn learn(&mut self, steps: usize, drive: f32) {
-        let n = self.n_objects();
-        self.set_target(Some(0)).unwrap();
-        let sto = [drive, -drive / 3.0, 40.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        for _ in 0..steps {
-            self.step(&sto[..n]).unwrap();
-        }
-        self.reward(Reward::PosKnown, Some(0)).unwrap();
-    }
+    net.reward(Reward::PosKnown, Some(0)).unwrap();
 }
 
 fn save_two_slot<S: Saved>(net: &S, flash: &mut Flash) -> Result<(), ()> {
     let mut blob = vec![0u8; S::SAVE_MAX_SIZE];
-    let len = net.save_to(&mut blob).unwrap();
+    let len = net.save(&mut blob).unwrap();
     let order = flash.order();
     let slot = match order.first() {
         Some(&(s, _)) => 1 - s,
@@ -164,8 +119,8 @@ fn save_two_slot<S: Saved>(net: &S, flash: &mut Flash) -> Result<(), ()> {
 
 fn restore<S: Saved>(flash: &Flash) -> Option<Box<S>> {
     for (slot, _) in flash.order() {
-        let mut net = Box::new(S::empty());
-        if net.load_from(&flash.slots[slot][HEADER..]).is_ok() {
+        let mut net = Box::new(S::zeroed());
+        if net.load(&flash.slots[slot][HEADER..]).is_ok() {
             return Some(net);
         }
     }
@@ -175,18 +130,18 @@ fn restore<S: Saved>(flash: &Flash) -> Option<Box<S>> {
 /// Cuts the power after every `stride`-th byte operation of a save of the new state over
 /// the old one, and restores after each. Returns (cuts, old restored, new restored).
 fn every_cut<S: Saved>(objects: usize, stride: usize) -> (usize, usize, usize) {
-    let mut net = Box::new(S::build(objects));
+    let mut net = Box::new(build::<S>(objects));
     let slot = HEADER + S::SAVE_MAX_SIZE;
     let mut flash = Flash {
         slots: [vec![0xFF; slot], vec![0xFF; slot]],
         budget: None,
         ops: 0,
     };
-    net.learn(300, 300.0);
+    learn(&mut *net, 300, 300.0);
     save_two_slot(&*net, &mut flash).unwrap();
     let old = net.clone();
     let after_old = flash.slots.clone();
-    net.learn(300, 250.0);
+    learn(&mut *net, 300, 250.0);
     let new = net.clone();
     assert!(old != new);
     flash.ops = 0;
@@ -205,10 +160,10 @@ fn every_cut<S: Saved>(objects: usize, stride: usize) -> (usize, usize, usize) {
             .unwrap_or_else(|| panic!("cut at {budget} of {total}: nothing restored"));
         // Compare through the blob: it holds everything that matters.
         let (mut a, mut b) = (vec![0u8; slot], vec![0u8; slot]);
-        let len = back.save_to(&mut a).unwrap();
-        if old.save_to(&mut b) == Ok(len) && a[..len] == b[..len] {
+        let len = back.save(&mut a).unwrap();
+        if old.save(&mut b) == Ok(len) && a[..len] == b[..len] {
             got_old += 1;
-        } else if new.save_to(&mut b) == Ok(len) && a[..len] == b[..len] {
+        } else if new.save(&mut b) == Ok(len) && a[..len] == b[..len] {
             got_new += 1;
         } else {
             panic!("cut at {budget} of {total}: restored a third state");

@@ -7,19 +7,30 @@
 
 use alsm::config::bounds;
 use alsm::fixed::FixedNetwork;
-use alsm::{ClSetting, Config, LrSetting, Network, Reward};
+use alsm::{ClSetting, Config, Learner, LrSetting, Network, Reward};
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-/// What the soak needs of a network.
-pub trait Subject: Sized {
-    fn build(config: &Config) -> Self;
-    fn n_objects(&self) -> usize;
-    fn step(&mut self, sto: &[f32]);
-    fn set_target(&mut self, target: Option<usize>);
-    fn reward(&mut self, kind: Option<Reward>, correct: usize);
+/// What the soak needs of a network beyond the calls both arithmetics take ([`Learner`]).
+pub trait Subject: Learner {
+    /// A network for `config`.
+    fn build(config: &Config) -> Self {
+        Self::new(config).expect("valid config")
+    }
+    /// A reward of `kind`, or the automatic one for None; the fixed-point network also
+    /// checks it for wrap-around.
+    fn reward_checked(&mut self, kind: Option<Reward>, correct: usize) {
+        match kind {
+            Some(k) => self.reward(k, Some(correct)).expect("reward"),
+            None => {
+                self.reward_auto(correct).expect("auto reward");
+            }
+        }
+    }
     /// Every invariant; a description of the first one broken.
-    fn check(&self) -> Result<(), String>;
+    fn check(&self) -> Result<(), String> {
+        self.check_invariants().map_err(|v| format!("{v:?}"))
+    }
     /// Largest charge and largest |W_o| now, exactly (f64 holds every f32 and every
     /// fixed-point value in range).
     fn extremes(&self) -> (f64, f64);
@@ -29,35 +40,22 @@ pub trait Subject: Sized {
         false
     }
     /// Save, load into a fresh network, check it is the same, and continue from the copy.
-    fn round_trip(&mut self);
+    fn round_trip(&mut self) {
+        let mut buf = vec![0u8; Self::SAVE_MAX_SIZE];
+        let len = self.save(&mut buf).expect("save");
+        // Boxed: a 150-neuron state is several KiB.
+        let mut copy = Box::new(Self::zeroed());
+        copy.load(&buf[..len]).expect("a reachable state loads");
+        let mut again = vec![0u8; Self::SAVE_MAX_SIZE];
+        assert_eq!(copy.save(&mut again), Ok(len));
+        assert_eq!(buf[..len], again[..len], "round trip changed the state");
+        *self = *copy;
+    }
 }
 
 impl<const N: usize, const M: usize, const F: usize, const FI: usize> Subject
     for Network<N, M, F, FI>
 {
-    fn build(config: &Config) -> Self {
-        Network::new(config).expect("valid config")
-    }
-    fn n_objects(&self) -> usize {
-        Network::n_objects(self)
-    }
-    fn step(&mut self, sto: &[f32]) {
-        Network::step(self, sto).expect("step refused in-range input");
-    }
-    fn set_target(&mut self, target: Option<usize>) {
-        Network::set_target(self, target).expect("target in range");
-    }
-    fn reward(&mut self, kind: Option<Reward>, correct: usize) {
-        match kind {
-            Some(k) => Network::reward(self, k, Some(correct)).expect("reward"),
-            None => {
-                Network::reward_auto(self, correct).expect("auto reward");
-            }
-        }
-    }
-    fn check(&self) -> Result<(), String> {
-        self.check_invariants().map_err(|v| format!("{v:?}"))
-    }
     fn extremes(&self) -> (f64, f64) {
         let c = self.charges().iter().fold(0.0f32, |a, &b| a.max(b));
         let w = self
@@ -65,16 +63,6 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Subject
             .iter()
             .fold(0.0f32, |a, &b| a.max(b.abs()));
         (c as f64, w as f64)
-    }
-    fn round_trip(&mut self) {
-        let mut buf = vec![0u8; Self::SAVE_MAX_SIZE];
-        let len = self.save(&mut buf).expect("save");
-        let mut copy = Self::zeroed();
-        copy.load(&buf[..len]).expect("a reachable state loads");
-        let mut again = vec![0u8; Self::SAVE_MAX_SIZE];
-        assert_eq!(copy.save(&mut again), Ok(len));
-        assert_eq!(buf[..len], again[..len], "round trip changed the state");
-        *self = copy;
     }
 }
 
@@ -92,19 +80,10 @@ impl Subject for FixedNetwork {
         };
         FixedNetwork::new(&config).expect("valid config")
     }
-    fn n_objects(&self) -> usize {
-        FixedNetwork::n_objects(self)
-    }
-    fn step(&mut self, sto: &[f32]) {
-        FixedNetwork::step(self, sto).expect("step refused in-range input");
-    }
-    fn set_target(&mut self, target: Option<usize>) {
-        FixedNetwork::set_target(self, target).expect("target in range");
-    }
-    fn reward(&mut self, kind: Option<Reward>, correct: usize) {
+    fn reward_checked(&mut self, kind: Option<Reward>, correct: usize) {
         let kind = kind.unwrap_or_else(|| self.auto_reward(correct));
         let before = *self.readout_weights();
-        FixedNetwork::reward(self, kind, Some(correct)).expect("reward");
+        self.reward(kind, Some(correct)).expect("reward");
         let n = self.n_objects();
         for (j, (new, old)) in self.readout_weights().iter().zip(&before).enumerate() {
             for k in 0..n {
@@ -116,9 +95,6 @@ impl Subject for FixedNetwork {
                 );
             }
         }
-    }
-    fn check(&self) -> Result<(), String> {
-        self.check_invariants().map_err(|v| format!("{v:?}"))
     }
     fn extremes(&self) -> (f64, f64) {
         let c = self.charges().iter().copied().max().unwrap_or(0);
@@ -135,16 +111,6 @@ impl Subject for FixedNetwork {
         self.outputs()
             .iter()
             .any(|&o| o == i64::MAX || o == i64::MIN)
-    }
-    fn round_trip(&mut self) {
-        let mut buf = vec![0u8; Self::SAVE_MAX_SIZE];
-        let len = self.save(&mut buf).expect("save");
-        let mut copy = Box::new(Self::zeroed());
-        copy.load(&buf[..len]).expect("a reachable state loads");
-        let mut again = vec![0u8; Self::SAVE_MAX_SIZE];
-        assert_eq!(copy.save(&mut again), Ok(len));
-        assert_eq!(buf[..len], again[..len], "round trip changed the state");
-        *self = *copy;
     }
 }
 
@@ -200,7 +166,8 @@ pub fn run<S: Subject>(
         if k == next_target {
             // A new reach: a random object, or testing (unknown) one time in five.
             let t = rng.next_u32() as usize % (n + 1);
-            net.set_target(if t == n { None } else { Some(t) });
+            net.set_target(if t == n { None } else { Some(t) })
+                .expect("target in range");
             target = t % n;
             next_target = k + 200 + rng.next_u64() % 3000;
         }
@@ -224,7 +191,7 @@ pub fn run<S: Subject>(
             };
         }
         burst = burst.saturating_sub(1);
-        net.step(&sto[..n]);
+        net.step(&sto[..n]).expect("step refused in-range input");
         if k == next_reward {
             let kind = match rng.next_u32() % 4 {
                 0 => Some(Reward::PosKnown),
@@ -232,7 +199,7 @@ pub fn run<S: Subject>(
                 2 => Some(Reward::AllNeg),
                 _ => None,
             };
-            net.reward(kind, rng.next_u32() as usize % n);
+            net.reward_checked(kind, rng.next_u32() as usize % n);
             report.rewards += 1;
             next_reward = k + 1 + rng.next_u64() % 3000;
             if let Err(e) = net.check() {
