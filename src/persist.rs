@@ -156,6 +156,22 @@ struct Writer<'a> {
     pos: usize,
 }
 
+/// Writes a blob of `size` bytes into the start of `buf`: the body that `body` writes, then
+/// the CRC-32 of it. On error (`buf` too short) `buf` is untouched.
+fn write_blob(
+    buf: &mut [u8],
+    size: usize,
+    body: impl FnOnce(&mut Writer<'_>),
+) -> Result<usize, PersistError> {
+    let blob = buf.get_mut(..size).ok_or(PersistError::BufferTooSmall)?;
+    let (bytes, crc) = blob
+        .split_last_chunk_mut::<4>()
+        .ok_or(PersistError::BufferTooSmall)?;
+    body(&mut Writer { buf: bytes, pos: 0 });
+    *crc = CRC32.checksum(bytes).to_le_bytes();
+    Ok(size)
+}
+
 impl Writer<'_> {
     fn bytes<const K: usize>(&mut self, b: [u8; K]) {
         if let Some(dst) = self
@@ -396,11 +412,11 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// On error `buf` is untouched.
     pub fn save(&self, buf: &mut [u8]) -> Result<usize, PersistError> {
         let size = self.save_size();
-        let blob = buf.get_mut(..size).ok_or(PersistError::BufferTooSmall)?;
-        let (body, crc) = blob
-            .split_last_chunk_mut::<4>()
-            .ok_or(PersistError::BufferTooSmall)?;
-        let mut w = Writer { buf: body, pos: 0 };
+        write_blob(buf, size, |w| self.write_state(w, size))
+    }
+
+    /// The blob's body, after which `write_blob` adds the CRC.
+    fn write_state(&self, w: &mut Writer<'_>, size: usize) {
         let n = self.n_objects();
         w.header(
             ARITHMETIC_F32,
@@ -440,8 +456,6 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         for &x in self.input_sum.iter().take(n) {
             w.f32(x);
         }
-        *crc = CRC32.checksum(body).to_le_bytes();
-        Ok(size)
     }
 
     /// Restores the network from a blob made by `save` (of this or an older-compatible
@@ -600,13 +614,13 @@ impl FixedNetwork {
     /// its fixed-point format) into the start of `buf` and returns its length. On error `buf`
     /// is untouched.
     pub fn save(&self, buf: &mut [u8]) -> Result<usize, PersistError> {
-        use crate::flash::{F, FI, N};
         let size = self.save_size();
-        let blob = buf.get_mut(..size).ok_or(PersistError::BufferTooSmall)?;
-        let (body, crc) = blob
-            .split_last_chunk_mut::<4>()
-            .ok_or(PersistError::BufferTooSmall)?;
-        let mut w = Writer { buf: body, pos: 0 };
+        write_blob(buf, size, |w| self.write_state(w, size))
+    }
+
+    /// The blob's body, after which `write_blob` adds the CRC.
+    fn write_state(&self, w: &mut Writer<'_>, size: usize) {
+        use crate::flash::{F, FI, N};
         let n = self.n_objects();
         w.header(ARITHMETIC_FIXED, size, [N, n, F, FI], &self.config());
         w.u32(self.t);
@@ -638,8 +652,6 @@ impl FixedNetwork {
         for &x in self.input_sum.iter().take(n) {
             w.i32(x);
         }
-        *crc = CRC32.checksum(body).to_le_bytes();
-        Ok(size)
     }
 
     /// Restores the network from a fixed-point blob made by `save`, rebuilding the reservoir
