@@ -1182,6 +1182,23 @@ mod tests {
         s
     }
 
+    /// After `steps` steps of the same calls, `a` and `b` save the same blob and report the
+    /// same statistics (with spikes).
+    fn assert_same_saved_state(a: &mut Fresh, b: &mut Fresh, steps: usize) {
+        let (ba, la) = save(a);
+        let (bb, lb) = save(b);
+        assert_eq!(
+            ba[..la],
+            bb[..lb],
+            "the saved states differ after {steps} steps"
+        );
+        let (mut sa, mut sb) = (alsm_stats_t::default(), alsm_stats_t::default());
+        assert_eq!(alsm_stats(a.ptr(), &mut sa), ALSM_OK);
+        assert_eq!(alsm_stats(b.ptr(), &mut sb), ALSM_OK);
+        assert_eq!(sa, sb);
+        assert!(sa.spikes > 0);
+    }
+
     fn save(s: &mut Fresh) -> ([u8; ALSM_SAVE_MAX_SIZE], usize) {
         let mut buf = [0u8; ALSM_SAVE_MAX_SIZE];
         let mut written = 0usize;
@@ -1219,18 +1236,7 @@ mod tests {
             assert_eq!(alsm_outputs(b.ptr(), ob.as_mut_ptr(), 3), ALSM_OK);
             assert_eq!(oa.map(f32::to_bits), ob.map(f32::to_bits), "step {k}");
         }
-        let (ba, la) = save(&mut a);
-        let (bb, lb) = save(&mut b);
-        assert_eq!(
-            ba[..la],
-            bb[..lb],
-            "the saved states differ after {steps} steps"
-        );
-        let (mut sa, mut sb) = (alsm_stats_t::default(), alsm_stats_t::default());
-        assert_eq!(alsm_stats(a.ptr(), &mut sa), ALSM_OK);
-        assert_eq!(alsm_stats(b.ptr(), &mut sb), ALSM_OK);
-        assert_eq!(sa, sb);
-        assert!(sa.spikes > 0);
+        assert_same_saved_state(&mut a, &mut b, steps);
     }
 
     #[test]
@@ -1347,18 +1353,7 @@ mod tests {
             }
         }
         assert_eq!(same_bytes, steps - every + 1);
-        let (ba, la) = save(&mut a);
-        let (bb, lb) = save(&mut b);
-        assert_eq!(
-            ba[..la],
-            bb[..lb],
-            "the saved states differ after {steps} steps"
-        );
-        let (mut sa, mut sb) = (alsm_stats_t::default(), alsm_stats_t::default());
-        assert_eq!(alsm_stats(a.ptr(), &mut sa), ALSM_OK);
-        assert_eq!(alsm_stats(b.ptr(), &mut sb), ALSM_OK);
-        assert_eq!(sa, sb);
-        assert!(sa.spikes > 0);
+        assert_same_saved_state(&mut a, &mut b, steps);
     }
 
     #[test]
