@@ -15,8 +15,7 @@ pub fn update(charge: f32, spiked: f32, charge_unit: f32, leak: f32) -> f32 {
     (charge + charge_unit * spiked - leak).clamp(0.0, bounds::CHARGE)
 }
 
-/// Applies eq. 1 to every neuron; `spiked[i]` is 1.0 for the neurons that fired this step.
-/// Returns the highest charge after the update.
+/// The highest of `charges` (+0.0 if none is higher).
 ///
 /// The peak is kept in `LANES` running maxima, one per lane, combined at the end, so that
 /// the compiler can vectorise the loop (one serial chain of maxima prevents it). Each
@@ -24,24 +23,16 @@ pub fn update(charge: f32, spiked: f32, charge_unit: f32, leak: f32) -> f32 {
 /// greater, so a NaN is never taken and a -0.0 never replaces +0.0: the result is the
 /// largest charge (or +0.0) whatever the grouping, bit for bit the value of the serial
 /// `peak = peak.max(c)` loop, on every target.
-pub fn update_all(charges: &mut [f32], spiked: &[f32], charge_unit: f32, leak: f32) -> f32 {
+pub fn peak(charges: &[f32]) -> f32 {
     const LANES: usize = 8;
-    let n = charges.len().min(spiked.len());
-    let (charges, spiked) = (&mut charges[..n], &spiked[..n]);
-    let (c_blocks, c_rest) = charges.as_chunks_mut::<LANES>();
-    let (s_blocks, s_rest) = spiked.as_chunks::<LANES>();
+    let (blocks, rest) = charges.as_chunks::<LANES>();
     let mut lanes = [0.0f32; LANES];
-    for (c, s) in c_blocks.iter_mut().zip(s_blocks) {
+    for c in blocks {
         for l in 0..LANES {
-            c[l] = update(c[l], s[l], charge_unit, leak);
             lanes[l] = greater(c[l], lanes[l]);
         }
     }
-    let mut peak = 0.0f32;
-    for (c, &s) in c_rest.iter_mut().zip(s_rest) {
-        *c = update(*c, s, charge_unit, leak);
-        peak = greater(*c, peak);
-    }
+    let peak = rest.iter().fold(0.0, |p, &c| greater(c, p));
     lanes.iter().fold(peak, |p, &x| greater(x, p))
 }
 
@@ -79,9 +70,17 @@ mod tests {
     }
 
     #[test]
-    fn update_all_matches_update() {
-        let mut c = [0.0, 5.0, 40.0];
-        update_all(&mut c, &[1.0, 0.0, 1.0], 30.0, 2.0);
-        assert_eq!(c, [28.0, 3.0, 68.0]);
+    fn peak_is_the_serial_maximum() {
+        assert_eq!(peak(&[]), 0.0);
+        assert_eq!(peak(&[3.0, 1.0]), 3.0);
+        // More than one block of lanes, the maximum in the remainder, then in a block.
+        let mut c: [f32; 19] = core::array::from_fn(|i| i as f32);
+        assert_eq!(peak(&c), 18.0);
+        c[18] = 0.0;
+        c[5] = 100.0;
+        assert_eq!(peak(&c), 100.0);
+        // A NaN is never taken, and -0.0 never replaces +0.0.
+        assert_eq!(peak(&[f32::NAN, 2.0, f32::NAN]), 2.0);
+        assert!(peak(&[-0.0; 9]).is_sign_positive());
     }
 }

@@ -325,20 +325,31 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
 
         let mut spiked = [0.0f32; N];
         let n_exc = self.reservoir.n_exc as usize;
-        self.neurons
-            .advance(&current, n_exc, &EXCITATORY, &INHIBITORY, &mut spiked);
-
         let (unit, leak) = (self.config.charge_unit, self.leak);
-        let peak = if self.rule().has(bits::DECAY_LEAK) {
-            let mut peak = 0.0f32;
-            for (c, &sp) in self.charges.iter_mut().zip(&spiked) {
-                *c = rule::decay_update(*c, sp, unit, leak);
-                peak = peak.max(*c);
-            }
-            peak
+        let decay_leak = self.rule().has(bits::DECAY_LEAK);
+        let (neurons, charges) = (&mut self.neurons, &mut self.charges);
+        if decay_leak {
+            neurons.advance(
+                &current,
+                n_exc,
+                &EXCITATORY,
+                &INHIBITORY,
+                &mut spiked,
+                charges,
+                move |c, sp| rule::decay_update(c, sp, unit, leak),
+            );
         } else {
-            crate::charge::update_all(&mut self.charges, &spiked, unit, leak)
-        };
+            neurons.advance(
+                &current,
+                n_exc,
+                &EXCITATORY,
+                &INHIBITORY,
+                &mut spiked,
+                charges,
+                move |c, sp| crate::charge::update(c, sp, unit, leak),
+            );
+        }
+        let peak = crate::charge::peak(&self.charges);
         if self.rule().has(bits::LEAKY_OUTPUT) {
             self.readout.decay(1.0 - rule::OUTPUT_DECAY);
         }

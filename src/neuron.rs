@@ -52,15 +52,19 @@ impl<const N: usize> Population<N> {
         spiked: &mut [f32; N],
         on_spike: impl FnMut(usize),
     ) {
-        self.advance(current, n_exc, exc, inh, spiked);
+        let mut charges = [0.0; N];
+        self.advance(current, n_exc, exc, inh, spiked, &mut charges, |c, _| c);
         for_each_spike(spiked, on_spike);
     }
 
-    /// [`step`](Self::step) without the callback, in two passes of plain loops over the
-    /// arrays, each of which the compiler vectorises for whatever width the target has:
+    /// [`step`](Self::step) without the callback, and with each neuron's activation charge
+    /// updated by `charge(charge, spiked)` in the same pass as its spike. It runs in two
+    /// passes of plain loops over the arrays, each of which the compiler vectorises for
+    /// whatever width the target has:
     /// 1. [`integrate`] for every neuron: v over the step's two half-steps, in place;
     /// 2. [`settle`] for the excitatory range 0..n_exc with `exc`, then the inhibitory range
-    ///    with `inh`: u, the spike and its reset, the bounds; `spiked` gets 1.0 or 0.0.
+    ///    with `inh`: u, the spike and its reset, the bounds; `spiked` gets 1.0 or 0.0, and
+    ///    `charges` the update for that value.
     ///
     /// Each lane does exactly the scalar arithmetic of [`izhikevich`], in the same order
     /// (IEEE-754 add, multiply, compare and select are exact per lane), so the results are
@@ -68,7 +72,10 @@ impl<const N: usize> Population<N> {
     /// it is a long chain of dependent operations: in a short loop the processor keeps many
     /// neurons' chains in flight at once, where a loop that also settles and updates the
     /// charge fills its scheduler with instructions waiting for the chain's end (measured:
-    /// the fused pass was slower).
+    /// the fused pass was slower). The charge joins the settle pass, which is short and has
+    /// the spike at hand, instead of a pass of its own that reloads it.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     pub fn advance(
         &mut self,
         current: &[f32; N],
@@ -76,6 +83,8 @@ impl<const N: usize> Population<N> {
         exc: &NeuronParams,
         inh: &NeuronParams,
         spiked: &mut [f32; N],
+        charges: &mut [f32; N],
+        charge: impl Fn(f32, f32) -> f32 + Copy,
     ) {
         for ((v, &u), &i) in self.v.iter_mut().zip(&self.u).zip(current) {
             *v = integrate(*v, u, i);
@@ -84,44 +93,79 @@ impl<const N: usize> Population<N> {
         let (v_exc, v_inh) = self.v.split_at_mut(n_exc);
         let (u_exc, u_inh) = self.u.split_at_mut(n_exc);
         let (s_exc, s_inh) = spiked.split_at_mut(n_exc);
-        settle_all(v_exc, u_exc, s_exc, exc);
-        settle_all(v_inh, u_inh, s_inh, inh);
+        let (c_exc, c_inh) = charges.split_at_mut(n_exc);
+        settle_all(v_exc, u_exc, s_exc, c_exc, exc, charge);
+        settle_all(v_inh, u_inh, s_inh, c_inh, inh, charge);
     }
 }
 
-/// [`settle`] over a range of neurons of one type.
+/// [`settle`] over a range of neurons of one type, and their charges.
 #[inline(always)]
-fn settle_all(v: &mut [f32], u: &mut [f32], spiked: &mut [f32], p: &NeuronParams) {
-    for ((v, u), s) in v.iter_mut().zip(u.iter_mut()).zip(spiked.iter_mut()) {
+fn settle_all(
+    v: &mut [f32],
+    u: &mut [f32],
+    spiked: &mut [f32],
+    charges: &mut [f32],
+    p: &NeuronParams,
+    charge: impl Fn(f32, f32) -> f32,
+) {
+    for (((v, u), s), c) in v
+        .iter_mut()
+        .zip(u.iter_mut())
+        .zip(spiked.iter_mut())
+        .zip(charges.iter_mut())
+    {
         let (fired, nv, nu) = settle(*v, *u, p);
         *v = nv;
         *u = nu;
         *s = if fired { 1.0 } else { 0.0 };
+        *c = charge(*c, *s);
     }
 }
 
 /// Calls `on_spike(i)` for each i with `spiked[i] != 0`, in index order. Spikes are rare
-/// (about one a step at 150 neurons), so blocks of 8 are tested with one vector OR and
-/// visited lane by lane only when one fired.
+/// (about one a step at 150 neurons), so the scan tests 32 neurons at a time with vector
+/// ORs, then the 8-neuron blocks of a group that has a spike, and visits lanes one by one
+/// only in a block that has one.
 #[inline(always)]
 pub(crate) fn for_each_spike(spiked: &[f32], mut on_spike: impl FnMut(usize)) {
+    const GROUP: usize = 32;
+    let (groups, rest) = spiked.as_chunks::<GROUP>();
+    for (g, group) in groups.iter().enumerate() {
+        if any_set(group) {
+            blocks_of_eight(group, g * GROUP, &mut on_spike);
+        }
+    }
+    blocks_of_eight(rest, spiked.len() - rest.len(), &mut on_spike);
+}
+
+/// The 8-neuron blocks of `spiked` (its first index is `base`), then its remainder.
+#[inline(always)]
+fn blocks_of_eight(spiked: &[f32], base: usize, on_spike: &mut impl FnMut(usize)) {
     const BLOCK: usize = 8;
     let (blocks, rest) = spiked.as_chunks::<BLOCK>();
     for (k, b) in blocks.iter().enumerate() {
-        if b.iter().fold(0u32, |a, x| a | x.to_bits()) != 0 {
+        if any_set(b) {
             for (l, &x) in b.iter().enumerate() {
                 if x != 0.0 {
-                    on_spike(k * BLOCK + l);
+                    on_spike(base + k * BLOCK + l);
                 }
             }
         }
     }
-    let base = spiked.len() - rest.len();
+    let base = base + spiked.len() - rest.len();
     for (l, &x) in rest.iter().enumerate() {
         if x != 0.0 {
             on_spike(base + l);
         }
     }
+}
+
+/// Whether any of `x` has a bit set: a nonzero value (+0.0 is the only value without).
+/// Written as an OR of the bit patterns, which the compiler turns into vector ORs.
+#[inline(always)]
+fn any_set(x: &[f32]) -> bool {
+    x.iter().fold(0u32, |a, v| a | v.to_bits()) != 0
 }
 
 /// One step of one neuron: returns (fired, v, u). It is [`integrate`] then [`settle`],
