@@ -17,6 +17,9 @@
 #[allow(dead_code)]
 mod reach;
 
+use alsm::config::{FAN_OUT, INPUT_FAN_OUT};
+use alsm::dense::DenseTables;
+use alsm::reservoir::{OwnedTables, Tables};
 use alsm::{ClSetting, Config, Network};
 use std::hint::black_box;
 use std::io::Write;
@@ -114,10 +117,13 @@ fn dump(dir: &str) -> std::io::Result<()> {
     g.flush()
 }
 
+/// The peer workload's network on tables `T`.
+type Net<T> = Network<N, M, FAN_OUT, INPUT_FAN_OUT, T>;
+
 /// One timed pass over the stream from a fresh network: (ns per step, spikes in the first
 /// 100 steps, total spikes).
-fn pass(inputs: &[[f32; M]]) -> (f64, u64, u64) {
-    let mut net = Network::<N, M>::new(&config()).expect("config");
+fn pass<T: Tables<N, M, FAN_OUT, INPUT_FAN_OUT>>(inputs: &[[f32; M]]) -> (f64, u64, u64) {
+    let mut net = Net::<T>::new(&config()).expect("config");
     for s in &inputs[..100] {
         net.step(black_box(s)).unwrap();
     }
@@ -131,6 +137,15 @@ fn pass(inputs: &[[f32; M]]) -> (f64, u64, u64) {
     (ns, spikes100, net.stats().spikes)
 }
 
+/// `steps` steps over the stream (repeated as needed) for callgrind; returns the spike count.
+fn icount<T: Tables<N, M, FAN_OUT, INPUT_FAN_OUT>>(inputs: &[[f32; M]], steps: usize) -> u64 {
+    let mut net = Net::<T>::new(&config()).expect("config");
+    for s in inputs.iter().cycle().take(steps) {
+        net.step(black_box(s)).unwrap();
+    }
+    net.stats().spikes
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     match args.get(1).map(String::as_str) {
@@ -138,6 +153,7 @@ fn main() {
         Some("run") => {
             let dir = args.get(2).map_or(".", |s| s);
             let reps: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(5);
+            let dense = args.get(4).map(String::as_str) == Some("dense");
             let raw = std::fs::read(format!("{dir}/inputs.f32")).expect("inputs.f32");
             let inputs: Vec<[f32; M]> = raw
                 .chunks_exact(4 * M)
@@ -150,7 +166,11 @@ fn main() {
             let mut times = Vec::new();
             let (mut s100, mut total) = (0, 0);
             for _ in 0..reps {
-                let (ns, a, b) = pass(&inputs);
+                let (ns, a, b) = if dense {
+                    pass::<DenseTables<N, M, FAN_OUT, INPUT_FAN_OUT>>(&inputs)
+                } else {
+                    pass::<OwnedTables<N, M, FAN_OUT, INPUT_FAN_OUT>>(&inputs)
+                };
                 times.push(ns);
                 (s100, total) = (a, b);
             }
@@ -164,12 +184,15 @@ fn main() {
         Some("icount") => {
             let steps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10_000);
             let inputs = stream();
-            let mut net = Network::<N, M>::new(&config()).expect("config");
-            for s in inputs.iter().cycle().take(steps) {
-                net.step(black_box(s)).unwrap();
-            }
-            println!("steps={steps} spikes={}", net.stats().spikes);
+            let spikes = if args.get(3).map(String::as_str) == Some("dense") {
+                icount::<DenseTables<N, M, FAN_OUT, INPUT_FAN_OUT>>(&inputs, steps)
+            } else {
+                icount::<OwnedTables<N, M, FAN_OUT, INPUT_FAN_OUT>>(&inputs, steps)
+            };
+            println!("steps={steps} spikes={spikes}");
         }
-        _ => eprintln!("usage: peer_alsm dump DIR | run DIR REPS | icount STEPS"),
+        _ => eprintln!(
+            "usage: peer_alsm dump DIR | run DIR REPS [sparse|dense] | icount STEPS [sparse|dense]"
+        ),
     }
 }

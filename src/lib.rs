@@ -47,6 +47,7 @@
 pub mod ambiguity;
 pub mod charge;
 pub mod config;
+pub mod dense;
 pub mod ffi;
 pub mod fixed;
 pub mod flash;
@@ -61,6 +62,7 @@ pub mod rule;
 pub mod schedule;
 
 pub use config::Config;
+pub use dense::HostNetwork;
 pub use learner::Learner;
 pub use network::{Network, Prediction, Stats};
 pub use persist::PersistError;

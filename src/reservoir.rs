@@ -54,6 +54,12 @@ pub trait Tables<const N: usize, const M: usize, const F: usize, const FI: usize
     fn accepts_seed(_seed: u64) -> bool {
         true
     }
+    /// The input synapses as one dense row of weight levels per channel over the neurons
+    /// (0.0 where the channel has no synapse), if these tables keep them (see
+    /// `crate::dense`). The step then adds a channel's currents in one vector pass.
+    fn dense_inputs(&self) -> Option<&[[f32; N]; M]> {
+        None
+    }
 }
 
 /// Tables held in the value itself: the reservoir of any seed, drawn at init.
@@ -373,17 +379,40 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
 
     /// Adds each input channel's synaptic currents to `current`, in channel and synapse
     /// order; with `skip_zero`, channels whose current per level is +-0 are skipped (see
-    /// `take_currents`).
+    /// `take_currents`), and tables with dense rows (`Tables::dense_inputs`) add each channel
+    /// in one pass over the neurons.
+    ///
+    /// The dense pass gives the same currents bit for bit. A neuron that the channel reaches
+    /// gets the same product, `q as f32 * per_level`, added in the same channel order (a
+    /// channel reaches a neuron at most once, so the order within a channel does not
+    /// matter). Every other neuron gets `0.0 * per_level`, a zero (per_level is finite:
+    /// checked), which changes its current at most in the sign of a zero, and that sign is
+    /// never seen (see `take_currents`). So the pass is taken only with `skip_zero`, in the
+    /// step.
     #[inline(always)]
     fn add_inputs(&self, sto: &[f32], current: &mut [f32; N], skip_zero: bool) {
-        for ((&s, targets), weights) in sto
+        let dense = if skip_zero {
+            self.tables.dense_inputs()
+        } else {
+            None
+        };
+        for (channel, ((&s, targets), weights)) in sto
             .iter()
             .zip(self.tables.input_targets())
             .zip(self.tables.input_weights())
+            .enumerate()
         {
             let per_level = s * self.input_scale;
             if skip_zero && per_level == 0.0 {
                 continue;
+            }
+            if let Some(row) = dense.and_then(|rows| rows.get(channel)) {
+                if per_level.is_finite() {
+                    for (c, &q) in current.iter_mut().zip(row) {
+                        *c += q * per_level;
+                    }
+                    continue;
+                }
             }
             // The products first, all together (a vector conversion and multiply), then
             // the additions, one by one in synapse order.

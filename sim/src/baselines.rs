@@ -34,11 +34,11 @@
 use crate::metrics::Estimate;
 use crate::protocol::{run, Observer, Phase, RunResult, RunSpec, Setting, Stage, TestReach};
 use crate::rng::{run_seed, stream_seed, SimRng};
-use alsm::{ClSetting, DefaultNetwork, LrSetting, Reward};
+use alsm::{ClSetting, HostNetwork, LrSetting, Reward};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-/// Neurons of the DefaultNetwork, and units of the ESN (the same size).
+/// Neurons of the HostNetwork, and units of the ESN (the same size).
 pub const UNITS: usize = 150;
 
 /// The ESN's weights come from a stream of the run seed of their own, so that they are
@@ -208,7 +208,7 @@ impl Observer for Recorder {
         stage: Stage,
         _hand: crate::world::Point,
         sto: &[f32],
-        net: &DefaultNetwork,
+        net: &HostNetwork,
     ) {
         self.sto.extend_from_slice(&sto[..self.n]);
         let charges = net.charges();
@@ -228,13 +228,13 @@ impl Observer for Recorder {
         self.steps += 1;
     }
 
-    fn reward(&mut self, _kind: Reward, object: Option<usize>, auto: bool, _net: &DefaultNetwork) {
+    fn reward(&mut self, _kind: Reward, object: Option<usize>, auto: bool, _net: &HostNetwork) {
         if let (true, Some(o)) = (auto, object) {
             self.close(Phase::Learn, o);
         }
     }
 
-    fn test_reach(&mut self, reach: &TestReach, _net: &DefaultNetwork) {
+    fn test_reach(&mut self, reach: &TestReach, _net: &HostNetwork) {
         self.close(Phase::Test, reach.object);
     }
 }

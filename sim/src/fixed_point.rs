@@ -14,7 +14,7 @@
 use crate::protocol::{run, Observer, Phase, RunSpec, Setting, Stage, TestReach};
 use crate::world::Point;
 use alsm::fixed::FixedNetwork;
-use alsm::{DefaultNetwork, Reward};
+use alsm::{HostNetwork, Reward};
 
 /// Mirrors a run into a fixed-point network and scores its test reaches.
 pub struct Shadow {
@@ -33,7 +33,7 @@ impl Shadow {
 }
 
 impl Observer for Shadow {
-    fn step(&mut self, _: Phase, _: Stage, _: Point, sto: &[f32], _: &DefaultNetwork) {
+    fn step(&mut self, _: Phase, _: Stage, _: Point, sto: &[f32], _: &HostNetwork) {
         let r = self.net.step(sto);
         self.note(r);
     }
@@ -43,7 +43,7 @@ impl Observer for Shadow {
         self.note(r);
     }
 
-    fn reward(&mut self, kind: Reward, object: Option<usize>, auto: bool, _: &DefaultNetwork) {
+    fn reward(&mut self, kind: Reward, object: Option<usize>, auto: bool, _: &HostNetwork) {
         let kind = match (auto, object) {
             (true, Some(i)) => self.net.auto_reward(i),
             _ => kind,
@@ -52,11 +52,11 @@ impl Observer for Shadow {
         self.note(r);
     }
 
-    fn clear(&mut self, _: &DefaultNetwork) {
+    fn clear(&mut self, _: &HostNetwork) {
         self.net.clear_outputs();
     }
 
-    fn test_reach(&mut self, reach: &TestReach, _: &DefaultNetwork) {
+    fn test_reach(&mut self, reach: &TestReach, _: &HostNetwork) {
         let out = self.net.outputs();
         let strict = out.get(reach.object).is_some_and(|&o| {
             out.iter()

@@ -30,7 +30,7 @@ use crate::world::{
     noisy_rest, place_fixed, place_random, Arm, Joints, Movement, Object, Point, FIXED_A, FIXED_C,
     GOAL_NOISE_PX, REACH_MS, RETURN_MS,
 };
-use alsm::{ClSetting, Config, DefaultNetwork, LrSetting, Reward, Rule};
+use alsm::{ClSetting, Config, HostNetwork, LrSetting, Reward, Rule};
 use serde::Serialize;
 
 /// Paper, Sec. IV: learning lasts about 3 minutes.
@@ -44,7 +44,7 @@ pub const INITIAL_REST_MS: u32 = 500;
 /// Chosen: clear OUT at the start of every learning reach (see the module docs).
 pub const CLEAR_OUT_AT_LEARNING_REACH: bool = true;
 
-/// Reservoir size of the DefaultNetwork (paper: 150), for firing rates.
+/// Reservoir size of the HostNetwork (paper: 150), for firing rates.
 const NEURONS: f64 = 150.0;
 
 /// The object settings of Sec. IV and Fig. 8.
@@ -235,27 +235,20 @@ pub trait Observer {
         _stage: Stage,
         _hand: Point,
         _sto: &[f32],
-        _net: &DefaultNetwork,
+        _net: &HostNetwork,
     ) {
     }
     /// Before the target changes.
     fn target(&mut self, _target: Option<usize>) {}
     /// Before a reward is applied; `auto` is true for the automatic end-of-reach reward
     /// (whose kind the core resolves to `kind`).
-    fn reward(
-        &mut self,
-        _kind: Reward,
-        _object: Option<usize>,
-        _auto: bool,
-        _net: &DefaultNetwork,
-    ) {
-    }
+    fn reward(&mut self, _kind: Reward, _object: Option<usize>, _auto: bool, _net: &HostNetwork) {}
     /// Before OUT is cleared.
-    fn clear(&mut self, _net: &DefaultNetwork) {}
+    fn clear(&mut self, _net: &HostNetwork) {}
     /// When the scene changes: the arm in use and the visible objects.
     fn scene(&mut self, _phase: Phase, _visible: &[Option<Point>]) {}
     /// At the end of each test reach.
-    fn test_reach(&mut self, _reach: &TestReach, _net: &DefaultNetwork) {}
+    fn test_reach(&mut self, _reach: &TestReach, _net: &HostNetwork) {}
 }
 
 /// The observer that records nothing.
@@ -342,7 +335,9 @@ impl Picker {
 
 /// The stepping machinery of one run.
 struct Sim<'o, O: Observer> {
-    net: DefaultNetwork,
+    /// The core's default network with dense input rows (`alsm::dense`): the same results bit
+    /// for bit as `DefaultNetwork`, and a faster step on this host.
+    net: HostNetwork,
     sto: Sto,
     buf: [f32; MAX_OBJECTS],
     visible: [Option<Point>; MAX_OBJECTS],
@@ -429,7 +424,7 @@ pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::
     let learn_objs = spec.setting.learning_scene(&mut rng);
     let test_objs = spec.setting.test_scene(&mut rng, &learn_objs);
     let mut sim = Sim {
-        net: DefaultNetwork::new(&spec.config())?,
+        net: HostNetwork::new(&spec.config())?,
         sto: Sto::new(),
         buf: [0.0; MAX_OBJECTS],
         visible: [None; MAX_OBJECTS],

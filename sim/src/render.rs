@@ -6,7 +6,7 @@ use crate::output::OutDir;
 use crate::protocol::{run, Observer, Phase, RunResult, RunSpec, Stage, TestReach};
 use crate::report::plot_both;
 use crate::world::{Arm, Kind, Object, Point, TABLE_X, TABLE_Y};
-use alsm::DefaultNetwork;
+use alsm::HostNetwork;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -31,14 +31,7 @@ pub struct Recorder {
 }
 
 impl Observer for Recorder {
-    fn step(
-        &mut self,
-        phase: Phase,
-        stage: Stage,
-        hand: Point,
-        _sto: &[f32],
-        net: &DefaultNetwork,
-    ) {
+    fn step(&mut self, phase: Phase, stage: Stage, hand: Point, _sto: &[f32], net: &HostNetwork) {
         if phase == Phase::Test && stage == Stage::Reach {
             self.path.push(hand);
             self.outputs.push(net.outputs().to_vec());
@@ -52,7 +45,7 @@ impl Observer for Recorder {
         self.visible = visible.to_vec();
     }
 
-    fn test_reach(&mut self, reach: &TestReach, _net: &DefaultNetwork) {
+    fn test_reach(&mut self, reach: &TestReach, _net: &HostNetwork) {
         self.reaches.push(ReachRecord {
             reach: *reach,
             path: std::mem::take(&mut self.path),

@@ -11,7 +11,7 @@
 
 use crate::protocol::{run, Observer, Phase, RunResult, RunSpec, Stage, TestReach};
 use crate::world::Point;
-use alsm::{Config, DefaultNetwork, Reward};
+use alsm::{Config, HostNetwork, Reward};
 use std::fmt::Write as _;
 
 /// Chosen: a checkpoint every this many steps, besides the ones before each reward and
@@ -60,7 +60,7 @@ pub struct Trace {
 }
 
 impl Trace {
-    fn check(&mut self, net: &DefaultNetwork) {
+    fn check(&mut self, net: &HostNetwork) {
         let p = net.predict();
         let s = net.stats();
         self.ops.push(Op {
@@ -84,14 +84,7 @@ impl Trace {
 }
 
 impl Observer for Trace {
-    fn step(
-        &mut self,
-        _phase: Phase,
-        _stage: Stage,
-        _hand: Point,
-        sto: &[f32],
-        net: &DefaultNetwork,
-    ) {
+    fn step(&mut self, _phase: Phase, _stage: Stage, _hand: Point, sto: &[f32], net: &HostNetwork) {
         self.sto.extend_from_slice(sto);
         match self.ops.last_mut() {
             Some(op) if op.op == OP_STEPS => op.a += 1,
@@ -114,7 +107,7 @@ impl Observer for Trace {
         });
     }
 
-    fn reward(&mut self, kind: Reward, object: Option<usize>, auto: bool, net: &DefaultNetwork) {
+    fn reward(&mut self, kind: Reward, object: Option<usize>, auto: bool, net: &HostNetwork) {
         self.check(net);
         let kind = match (auto, kind) {
             (true, _) => REWARD_AUTO,
@@ -129,7 +122,7 @@ impl Observer for Trace {
         });
     }
 
-    fn clear(&mut self, net: &DefaultNetwork) {
+    fn clear(&mut self, net: &HostNetwork) {
         self.check(net);
         self.ops.push(Op {
             op: OP_CLEAR,
@@ -138,7 +131,7 @@ impl Observer for Trace {
         });
     }
 
-    fn test_reach(&mut self, _reach: &TestReach, net: &DefaultNetwork) {
+    fn test_reach(&mut self, _reach: &TestReach, net: &HostNetwork) {
         self.check(net);
     }
 }
@@ -157,7 +150,7 @@ pub fn record(spec: &RunSpec) -> Result<Trace, alsm::Error> {
     };
     let r = run(spec, &mut t)?;
     // A last checkpoint: the state at the very end.
-    let mut net = DefaultNetwork::new(&config)?;
+    let mut net = HostNetwork::new(&config)?;
     replay_rust(&t, &mut net)?;
     t.check(&net);
     t.result = Some(r);
@@ -167,7 +160,7 @@ pub fn record(spec: &RunSpec) -> Result<Trace, alsm::Error> {
 /// Replays a trace through the Rust API (what the C program does through the C ABI), and
 /// returns how many checkpoints differ bit for bit. `record` uses it to take the final
 /// checkpoint; tests use it to pin the trace format itself.
-pub fn replay_rust(t: &Trace, net: &mut DefaultNetwork) -> Result<usize, alsm::Error> {
+pub fn replay_rust(t: &Trace, net: &mut HostNetwork) -> Result<usize, alsm::Error> {
     let n = t.n_objects;
     let mut row = 0usize;
     let mut bad = 0;
@@ -483,7 +476,7 @@ mod tests {
         assert_eq!(t.rows(), 7_000);
         assert!(t.ops.iter().any(|o| o.op == OP_REWARD));
         assert!(t.ops.iter().any(|o| o.op == OP_CLEAR));
-        let mut net = DefaultNetwork::new(&t.config).unwrap();
+        let mut net = HostNetwork::new(&t.config).unwrap();
         assert_eq!(replay_rust(&t, &mut net).unwrap(), 0);
         let h = c_header(&t);
         assert!(h.contains("#define TRACE_N_ROWS 7000u"));

@@ -12,7 +12,7 @@
 
 use crate::world::Point;
 
-/// Capacity in objects; the core's DefaultNetwork takes up to 8.
+/// Capacity in objects; the core's HostNetwork takes up to 8.
 pub const MAX_OBJECTS: usize = 8;
 /// One simulation step, in seconds (the core's step is 1 ms).
 pub const DT: f64 = 0.001;
