@@ -4,10 +4,11 @@
 # portable release build, compared with bench/icount.baseline.
 #
 #   bench/icount.sh            check: fails if Ir/step exceeds the baseline by more than 25 %
-#   bench/icount.sh --update   write the measured figure as the new baseline
+#   bench/icount.sh --update   write the measured figures as the new baseline
 #
-# A count is exact and repeatable (it does not depend on machine load), so a change that
-# doubles the work per step fails here even on a noisy machine. The difference of two runs
+# Both tables are counted: the sparse default and the host's dense rows (each has its own
+# line in the baseline). A count is exact and repeatable (it does not depend on machine
+# load), so a change that doubles the work per step fails here even on a noisy machine. The difference of two runs
 # (STEPS steps and 1 step) cancels the set-up and the input stream.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -20,23 +21,34 @@ BIN=target/release/examples/peer_alsm
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 count() {
-    valgrind --tool=callgrind --callgrind-out-file="$TMP/cg.$1" "$BIN" icount "$1" >/dev/null 2>&1
-    callgrind_annotate "$TMP/cg.$1" | grep -m1 "PROGRAM TOTALS" | awk '{gsub(",", "", $1); print $1}'
+    valgrind --tool=callgrind --callgrind-out-file="$TMP/cg.$1.$2" "$BIN" icount "$1" "$2" >/dev/null 2>&1
+    callgrind_annotate "$TMP/cg.$1.$2" | grep -m1 "PROGRAM TOTALS" | awk '{gsub(",", "", $1); print $1}'
 }
-many=$(count "$STEPS")
-one=$(count 1)
-per_step=$(( (many - one) / (STEPS - 1) ))
-echo "alsm step (N=150, M=4, F=16, FI=32): $per_step instructions per step"
+status=0
+# sparse: the default tables (the C ABI's and the microcontrollers'); dense: DenseTables, the
+# host's HostNetwork (src/dense.rs).
+for tables in sparse dense; do
+    many=$(count "$STEPS" $tables)
+    one=$(count 1 $tables)
+    per_step=$(( (many - one) / (STEPS - 1) ))
+    key=ir_per_step; [ $tables = dense ] && key=ir_per_step_dense
+    echo "alsm step (N=150, M=4, F=16, FI=32, $tables tables): $per_step instructions per step"
+    if [ "${1:-}" = "--update" ]; then
+        echo "$key=$per_step" >> "$TMP/baseline"
+        continue
+    fi
+    base=$(sed -n "s/^$key=//p" bench/icount.baseline)
+    limit=$(awk -v b="$base" -v t="$TOLERANCE" 'BEGIN {printf "%d", b * t}')
+    echo "  baseline $base, limit $limit (x$TOLERANCE)"
+    if [ "$per_step" -gt "$limit" ]; then
+        echo "FAIL: the step ($tables tables) does more work than the baseline allows" >&2
+        status=1
+    fi
+done
 if [ "${1:-}" = "--update" ]; then
-    echo "ir_per_step=$per_step" > bench/icount.baseline
+    cp "$TMP/baseline" bench/icount.baseline
     echo "baseline updated"
     exit 0
 fi
-base=$(sed -n 's/^ir_per_step=//p' bench/icount.baseline)
-limit=$(awk -v b="$base" -v t="$TOLERANCE" 'BEGIN {printf "%d", b * t}')
-echo "baseline $base, limit $limit (x$TOLERANCE)"
-if [ "$per_step" -gt "$limit" ]; then
-    echo "FAIL: the step does more work than the baseline allows" >&2
-    exit 1
-fi
-echo "ok"
+[ $status = 0 ] && echo "ok"
+exit $status
