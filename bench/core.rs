@@ -9,6 +9,8 @@ mod reach;
 mod workload;
 
 use alsm::config::FINAL_LEARNING_STEP;
+use alsm::dense::DenseTables;
+use alsm::reservoir::{OwnedTables, Tables};
 use alsm::{Network, Reward};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
@@ -17,12 +19,14 @@ use std::time::Duration;
 /// Steps of the recorded stream a step benchmark cycles through (about 20 reaches).
 const CYCLE: usize = 20_000;
 
-fn bench_step<const N: usize, const M: usize, const F: usize, const FI: usize>(
+fn bench_step<const N: usize, const M: usize, const F: usize, const FI: usize, T>(
     c: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
     label: &str,
     n_objects: usize,
-) {
-    let (mut net, samples) = workload::warmed::<N, M, F, FI>(n_objects, 5_000, CYCLE);
+) where
+    T: Tables<N, M, F, FI>,
+{
+    let (mut net, samples) = workload::warmed::<N, M, F, FI, T>(n_objects, 5_000, CYCLE);
     let n = n_objects;
     let spikes_before = net.stats().spikes;
     let steps_before = net.stats().steps;
@@ -51,17 +55,19 @@ fn step(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
     g.throughput(Throughput::Elements(1));
     g.measurement_time(Duration::from_secs(4));
-    bench_step::<150, 4, 16, 32>(&mut g, "paper", 4);
-    bench_step::<150, 8, 16, 32>(&mut g, "default_capacity", 4);
-    bench_step::<50, 4, 16, 32>(&mut g, "size", 4);
-    bench_step::<300, 4, 16, 32>(&mut g, "size", 4);
-    bench_step::<1000, 4, 16, 32>(&mut g, "size", 4);
+    bench_step::<150, 4, 16, 32, OwnedTables<150, 4, 16, 32>>(&mut g, "paper", 4);
+    bench_step::<150, 8, 16, 32, OwnedTables<150, 8, 16, 32>>(&mut g, "default_capacity", 4);
+    // HostNetwork: the default capacity on the host's dense input rows (src/dense.rs).
+    bench_step::<150, 8, 16, 32, DenseTables<150, 8, 16, 32>>(&mut g, "host_dense", 4);
+    bench_step::<50, 4, 16, 32, OwnedTables<50, 4, 16, 32>>(&mut g, "size", 4);
+    bench_step::<300, 4, 16, 32, OwnedTables<300, 4, 16, 32>>(&mut g, "size", 4);
+    bench_step::<1000, 4, 16, 32, OwnedTables<1000, 4, 16, 32>>(&mut g, "size", 4);
     g.finish();
 }
 
 fn reward(c: &mut Criterion) {
     let mut g = c.benchmark_group("reward");
-    let (mut net, _) = workload::warmed::<150, 4, 16, 32>(4, 5_000, 0);
+    let (mut net, _) = workload::warmed::<150, 4, 16, 32, OwnedTables<150, 4, 16, 32>>(4, 5_000, 0);
     // Alternate the two known kinds so that W_o does not drift one way.
     let mut flip = false;
     g.bench_function("N150_M4", |b| {

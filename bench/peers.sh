@@ -48,30 +48,43 @@ for build in portable native; do
         exit 1
     fi
 done
-if [ "$("$ALSM_PORTABLE" run "$WORK" 1 | field spikes)" != "$("$ALSM_NATIVE" run "$WORK" 1 | field spikes)" ]; then
-    echo "FAIL: alsm's portable and native builds differ" >&2
-    exit 1
-fi
+whole=$("$ALSM_PORTABLE" run "$WORK" 1 | field spikes)
+for build in "$ALSM_PORTABLE" "$ALSM_NATIVE"; do
+    for tables in sparse dense; do
+        if [ "$("$build" run "$WORK" 1 $tables | field spikes)" != "$whole" ]; then
+            echo "FAIL: alsm's builds or tables differ ($build, $tables)" >&2
+            exit 1
+        fi
+    done
+done
 
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 
 echo "== timing: $ROUNDS rounds x $REPS passes of 179,900 timed steps, peers alternating"
+# alsm runs with its default (sparse) tables, as the C ABI does, and with the host's dense
+# input rows (HostNetwork, src/dense.rs); the same results either way (checked above for the
+# spike counts, bit for bit by the tests).
 declare -A T
-for build in portable native; do T[alsm_$build]=""; T[c_$build]=""; done
+for build in portable native; do T[sparse_$build]=""; T[dense_$build]=""; T[c_$build]=""; done
 for r in $(seq "$ROUNDS"); do
     for build in portable native; do
         if [ $build = portable ]; then A=$ALSM_PORTABLE; else A=$ALSM_NATIVE; fi
-        ta=$("$A" run "$WORK" "$REPS" | field ns_per_step)
+        ts=$("$A" run "$WORK" "$REPS" sparse | field ns_per_step)
         tc=$("$WORK/peer_$build" "$WORK" "$REPS" | field ns_per_step)
-        T[alsm_$build]+="$ta "
+        td=$("$A" run "$WORK" "$REPS" dense | field ns_per_step)
+        T[sparse_$build]+="$ts "
+        T[dense_$build]+="$td "
         T[c_$build]+="$tc "
-        echo "  round $r $build: alsm $ta ns/step, C $tc ns/step"
+        echo "  round $r $build: alsm sparse $ts ns/step, C $tc ns/step, alsm dense $td ns/step"
     done
 done
 echo "== result (median over rounds; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
 for build in portable native; do
-    ma=$(echo ${T[alsm_$build]} | tr ' ' '\n' | median)
     mc=$(echo ${T[c_$build]} | tr ' ' '\n' | median)
-    ratio=$(awk -v a="$ma" -v c="$mc" 'BEGIN {printf "%.2f", c / a}')
-    printf "  %-8s alsm %7.1f ns/step   C peer %7.1f ns/step   C/alsm %s\n" "$build" "$ma" "$mc" "$ratio"
+    for tables in sparse dense; do
+        ma=$(echo ${T[${tables}_$build]} | tr ' ' '\n' | median)
+        ratio=$(awk -v a="$ma" -v c="$mc" 'BEGIN {printf "%.2f", c / a}')
+        printf "  %-8s alsm (%-6s) %7.1f ns/step   C peer %7.1f ns/step   C/alsm %s\n" \
+            "$build" "$tables" "$ma" "$mc" "$ratio"
+    done
 done
