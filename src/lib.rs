@@ -8,8 +8,10 @@
 //! The layers, in the order data flows through one step:
 //! 1. [`reservoir`]: the fixed, seeded connectivity. Inputs (one STO value per object) and the
 //!    previous step's spikes become input currents. Its tables live where the
-//!    [`reservoir::Tables`] type parameter of [`Network`] says: in the network (the default)
-//!    or, for the C ABI, in flash ([`flash`], generated at build time for one seed).
+//!    [`reservoir::Tables`] type parameter of [`Network`] says: in the network (the default);
+//!    for the C ABI, in flash ([`flash`], generated at build time for one seed); or, on a
+//!    host, in the network with the input synapses also held as dense rows ([`dense`],
+//!    [`HostNetwork`]: a faster step, the same results bit for bit).
 //! 2. [`neuron`]: the Izhikevich population integrates the currents and fires.
 //! 3. [`charge`]: each spike adds to its neuron's activation charge, which leaks (eq. 1).
 //! 4. [`readout`]: the outputs accumulate the readout weights of the neurons that fired
