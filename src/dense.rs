@@ -142,6 +142,31 @@ mod tests {
         assert_eq!(bits(sparse.outputs()), bits(dense.outputs()));
         assert_eq!(sparse.stats(), dense.stats());
         assert!(sparse.stats().spikes > 0);
+
+        // The blobs are the same, and either network takes the other's.
+        let mut a = [0u8; DefaultNetwork::SAVE_MAX_SIZE];
+        let mut b = [0u8; HostNetwork::SAVE_MAX_SIZE];
+        let len = sparse.save(&mut a).unwrap();
+        assert_eq!(dense.save(&mut b).unwrap(), len);
+        assert_eq!(a[..len], b[..len]);
+        let mut from_sparse = HostNetwork::new(config).unwrap();
+        from_sparse.load(&a[..len]).unwrap();
+        let mut from_dense = DefaultNetwork::new(config).unwrap();
+        from_dense.load(&b[..len]).unwrap();
+        let sto = [250.0f32; 8];
+        for net in [&mut sparse, &mut from_dense] {
+            net.step(&sto[..n]).unwrap();
+        }
+        for net in [&mut dense, &mut from_sparse] {
+            net.step(&sto[..n]).unwrap();
+        }
+        for v in [
+            &dense.neurons.v,
+            &from_sparse.neurons.v,
+            &from_dense.neurons.v,
+        ] {
+            assert_eq!(bits(&sparse.neurons.v), bits(v));
+        }
     }
 
     #[test]
