@@ -324,30 +324,15 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
             .take_currents(&mut self.recurrent, input, &mut current);
 
         let mut spiked = [0.0f32; N];
-        let n_exc = self.reservoir.n_exc as usize;
         let (unit, leak) = (self.config.charge_unit, self.leak);
-        let decay_leak = self.rule().has(bits::DECAY_LEAK);
-        let (neurons, charges) = (&mut self.neurons, &mut self.charges);
-        if decay_leak {
-            neurons.advance(
-                &current,
-                n_exc,
-                &EXCITATORY,
-                &INHIBITORY,
-                &mut spiked,
-                charges,
-                move |c, sp| rule::decay_update(c, sp, unit, leak),
-            );
+        if self.rule().has(bits::DECAY_LEAK) {
+            self.advance_neurons(&current, &mut spiked, move |c, sp| {
+                rule::decay_update(c, sp, unit, leak)
+            });
         } else {
-            neurons.advance(
-                &current,
-                n_exc,
-                &EXCITATORY,
-                &INHIBITORY,
-                &mut spiked,
-                charges,
-                move |c, sp| crate::charge::update(c, sp, unit, leak),
-            );
+            self.advance_neurons(&current, &mut spiked, move |c, sp| {
+                crate::charge::update(c, sp, unit, leak)
+            });
         }
         let peak = crate::charge::peak(&self.charges);
         if self.rule().has(bits::LEAKY_OUTPUT) {
@@ -369,6 +354,28 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         self.stats.spikes = self.stats.spikes.wrapping_add(spikes);
         self.stats.peak_charge = self.stats.peak_charge.max(peak);
         Ok(())
+    }
+
+    /// The neurons' step and their charges' (`Population::advance`), with the charge rule
+    /// `charge(charge, spiked)` in force; one call per rule, so that each is inlined into the
+    /// vectorised pass.
+    #[inline(always)]
+    fn advance_neurons(
+        &mut self,
+        current: &[f32; N],
+        spiked: &mut [f32; N],
+        charge: impl Fn(f32, f32) -> f32 + Copy,
+    ) {
+        let n_exc = self.reservoir.n_exc as usize;
+        self.neurons.advance(
+            current,
+            n_exc,
+            &EXCITATORY,
+            &INHIBITORY,
+            spiked,
+            &mut self.charges,
+            charge,
+        );
     }
 
     /// The reward kind the automatic end-of-reach reward would apply for `correct`: AllNeg if
