@@ -23,11 +23,9 @@ use rand_xoshiro::Xoshiro128PlusPlus;
 pub struct DenseTables<const N: usize, const M: usize, const F: usize, const FI: usize> {
     sparse: OwnedTables<N, M, F, FI>,
     /// `rows[i][j]`: the weight level of input channel i's synapse onto neuron j (0.0 if it
-    /// has none). Valid only when `rows_valid`.
-    rows: [[f32; N]; M],
-    /// Set by `draw` once `rows` hold the drawn tables, whose channels never reach a neuron
-    /// twice (a dense row could not keep two synapses' products apart).
-    rows_valid: bool,
+    /// has none). Set by `draw` once the rows hold the drawn tables, whose channels never
+    /// reach a neuron twice (a dense row could not keep two synapses' products apart).
+    rows: Option<[[f32; N]; M]>,
 }
 
 /// `Network<150, 8>` (the [`crate::DefaultNetwork`]) on [`DenseTables`]: the same model and
@@ -69,8 +67,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Tables<N, 
     fn zeroed() -> Self {
         DenseTables {
             sparse: OwnedTables::zeroed(),
-            rows: [[0.0; N]; M],
-            rows_valid: false,
+            rows: None,
         }
     }
     fn targets(&self) -> &[[u16; F]; N] {
@@ -87,17 +84,11 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Tables<N, 
     }
     fn draw(&mut self, seed: u64) -> Option<Xoshiro128PlusPlus> {
         let rng = self.sparse.draw(seed)?;
-        match Self::rows_of(&self.sparse) {
-            Some(rows) => {
-                self.rows = rows;
-                self.rows_valid = true;
-            }
-            None => self.rows_valid = false,
-        }
+        self.rows = Self::rows_of(&self.sparse);
         Some(rng)
     }
     fn dense_inputs(&self) -> Option<&[[f32; N]; M]> {
-        self.rows_valid.then_some(&self.rows)
+        self.rows.as_ref()
     }
 }
 
