@@ -47,26 +47,9 @@ impl<const N: usize> Population<N> {
         p
     }
 
-    /// Advances every neuron by one step with input currents `current`. Writes 1.0 into
-    /// `spiked[i]` for each neuron that fired (0.0 otherwise) and calls `on_spike(i)` for
-    /// each, in index order. (The tests' reference: the network runs `advance`.)
-    #[cfg(test)]
-    pub(crate) fn step(
-        &mut self,
-        current: &[f32; N],
-        n_exc: usize,
-        exc: &NeuronParams,
-        inh: &NeuronParams,
-        spiked: &mut [f32; N],
-        on_spike: impl FnMut(usize),
-    ) {
-        let mut charges = [0.0; N];
-        self.advance(current, n_exc, exc, inh, spiked, &mut charges, |c, _| c);
-        for_each_spike(spiked, on_spike);
-    }
-
-    /// [`step`](Self::step) without the callback, and with each neuron's activation charge
-    /// updated by `charge(charge, spiked)` in the same pass as its spike. It runs in two
+    /// Advances every neuron by one step with input currents `current`: writes 1.0 into
+    /// `spiked[i]` for each neuron that fired (0.0 otherwise), and updates each neuron's
+    /// activation charge by `charge(charge, spiked)` in the same pass as its spike. It runs in two
     /// passes of plain loops over the arrays, each of which the compiler vectorises for
     /// whatever width the target has:
     /// 1. [`integrate`] for every neuron: v over the step's two half-steps, in place;
@@ -342,14 +325,22 @@ mod tests {
     /// gets the constant `current` for 1000 steps of 1 ms.
     fn spikes_in_a_second<const N: usize>(current: &[f32; N]) -> usize {
         let mut p = Population::<N>::at_rest(&EXCITATORY, &INHIBITORY, 1);
-        let mut spiked = [0.0; N];
-        let mut count = 0;
-        for _ in 0..1000 {
-            p.step(current, 1, &EXCITATORY, &INHIBITORY, &mut spiked, |_| {
-                count += 1
-            });
-        }
-        count
+        (0..1000).map(|_| step_counting(&mut p, current)).sum()
+    }
+
+    /// One step of `p` (neuron 0 excitatory, the rest inhibitory): how many neurons fired.
+    fn step_counting<const N: usize>(p: &mut Population<N>, current: &[f32; N]) -> usize {
+        let (mut spiked, mut charges) = ([0.0; N], [0.0; N]);
+        p.advance(
+            current,
+            1,
+            &EXCITATORY,
+            &INHIBITORY,
+            &mut spiked,
+            &mut charges,
+            |c, _| c,
+        );
+        spiked.iter().filter(|&&s| s == 1.0).count()
     }
 
     #[test]
@@ -368,10 +359,9 @@ mod tests {
     #[test]
     fn extreme_currents_leave_a_finite_state() {
         let mut p = Population::<2>::at_rest(&EXCITATORY, &INHIBITORY, 1);
-        let mut spiked = [0.0; 2];
         for k in 0..2000 {
             let i = if k % 3 == 0 { f32::MAX } else { -f32::MAX };
-            p.step(&[i, -i], 1, &EXCITATORY, &INHIBITORY, &mut spiked, |_| {});
+            step_counting(&mut p, &[i, -i]);
             assert!(p.v.iter().chain(&p.u).all(|x| x.is_finite()));
         }
     }

@@ -543,10 +543,7 @@ mod tests {
     #[test]
     fn size_formula_matches_what_save_writes() {
         let mut rng = Xoshiro128PlusPlus::seed_from_u64(3);
-        let cfg = Config {
-            n_objects: 3,
-            ..Config::default()
-        };
+        let cfg = objects(3);
         let net: Small = learned(&cfg, 50, &mut rng);
         let mut buf = [0u8; Small::SAVE_MAX_SIZE + 8];
         assert_eq!(net.save(&mut buf), Ok(blob_size(24, 3)));
@@ -622,13 +619,54 @@ mod tests {
         blob[n - 4..].copy_from_slice(&crc.to_le_bytes());
     }
 
+    /// The default configuration with `n` objects.
+    fn objects(n: usize) -> Config {
+        Config {
+            n_objects: n,
+            ..Config::default()
+        }
+    }
+
+    /// Both `load` and `verify` refuse `blob` with `expected`, and the refused load leaves
+    /// (a copy of) `target` as it was.
+    fn refused<S>(target: &S, name: &str, blob: &[u8], expected: PersistError)
+    where
+        S: Persisted + Clone + PartialEq,
+    {
+        let mut t = target.clone();
+        assert_eq!(load(&mut t, blob), Err(expected), "{name}");
+        assert_eq!(verify::<S>(blob), Err(expected), "{name}");
+        assert!(t == *target, "{name}: the network changed");
+    }
+
+    /// `good` with `f` applied, and its CRC recomputed when `crc` is set.
+    fn edited(good: &[u8], f: &dyn Fn(&mut [u8]), crc: bool) -> std::vec::Vec<u8> {
+        let mut b = good.to_vec();
+        f(&mut b);
+        if crc {
+            recrc(&mut b);
+        }
+        b
+    }
+
+    /// The refusals of a cut-off blob, whichever network it holds: `check(name, blob,
+    /// expected)` loads `blob` and expects `expected`.
+    fn check_truncations(good: &[u8], check: &dyn Fn(&str, &[u8], PersistError)) {
+        let len = good.len();
+        check("empty", &[], PersistError::BufferTooSmall);
+        check(
+            "prefix only",
+            &good[..PREFIX_SIZE - 1],
+            PersistError::BufferTooSmall,
+        );
+        check("truncated", &good[..len - 1], PersistError::Truncated);
+        check("truncated half", &good[..len / 2], PersistError::Truncated);
+    }
+
     #[test]
     fn every_refusal_has_its_reason_and_changes_nothing() {
         let mut rng = Xoshiro128PlusPlus::seed_from_u64(9);
-        let cfg = Config {
-            n_objects: 2,
-            ..Config::default()
-        };
+        let cfg = objects(2);
         let source: Small = learned(&cfg, if cfg!(miri) { 30 } else { 300 }, &mut rng);
         let mut good = [0u8; Small::SAVE_MAX_SIZE];
         let len = source.save(&mut good).unwrap();
@@ -639,29 +677,9 @@ mod tests {
             &mut rng,
         );
 
-        let check = |name: &str, blob: &[u8], expected: PersistError| {
-            let mut t = target.clone();
-            assert_eq!(t.load(blob), Err(expected), "{name}");
-            assert_eq!(Small::verify(blob), Err(expected), "{name}");
-            assert!(t == target, "{name}: the network changed");
-        };
-        let edit = |f: &dyn Fn(&mut [u8]), crc: bool| {
-            let mut b = [0u8; Small::SAVE_MAX_SIZE];
-            b[..len].copy_from_slice(good);
-            f(&mut b[..len]);
-            if crc {
-                recrc(&mut b[..len]);
-            }
-            b
-        };
-        check("empty", &[], PersistError::BufferTooSmall);
-        check(
-            "prefix only",
-            &good[..PREFIX_SIZE - 1],
-            PersistError::BufferTooSmall,
-        );
-        check("truncated", &good[..len - 1], PersistError::Truncated);
-        check("truncated half", &good[..len / 2], PersistError::Truncated);
+        let check = |name: &str, blob: &[u8], expected| refused(&target, name, blob, expected);
+        let edit = |f: &dyn Fn(&mut [u8]), crc: bool| edited(good, f, crc);
+        check_truncations(good, &check);
         let b = edit(&|b| b[0] ^= 1, false);
         check("magic", &b[..len], PersistError::BadMagic);
         let b = edit(&|b| b[4] = 3, true);
@@ -886,20 +904,8 @@ mod tests {
         let other = fixed_config(3, LrSetting::R0, ClSetting::L1, 0);
         let target = learned_fixed(&other, if cfg!(miri) { 10 } else { 400 }, &mut rng);
 
-        let check = |name: &str, blob: &[u8], expected: PersistError| {
-            let mut t = target.clone();
-            assert_eq!(t.load(blob), Err(expected), "{name}");
-            assert_eq!(FixedNetwork::verify(blob), Err(expected), "{name}");
-            assert!(t == target, "{name}: the network changed");
-        };
-        let edit = |f: &dyn Fn(&mut [u8]), crc: bool| {
-            let mut b = good.to_vec();
-            f(&mut b);
-            if crc {
-                recrc(&mut b);
-            }
-            b
-        };
+        let check = |name: &str, blob: &[u8], expected| refused(&target, name, blob, expected);
+        let edit = |f: &dyn Fn(&mut [u8]), crc: bool| edited(good, f, crc);
         let put = |at: usize, bytes: &[u8]| {
             let bytes = bytes.to_vec();
             edit(
@@ -907,14 +913,7 @@ mod tests {
                 true,
             )
         };
-        check("empty", &[], PersistError::BufferTooSmall);
-        check(
-            "prefix only",
-            &good[..PREFIX_SIZE - 1],
-            PersistError::BufferTooSmall,
-        );
-        check("truncated", &good[..len - 1], PersistError::Truncated);
-        check("truncated half", &good[..len / 2], PersistError::Truncated);
+        check_truncations(good, &check);
         check(
             "magic",
             &edit(&|b| b[3] ^= 1, false),

@@ -258,7 +258,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// True when the sizes can be built: F < N, FI <= N, N fits the 16-bit targets.
     pub const SIZES_OK: bool = sizes_ok(N, M, F, FI);
 
-    /// A reservoir with zero scalars and tables not yet drawn; not usable until `build`.
+    /// A reservoir with zero scalars and tables not yet drawn; not usable until a network's `init` builds it.
     pub const fn zeroed() -> Self {
         Reservoir {
             tables: T::ZEROED,
@@ -269,45 +269,28 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         }
     }
 
-    /// Makes this the reservoir of `seed` (see `Tables::draw`) with neurons 0..n_exc
-    /// excitatory, the recurrent matrix scaled to `spectral_radius`. Returns the generator
-    /// after the table draws, or None, with nothing changed, when the tables cannot be those
-    /// of `seed`.
-    pub fn build(
-        &mut self,
-        seed: u64,
-        n_exc: usize,
-        spectral_radius: f32,
-        recurrent_gain: f32,
-        input_gain: f32,
-    ) -> Option<Xoshiro128PlusPlus> {
-        if !Self::SIZES_OK {
-            return None;
-        }
-        let rng = self.tables.draw(seed)?;
-        self.scale(n_exc, spectral_radius, recurrent_gain, input_gain);
-        Some(rng)
-    }
-
-    /// [`build`](Self::build) for a network's configuration, checked for M objects: its
-    /// seed and gains, with neurons `0..N - config.inhibitory_count(N)` excitatory. Returns
-    /// the generator and that excitatory count; `Error::Config`, with nothing changed, for a
-    /// configuration out of range or tables that cannot be those of its seed.
+    /// Makes this the reservoir of a network's configuration, checked for M objects: the
+    /// tables of its seed (see `Tables::draw`), neurons `0..N - config.inhibitory_count(N)`
+    /// excitatory, the recurrent matrix scaled to its spectral radius, and its gains. Returns
+    /// the generator after the table draws and that excitatory count; `Error::Config`, with
+    /// nothing changed, for a configuration out of range, impossible sizes, or tables that
+    /// cannot be those of its seed.
     pub(crate) fn build_for(
         &mut self,
         config: &crate::Config,
     ) -> Result<(Xoshiro128PlusPlus, usize), crate::Error> {
         config.validate(M)?;
         let n_exc = N - config.inhibitory_count(N);
-        let rng = self
-            .build(
-                config.seed,
-                n_exc,
-                config.spectral_radius,
-                config.recurrent_gain,
-                config.input_gain,
-            )
-            .ok_or(crate::Error::Config)?;
+        if !Self::SIZES_OK {
+            return Err(crate::Error::Config);
+        }
+        let rng = self.tables.draw(config.seed).ok_or(crate::Error::Config)?;
+        self.scale(
+            n_exc,
+            config.spectral_radius,
+            config.recurrent_gain,
+            config.input_gain,
+        );
         Ok((rng, n_exc))
     }
 

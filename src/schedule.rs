@@ -19,69 +19,56 @@ use crate::q::{q32, CHARGE_FRAC, OMEGA_FRAC, ONE_Q32};
 /// Rate of the exponential schedules of R3, R4, L3 and L4 (Table I).
 const SCHEDULE_RATE: f32 = 0.0001;
 
-/// LR settings R0-R6 of Table I.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LrSetting {
-    R0,
-    R1,
-    R2,
-    R3,
-    R4,
-    R5,
-    R6,
+/// A Table I setting: the enum of its seven columns and the calls both kinds share (all
+/// seven in order, from and to the column index, and which columns read the ambiguity).
+macro_rules! table_setting {
+    ($(#[$doc:meta])* $name:ident, [$($col:ident),+], adaptive: $a:ident | $b:ident) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum $name {
+            $($col),+
+        }
+
+        impl $name {
+            const ALL: [$name; 7] = [$($name::$col),+];
+
+            /// All seven, in Table I order.
+            pub fn all() -> [$name; 7] {
+                Self::ALL
+            }
+
+            /// The setting from its index 0..6 in Table I.
+            pub fn from_index(i: u32) -> Option<Self> {
+                Self::ALL.get(i as usize).copied()
+            }
+
+            pub fn index(self) -> u32 {
+                self as u32
+            }
+
+            /// True for the settings that read the ambiguity.
+            pub fn is_adaptive(self) -> bool {
+                matches!(self, $name::$a | $name::$b)
+            }
+        }
+    };
 }
 
-/// CL settings L0-L6 of Table I.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ClSetting {
-    L0,
-    L1,
-    L2,
-    L3,
-    L4,
-    L5,
-    L6,
-}
+table_setting!(
+    /// LR settings R0-R6 of Table I.
+    LrSetting,
+    [R0, R1, R2, R3, R4, R5, R6],
+    adaptive: R5 | R6
+);
 
-const LR_ALL: [LrSetting; 7] = [
-    LrSetting::R0,
-    LrSetting::R1,
-    LrSetting::R2,
-    LrSetting::R3,
-    LrSetting::R4,
-    LrSetting::R5,
-    LrSetting::R6,
-];
-const CL_ALL: [ClSetting; 7] = [
-    ClSetting::L0,
-    ClSetting::L1,
-    ClSetting::L2,
-    ClSetting::L3,
-    ClSetting::L4,
-    ClSetting::L5,
-    ClSetting::L6,
-];
+table_setting!(
+    /// CL settings L0-L6 of Table I.
+    ClSetting,
+    [L0, L1, L2, L3, L4, L5, L6],
+    adaptive: L5 | L6
+);
 
 impl LrSetting {
-    /// All seven, in Table I order.
-    pub fn all() -> [LrSetting; 7] {
-        LR_ALL
-    }
-
-    /// R0..R6 from its index 0..6.
-    pub fn from_index(i: u32) -> Option<Self> {
-        LR_ALL.get(i as usize).copied()
-    }
-
-    pub fn index(self) -> u32 {
-        self as u32
-    }
-
-    /// True for the settings that read the ambiguity (R5, R6).
-    pub fn is_adaptive(self) -> bool {
-        matches!(self, LrSetting::R5 | LrSetting::R6)
-    }
-
     /// The variable learning rate LR at learning step `t`.
     pub fn value(self, t: u32, tf: u32, omega_in: f32, omega_out: f32) -> f32 {
         match self {
@@ -97,25 +84,6 @@ impl LrSetting {
 }
 
 impl ClSetting {
-    /// All seven, in Table I order.
-    pub fn all() -> [ClSetting; 7] {
-        CL_ALL
-    }
-
-    /// L0..L6 from its index 0..6.
-    pub fn from_index(i: u32) -> Option<Self> {
-        CL_ALL.get(i as usize).copied()
-    }
-
-    pub fn index(self) -> u32 {
-        self as u32
-    }
-
-    /// True for the settings that read the ambiguity (L5, L6).
-    pub fn is_adaptive(self) -> bool {
-        matches!(self, ClSetting::L5 | ClSetting::L6)
-    }
-
     /// The charge leak CL at learning step `t`.
     pub fn value(self, t: u32, tf: u32, omega_in: f32, omega_out: f32) -> f32 {
         match self {

@@ -43,19 +43,7 @@ int main(void)
         return fail("alsm_config_default", 0, rc);
     }
     /* Every field as the Rust run had it, not the library's defaults. */
-    cfg.n_objects = TRACE_N_OBJECTS;
-    cfg.lr_setting = TRACE_LR;
-    cfg.cl_setting = TRACE_CL;
-    cfg.tf = TRACE_TF;
-    cfg.seed = TRACE_SEED;
-    cfg.eta = TRACE_ETA;
-    cfg.charge_unit = TRACE_CHARGE_UNIT;
-    cfg.inhibitory_ratio = TRACE_INHIBITORY_RATIO;
-    cfg.spectral_radius = TRACE_SPECTRAL_RADIUS;
-    cfg.recurrent_gain = TRACE_RECURRENT_GAIN;
-    cfg.input_gain = TRACE_INPUT_GAIN;
-    cfg.readout_init = TRACE_READOUT_INIT;
-    cfg.rule = TRACE_RULE;
+    TRACE_APPLY_CONFIG(cfg);
     rc = alsm_init(&net, &cfg);
     if (rc != ALSM_OK) {
         return fail("alsm_init", 0, rc);

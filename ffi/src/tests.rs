@@ -333,6 +333,23 @@ fn save(s: &mut Fresh) -> ([u8; ALSM_SAVE_MAX_SIZE], usize) {
     (buf, written)
 }
 
+/// Step `k` of the three-object stream on `a` and `b`, then `reward` (a kind, for object 1)
+/// on both when given: their outputs must agree to the bit.
+fn step_both_alike(a: &mut Fresh, b: &mut Fresh, k: usize, reward: Option<i32>) {
+    let x = (k % 700) as f32 - 200.0;
+    let sto = [x, 300.0 - x, -x];
+    assert_eq!(alsm_step(a.ptr(), sto.as_ptr(), 3), ALSM_OK);
+    assert_eq!(alsm_step(b.ptr(), sto.as_ptr(), 3), ALSM_OK);
+    if let Some(kind) = reward {
+        assert_eq!(alsm_reward(a.ptr(), kind, 1), ALSM_OK);
+        assert_eq!(alsm_reward(b.ptr(), kind, 1), ALSM_OK);
+    }
+    let (mut oa, mut ob) = ([0f32; 3], [0f32; 3]);
+    assert_eq!(alsm_outputs(a.ptr(), oa.as_mut_ptr(), 3), ALSM_OK);
+    assert_eq!(alsm_outputs(b.ptr(), ob.as_mut_ptr(), 3), ALSM_OK);
+    assert_eq!(oa.map(f32::to_bits), ob.map(f32::to_bits), "step {k}");
+}
+
 #[test]
 fn save_load_through_the_c_abi_continues_bit_identically() {
     let steps = if cfg!(miri) { 20 } else { 10_000 };
@@ -342,23 +359,13 @@ fn save_load_through_the_c_abi_continues_bit_identically() {
     let mut b = fresh(); // never initialised, as after a reset
     assert_eq!(alsm_load(b.ptr(), blob.as_ptr(), len), ALSM_OK);
     for k in 0..steps {
-        let x = (k % 700) as f32 - 200.0;
-        let sto = [x, 300.0 - x, -x];
-        assert_eq!(alsm_step(a.ptr(), sto.as_ptr(), 3), ALSM_OK);
-        assert_eq!(alsm_step(b.ptr(), sto.as_ptr(), 3), ALSM_OK);
-        if k % 500 == 499 {
-            let kind = [
-                ALSM_REWARD_POS_KNOWN,
-                ALSM_REWARD_NEG_KNOWN,
-                ALSM_REWARD_ALL_NEG,
-            ][k % 3];
-            assert_eq!(alsm_reward(a.ptr(), kind, 1), ALSM_OK);
-            assert_eq!(alsm_reward(b.ptr(), kind, 1), ALSM_OK);
-        }
-        let (mut oa, mut ob) = ([0f32; 3], [0f32; 3]);
-        assert_eq!(alsm_outputs(a.ptr(), oa.as_mut_ptr(), 3), ALSM_OK);
-        assert_eq!(alsm_outputs(b.ptr(), ob.as_mut_ptr(), 3), ALSM_OK);
-        assert_eq!(oa.map(f32::to_bits), ob.map(f32::to_bits), "step {k}");
+        let kinds = [
+            ALSM_REWARD_POS_KNOWN,
+            ALSM_REWARD_NEG_KNOWN,
+            ALSM_REWARD_ALL_NEG,
+        ];
+        let reward = (k % 500 == 499).then(|| kinds[k % 3]);
+        step_both_alike(&mut a, &mut b, k, reward);
     }
     assert_same_saved_state(&mut a, &mut b, steps);
 }
@@ -437,24 +444,14 @@ fn fixed_save_load_through_the_c_abi_continues_bit_identically() {
     assert!(unsafe { &*b.ptr() }.fixed_network().is_some());
     let mut same_bytes = 0;
     for k in 0..steps {
-        let x = (k % 700) as f32 - 200.0;
-        let sto = [x, 300.0 - x, -x];
-        assert_eq!(alsm_step(a.ptr(), sto.as_ptr(), 3), ALSM_OK);
-        assert_eq!(alsm_step(b.ptr(), sto.as_ptr(), 3), ALSM_OK);
-        if k % every == every - 1 {
-            let kind = [
-                ALSM_REWARD_POS_KNOWN,
-                ALSM_REWARD_NEG_KNOWN,
-                ALSM_REWARD_ALL_NEG,
-                ALSM_REWARD_AUTO,
-            ][(k / every) % 4];
-            assert_eq!(alsm_reward(a.ptr(), kind, 1), ALSM_OK);
-            assert_eq!(alsm_reward(b.ptr(), kind, 1), ALSM_OK);
-        }
-        let (mut oa, mut ob) = ([0f32; 3], [0f32; 3]);
-        assert_eq!(alsm_outputs(a.ptr(), oa.as_mut_ptr(), 3), ALSM_OK);
-        assert_eq!(alsm_outputs(b.ptr(), ob.as_mut_ptr(), 3), ALSM_OK);
-        assert_eq!(oa.map(f32::to_bits), ob.map(f32::to_bits), "step {k}");
+        let kinds = [
+            ALSM_REWARD_POS_KNOWN,
+            ALSM_REWARD_NEG_KNOWN,
+            ALSM_REWARD_ALL_NEG,
+            ALSM_REWARD_AUTO,
+        ];
+        let reward = (k % every == every - 1).then(|| kinds[(k / every) % 4]);
+        step_both_alike(&mut a, &mut b, k, reward);
         if k >= every - 1 {
             assert_eq!(checksum(&mut a), checksum(&mut b), "checksum at step {k}");
             assert!(bytes(&a) == bytes(&b), "state bytes differ at step {k}");
@@ -566,33 +563,6 @@ fn each_arithmetic_restores_over_either() {
 }
 
 #[test]
-fn fixed_save_errors_write_nothing() {
-    let mut s = learned_fixed(2, 5);
-    let mut buf = [0x5Au8; ALSM_SAVE_MAX_SIZE];
-    let mut written = 12345usize;
-    let needed = 212 + 16 * 150 + 4 * 2 * 303;
-    assert_eq!(
-        alsm_save(s.ptr(), buf.as_mut_ptr(), needed - 1, &mut written),
-        ALSM_ERR_BUFFER_TOO_SMALL
-    );
-    assert_eq!(
-        alsm_save(s.ptr(), buf.as_mut_ptr(), buf.len(), core::ptr::null_mut()),
-        ALSM_ERR_NULL
-    );
-    assert!(buf.iter().all(|&b| b == 0x5A) && written == 12345);
-    assert_eq!(
-        alsm_save(s.ptr(), buf.as_mut_ptr(), needed, &mut written),
-        ALSM_OK
-    );
-    assert_eq!(written, needed);
-    assert!(buf[needed..].iter().all(|&b| b == 0x5A));
-    // The largest blob is a fixed-point one of ALSM_MAX_OBJECTS objects.
-    let mut full = learned_fixed(ALSM_MAX_OBJECTS, 2);
-    let (_, len) = save(&mut full);
-    assert_eq!(len, ALSM_SAVE_MAX_SIZE);
-}
-
-#[test]
 fn a_blob_of_another_seed_is_incompatible() {
     let mut src = learned(2, 50);
     let (mut blob, len) = save(&mut src);
@@ -610,38 +580,48 @@ fn a_blob_of_another_seed_is_incompatible() {
 
 #[test]
 fn save_errors_write_nothing() {
-    let mut s = learned(2, 5);
+    // In both arithmetics: every refused save writes neither the buffer nor `written`, and
+    // the good one writes exactly the blob's bytes.
+    for (mut s, per_object) in [(learned(2, 5), 152), (learned_fixed(2, 5), 303)] {
+        let mut buf = [0x5Au8; ALSM_SAVE_MAX_SIZE];
+        let mut written = 12345usize;
+        let needed = 212 + 16 * 150 + 4 * 2 * per_object;
+        assert_eq!(
+            alsm_save(s.ptr(), buf.as_mut_ptr(), needed - 1, &mut written),
+            ALSM_ERR_BUFFER_TOO_SMALL
+        );
+        assert_eq!(
+            alsm_save(s.ptr(), core::ptr::null_mut(), buf.len(), &mut written),
+            ALSM_ERR_NULL
+        );
+        assert_eq!(
+            alsm_save(s.ptr(), buf.as_mut_ptr(), buf.len(), core::ptr::null_mut()),
+            ALSM_ERR_NULL
+        );
+        assert_eq!(
+            alsm_save(core::ptr::null(), buf.as_mut_ptr(), buf.len(), &mut written),
+            ALSM_ERR_NULL
+        );
+        assert!(buf.iter().all(|&b| b == 0x5A) && written == 12345);
+        assert_eq!(
+            alsm_save(s.ptr(), buf.as_mut_ptr(), needed, &mut written),
+            ALSM_OK
+        );
+        assert_eq!(written, needed);
+        assert!(buf[needed..].iter().all(|&b| b == 0x5A));
+    }
+    let mut u = fresh();
     let mut buf = [0x5Au8; ALSM_SAVE_MAX_SIZE];
     let mut written = 12345usize;
-    let needed = 212 + 16 * 150 + 4 * 2 * 152;
-    assert_eq!(
-        alsm_save(s.ptr(), buf.as_mut_ptr(), needed - 1, &mut written),
-        ALSM_ERR_BUFFER_TOO_SMALL
-    );
-    let mut u = fresh();
     assert_eq!(
         alsm_save(u.ptr(), buf.as_mut_ptr(), buf.len(), &mut written),
         ALSM_ERR_NOT_INITIALISED
     );
-    assert_eq!(
-        alsm_save(s.ptr(), core::ptr::null_mut(), buf.len(), &mut written),
-        ALSM_ERR_NULL
-    );
-    assert_eq!(
-        alsm_save(s.ptr(), buf.as_mut_ptr(), buf.len(), core::ptr::null_mut()),
-        ALSM_ERR_NULL
-    );
-    assert_eq!(
-        alsm_save(core::ptr::null(), buf.as_mut_ptr(), buf.len(), &mut written),
-        ALSM_ERR_NULL
-    );
     assert!(buf.iter().all(|&b| b == 0x5A) && written == 12345);
-    assert_eq!(
-        alsm_save(s.ptr(), buf.as_mut_ptr(), needed, &mut written),
-        ALSM_OK
-    );
-    assert_eq!(written, needed);
-    assert!(buf[needed..].iter().all(|&b| b == 0x5A));
+    // The largest blob is a fixed-point one of ALSM_MAX_OBJECTS objects.
+    let mut full = learned_fixed(ALSM_MAX_OBJECTS, 2);
+    let (_, len) = save(&mut full);
+    assert_eq!(len, ALSM_SAVE_MAX_SIZE);
 }
 
 #[test]

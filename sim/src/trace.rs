@@ -239,23 +239,44 @@ pub fn c_header(t: &Trace) -> String {
     );
     h.push_str("#ifndef ALSM_TRACE_H\n#define ALSM_TRACE_H\n#include <stdint.h>\n\n");
     let _ = writeln!(h, "#define TRACE_SETTING \"{}\"", t.spec.setting.name());
-    let _ = writeln!(h, "#define TRACE_N_OBJECTS {n}u");
-    let _ = writeln!(h, "#define TRACE_SEED UINT64_C({})", c.seed);
-    let _ = writeln!(h, "#define TRACE_LR {}u", c.lr.index());
-    let _ = writeln!(h, "#define TRACE_CL {}u", c.cl.index());
-    let _ = writeln!(h, "#define TRACE_TF {}u", c.tf);
-    let _ = writeln!(h, "#define TRACE_RULE {}u", c.rule.0);
-    for (name, v) in [
-        ("ETA", c.eta),
-        ("CHARGE_UNIT", c.charge_unit),
-        ("INHIBITORY_RATIO", c.inhibitory_ratio),
-        ("SPECTRAL_RADIUS", c.spectral_radius),
-        ("RECURRENT_GAIN", c.recurrent_gain),
-        ("INPUT_GAIN", c.input_gain),
-        ("READOUT_INIT", c.readout_init),
-    ] {
-        let _ = writeln!(h, "#define TRACE_{name} {}", c_hex_f32(v));
+    // Every configuration field as the Rust run had it: its name in alsm_config_t, its
+    // define, and its value in C.
+    let fields = [
+        ("n_objects", "N_OBJECTS", format!("{n}u")),
+        ("seed", "SEED", format!("UINT64_C({})", c.seed)),
+        ("lr_setting", "LR", format!("{}u", c.lr.index())),
+        ("cl_setting", "CL", format!("{}u", c.cl.index())),
+        ("tf", "TF", format!("{}u", c.tf)),
+        ("rule", "RULE", format!("{}u", c.rule.0)),
+        ("eta", "ETA", c_hex_f32(c.eta)),
+        ("charge_unit", "CHARGE_UNIT", c_hex_f32(c.charge_unit)),
+        (
+            "inhibitory_ratio",
+            "INHIBITORY_RATIO",
+            c_hex_f32(c.inhibitory_ratio),
+        ),
+        (
+            "spectral_radius",
+            "SPECTRAL_RADIUS",
+            c_hex_f32(c.spectral_radius),
+        ),
+        (
+            "recurrent_gain",
+            "RECURRENT_GAIN",
+            c_hex_f32(c.recurrent_gain),
+        ),
+        ("input_gain", "INPUT_GAIN", c_hex_f32(c.input_gain)),
+        ("readout_init", "READOUT_INIT", c_hex_f32(c.readout_init)),
+    ];
+    for (_, name, value) in &fields {
+        let _ = writeln!(h, "#define TRACE_{name} {value}");
     }
+    h.push_str("/* Sets every field of an alsm_config_t as the run had it. */\n");
+    h.push_str("#define TRACE_APPLY_CONFIG(cfg) do { \\\n");
+    for (field, name, _) in &fields {
+        let _ = writeln!(h, "    (cfg).{field} = TRACE_{name}; \\");
+    }
+    h.push_str("} while (0)\n");
     let _ = writeln!(h, "#define TRACE_N_ROWS {}u", t.rows());
     let _ = writeln!(h, "#define TRACE_N_OPS {}u", t.ops.len());
     let _ = writeln!(h, "#define TRACE_N_CHECKS {}u\n", t.checks.len());
