@@ -9,12 +9,14 @@ use alsm_sim::experiments::execute;
 use alsm_sim::experiments::fixed::FixedSpec;
 use alsm_sim::experiments::sweep::SweepSpec;
 use alsm_sim::output::OutDir;
-use alsm_sim::protocol::{run, NoObserver, RunSpec, Setting, LEARN_SECS, TEST_SECS};
+use alsm_sim::protocol::{run, NoObserver, RunResult, RunSpec, Setting, LEARN_SECS, TEST_SECS};
 use alsm_sim::report::{self, markdown, terminal};
 use alsm_sim::runner::Runner;
 use alsm_sim::spec::{Coords, Profile, Steps};
 use alsm_sim::{render, table1, trace};
 use clap::{Args, Parser, Subcommand};
+use serde::Serialize;
+use std::io::{ErrorKind, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -56,10 +58,10 @@ enum Cmd {
 #[derive(Args, Clone, Copy)]
 struct Durations {
     /// Simulated seconds of learning (paper: about 180).
-    #[arg(long, default_value_t = LEARN_SECS, value_parser = parse_secs)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = LEARN_SECS, value_parser = parse_secs)]
     learn_secs: f64,
     /// Simulated seconds of testing (paper: 30).
-    #[arg(long, default_value_t = TEST_SECS, value_parser = parse_secs)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = TEST_SECS, value_parser = parse_secs)]
     test_secs: f64,
 }
 
@@ -72,7 +74,7 @@ impl Durations {
 #[derive(Args, Clone, Copy)]
 struct Workers {
     /// Worker threads (default: one per core).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
 }
 
@@ -96,7 +98,7 @@ struct ReproduceArgs {
     #[arg(long, default_value_t = 3, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=1000))]
     reps: u32,
     /// Seed of the whole sweep; each run's seed derives from it and the run's coordinates.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     seed: u64,
     /// Output directory.
     #[arg(long, default_value = "results")]
@@ -110,6 +112,8 @@ struct ReproduceArgs {
     profile: Profile,
     #[command(flatten)]
     durations: Durations,
+    #[command(flatten)]
+    print: Print,
 }
 
 #[derive(Args)]
@@ -127,17 +131,17 @@ struct One {
     #[arg(long, value_enum, default_value_t = Profile::Paper)]
     profile: Profile,
     /// Rule options as a bit set (alsm::rule::bits), instead of the profile's.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     rule: Option<u32>,
     /// Sweep seed (the run is the one `reproduce --seed` would run at this cell and rep).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     seed: u64,
     /// Repetition index within the cell.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     rep: u32,
     /// The network's seed, instead of one derived from --seed (the world still derives
     /// from --seed). `trace` defaults to the C library's reservoir seed.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     network_seed: Option<u64>,
     #[command(flatten)]
     durations: Durations,
@@ -161,15 +165,35 @@ impl One {
 struct RunArgs {
     #[command(flatten)]
     one: One,
-    /// Print JSON instead of text.
+    #[command(flatten)]
+    print: Print,
+}
+
+#[derive(Args, Clone, Copy)]
+struct Print {
+    /// Print the results as JSON instead of text.
     #[arg(long)]
     json: bool,
+}
+
+impl Print {
+    /// Prints `text`, or `value` as JSON with --json.
+    fn show(self, text: &str, value: impl Serialize) -> Result<(), Failure> {
+        if self.json {
+            let json = serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?;
+            say(&format!("{json}\n"))
+        } else {
+            say(text)
+        }
+    }
 }
 
 #[derive(Args)]
 struct TraceArgs {
     #[command(flatten)]
     one: One,
+    #[command(flatten)]
+    print: Print,
     /// Output directory for trace.csv and trace.h.
     #[arg(long)]
     out: PathBuf,
@@ -179,11 +203,13 @@ struct TraceArgs {
 struct RenderArgs {
     #[command(flatten)]
     one: One,
+    #[command(flatten)]
+    print: Print,
     /// Output directory for scene.svg/png and outputs.svg/png.
     #[arg(long)]
     out: PathBuf,
     /// Which test reach to draw (default: the first one predicted right).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     reach: Option<usize>,
 }
 
@@ -201,6 +227,8 @@ struct CompareArgs {
     workers: Workers,
     #[command(flatten)]
     durations: Durations,
+    #[command(flatten)]
+    print: Print,
 }
 
 #[derive(Args)]
@@ -220,6 +248,8 @@ struct BaselinesArgs {
     workers: Workers,
     #[command(flatten)]
     durations: Durations,
+    #[command(flatten)]
+    print: Print,
 }
 
 #[derive(Args)]
@@ -236,6 +266,8 @@ struct FixedArgs {
     workers: Workers,
     #[command(flatten)]
     durations: Durations,
+    #[command(flatten)]
+    print: Print,
 }
 
 #[derive(Clone, Debug)]
@@ -299,7 +331,58 @@ fn refused(e: alsm::Error) -> String {
     format!("the core refused a step: {e:?}")
 }
 
-fn reproduce(a: &ReproduceArgs) -> Result<(), String> {
+/// Why a command stopped early.
+enum Failure {
+    /// The reader of stdout went away (`alsm-sim run | head -1`): nobody is left to tell,
+    /// so the command ends quietly, as `cat` would.
+    ClosedPipe,
+    /// Anything else, said on stderr.
+    Message(String),
+}
+
+impl From<String> for Failure {
+    fn from(e: String) -> Self {
+        Failure::Message(e)
+    }
+}
+
+/// Writes `text` to stdout. `print!` would panic on a closed pipe; this returns it.
+fn say(text: &str) -> Result<(), Failure> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == ErrorKind::BrokenPipe => Err(Failure::ClosedPipe),
+        Err(e) => Err(Failure::Message(format!("cannot write to stdout: {e}"))),
+    }
+}
+
+/// A line on stderr; a closed stderr is no reason to stop.
+fn warn(text: &str) {
+    let _ = writeln!(std::io::stderr(), "alsm-sim: warning: {text}");
+}
+
+/// Warns when some runs had no test reach: their success rate is 0 of 0 reaches, not a
+/// measurement. `untested` of `runs` runs had none.
+fn warn_untested(untested: usize, runs: usize) {
+    if untested > 0 {
+        warn(&format!(
+            "{untested} of {runs} run(s) had no test reach, so their success rate measures \
+             nothing; --test-secs must leave room for a pause and a reach (about 1.5 s)"
+        ));
+    }
+}
+
+/// [`warn_untested`] over run results.
+fn check_tested<'a>(results: impl IntoIterator<Item = &'a RunResult>) {
+    let (mut runs, mut untested) = (0, 0);
+    for r in results {
+        runs += 1;
+        untested += usize::from(r.test_reaches == 0);
+    }
+    warn_untested(untested, runs);
+}
+
+fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
     let spec = SweepSpec {
         settings: a.settings.settings.0.clone(),
@@ -314,58 +397,62 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), String> {
     let wall = start.elapsed().as_secs_f64();
     let analysis = report::write_sweep(&mut out, &spec, &results)?;
     let files = out.commit()?;
-    print!("{}", terminal::sweep_table(&analysis));
-    println!(
-        "{} runs in {wall:.1} s on {} thread(s); {} files in {}",
+    check_tested(&results);
+    let text = format!(
+        "{}{} runs in {wall:.1} s on {} thread(s); {} files in {}\n",
+        terminal::sweep_table(&analysis),
         results.len(),
         runner.threads(),
         files.len(),
         a.out.display()
     );
-    Ok(())
+    let value = serde_json::json!({ "analysis": &analysis, "runs": &results, "files": &files });
+    a.print.show(&text, value)
 }
 
-fn run_one(a: &RunArgs) -> Result<(), String> {
+fn run_one(a: &RunArgs) -> Result<(), Failure> {
     let r = run(&a.one.spec(), &mut NoObserver).map_err(refused)?;
-    if a.json {
-        let v = serde_json::json!({ "run": &r, "test_reaches": &r.reaches });
-        let text = serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?;
-        println!("{text}");
-    } else {
-        print!("{}", terminal::run_text(&r));
-    }
-    Ok(())
+    check_tested([&r]);
+    let value = serde_json::json!({ "run": &r, "test_reaches": &r.reaches });
+    a.print.show(&terminal::run_text(&r), value)
 }
 
-fn trace_one(a: &TraceArgs) -> Result<(), String> {
+fn trace_one(a: &TraceArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
     let t = trace::record(&a.one.spec()).map_err(refused)?;
     report::write_trace(&mut out, &t)?;
-    out.commit()?;
-    println!(
-        "{} steps, {} operations, {} checkpoints written to {}",
+    let files = out.commit()?;
+    let text = format!(
+        "{} steps, {} operations, {} checkpoints written to {}\n",
         t.rows(),
         t.ops.len(),
         t.checks.len(),
         a.out.display()
     );
-    Ok(())
+    let value = serde_json::json!({
+        "steps": t.rows(),
+        "operations": t.ops.len(),
+        "checkpoints": t.checks.len(),
+        "files": &files,
+    });
+    a.print.show(&text, value)
 }
 
-fn render_one(a: &RenderArgs) -> Result<(), String> {
+fn render_one(a: &RenderArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
     let (r, chosen) = render::render(&a.one.spec(), &mut out, a.reach)?;
-    out.commit()?;
-    println!(
-        "drew test reach {chosen} of {} (success {:.1}% overall) into {}",
+    let files = out.commit()?;
+    let text = format!(
+        "drew test reach {chosen} of {} (success {:.1}% overall) into {}\n",
         r.test_reaches,
         100.0 * r.success,
         a.out.display()
     );
-    Ok(())
+    let value = serde_json::json!({ "reach": chosen, "run": &r, "files": &files });
+    a.print.show(&text, value)
 }
 
-fn compare(a: &CompareArgs) -> Result<(), String> {
+fn compare(a: &CompareArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
     let spec = CompareSpec {
         settings: a.settings.settings.0.clone(),
@@ -376,18 +463,19 @@ fn compare(a: &CompareArgs) -> Result<(), String> {
     let start = Instant::now();
     let rows = execute(&spec, &runner)?;
     let tables = report::write_compare(&mut out, &spec, &rows)?;
-    out.commit()?;
-    print!("{tables}");
-    println!(
-        "{} runs in {:.1} s; files in {}",
+    let files = out.commit()?;
+    check_tested(rows.iter().map(|r| &r.result));
+    let text = format!(
+        "{tables}{} runs in {:.1} s; files in {}\n",
         rows.len(),
         start.elapsed().as_secs_f64(),
         a.out.display()
     );
-    Ok(())
+    let value = serde_json::json!({ "rows": &rows, "files": &files });
+    a.print.show(&text, value)
 }
 
-fn baselines(a: &BaselinesArgs) -> Result<(), String> {
+fn baselines(a: &BaselinesArgs) -> Result<(), Failure> {
     let out = a.out.as_deref().map(OutDir::prepare).transpose()?;
     let spec = Baselines {
         settings: a.settings.settings.0.clone(),
@@ -397,24 +485,27 @@ fn baselines(a: &BaselinesArgs) -> Result<(), String> {
     let runner = a.workers.runner()?;
     if a.tune {
         let rows: Vec<_> = execute(&Tuning(spec), &runner)?.concat();
-        print!("{}", terminal::tuning_text(&rows));
+        let mut files = Vec::new();
         if let Some(mut out) = out {
             report::write_tuning(&mut out, &rows)?;
-            out.commit()?;
+            files = out.commit()?;
         }
-        return Ok(());
+        let value = serde_json::json!({ "tuning": &rows, "files": &files });
+        return a.print.show(&terminal::tuning_text(&rows), value);
     }
     let scores: Vec<_> = execute(&spec, &runner)?.concat();
-    print!("{}", terminal::baselines_table(&scores));
+    let mut text = terminal::baselines_table(&scores);
+    let mut files = Vec::new();
     if let Some(mut out) = out {
         report::write_baselines(&mut out, &scores)?;
-        let files = out.commit()?;
-        println!("{} file(s) written", files.len());
+        files = out.commit()?;
+        text += &format!("{} file(s) written\n", files.len());
     }
-    Ok(())
+    let value = serde_json::json!({ "scores": &scores, "files": &files });
+    a.print.show(&text, value)
 }
 
-fn fixed(a: &FixedArgs) -> Result<(), String> {
+fn fixed(a: &FixedArgs) -> Result<(), Failure> {
     let spec = FixedSpec {
         settings: a.settings.settings.0.clone(),
         seeds: a.seeds.0.clone(),
@@ -422,11 +513,13 @@ fn fixed(a: &FixedArgs) -> Result<(), String> {
         steps: a.durations.steps(),
     };
     let pairs = execute(&spec, &a.workers.runner()?)?;
-    print!("{}", markdown::fixed_table(&spec.settings, &pairs));
-    Ok(())
+    let untested = pairs.iter().filter(|p| p.f32_reaches == 0).count();
+    warn_untested(untested, pairs.len());
+    let text = markdown::fixed_table(&spec.settings, &pairs);
+    a.print.show(&text, serde_json::json!({ "pairs": &pairs }))
 }
 
-fn main_inner(cli: Cli) -> Result<(), String> {
+fn main_inner(cli: Cli) -> Result<(), Failure> {
     match cli.cmd {
         Cmd::Reproduce(a) => reproduce(&a),
         Cmd::Run(a) => run_one(&a),
@@ -439,28 +532,13 @@ fn main_inner(cli: Cli) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
-        Ok(c) => c,
-        Err(e) => {
-            use clap::error::ErrorKind;
-            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-                let _ = e.print();
-                return ExitCode::SUCCESS;
-            }
-            // One line: clap's first line names the bad option and why.
-            let text = e.render().to_string();
-            let line = text
-                .lines()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("invalid arguments");
-            eprintln!("alsm-sim: {}", line.trim_start_matches("error: "));
-            return ExitCode::from(2);
-        }
-    };
+    // clap's own report on bad usage: the whole message (what is wrong, its hint, the usage
+    // line; the command list when no command is given) on stderr, and exit status 2.
+    let cli = Cli::parse();
     match main_inner(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("alsm-sim: {e}");
+        Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
+        Err(Failure::Message(e)) => {
+            let _ = writeln!(std::io::stderr(), "alsm-sim: {e}");
             ExitCode::FAILURE
         }
     }

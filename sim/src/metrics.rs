@@ -1,6 +1,7 @@
 //! Aggregates over runs: means, 95% confidence intervals, and Fig. 10's Env / !Env groups.
 
 use alsm::{ClSetting, LrSetting};
+use serde::Serialize;
 
 /// Student's t quantile t(0.975, df) for df = 1..30; past 30 the normal 1.96 is close enough
 /// (t(0.975, 30) = 2.042, so the interval is at most 4% too narrow).
@@ -11,7 +12,7 @@ const T975: [f64; 30] = [
 ];
 
 /// Mean and 95% confidence interval of a sample.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Estimate {
     pub n: usize,
     pub mean: f64,
@@ -55,7 +56,7 @@ impl Estimate {
 
 /// The two readings of Fig. 10's "Env" group (docs/paper-notes.md). !Env is the same in
 /// both: no adaptive parameter at all (R0-R4 with L0-L4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum EnvReading {
     /// Env: LR or CL (or both) adaptive.
     Either,

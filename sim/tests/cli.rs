@@ -142,9 +142,22 @@ fn short_sweep_files_parse_and_are_deterministic() {
     }
 }
 
+/// A refused command line: clap's whole message on stderr (the error, any hint, and where
+/// to read more), nothing on stdout, exit status 2.
+fn usage_error(args: &[&str]) -> String {
+    let o = bin().args(args).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{args:?} is a usage error");
+    assert!(o.stdout.is_empty());
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(err.starts_with("error: "), "{err}");
+    assert!(err.contains("For more information, try '--help'."), "{err}");
+    err
+}
+
+/// A command that failed while running: one line on stderr, exit status 1.
 fn fails_in_one_line(args: &[&str]) -> String {
     let o = bin().args(args).output().unwrap();
-    assert!(!o.status.success(), "{args:?} should fail");
+    assert_eq!(o.status.code(), Some(1), "{args:?} should fail");
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert_eq!(err.trim_end().lines().count(), 1, "one line: {err:?}");
     assert!(o.stdout.is_empty());
@@ -152,20 +165,33 @@ fn fails_in_one_line(args: &[&str]) -> String {
 }
 
 #[test]
-fn bad_options_give_one_line_and_no_files() {
+fn bad_options_give_clap_messages_and_no_files() {
     let d = scratch("bad");
     let out = d.join("out");
     let out_s = out.to_str().unwrap();
-    assert!(fails_in_one_line(&["run", "--setting", "E"]).contains("unknown setting"));
-    assert!(fails_in_one_line(&["run", "--setting", "A", "--lr", "7"]).contains("--lr"));
-    assert!(fails_in_one_line(&["run", "--setting", "A", "--cl", "-1"]).contains("--cl"));
-    assert!(fails_in_one_line(&["reproduce", "--reps", "0", "--out", out_s]).contains("--reps"));
+    assert!(usage_error(&["run", "--setting", "E"]).contains("unknown setting 'E'"));
+    assert!(usage_error(&["run", "--setting", "A", "--lr", "7"]).contains("--lr"));
+    assert!(usage_error(&["run", "--setting", "A", "--cl", "-1"]).contains("--cl"));
+    assert!(usage_error(&["reproduce", "--reps", "0", "--out", out_s]).contains("--reps"));
     assert!(
-        fails_in_one_line(&["reproduce", "--settings", "A,X", "--out", out_s])
+        usage_error(&["reproduce", "--settings", "A,X", "--out", out_s])
             .contains("unknown setting")
     );
+    assert!(usage_error(&["reproduce", "--learn-secs", "0", "--out", out_s]).contains("seconds"));
+    // The missing argument is named, not only announced.
+    let e = usage_error(&["run"]);
     assert!(
-        fails_in_one_line(&["reproduce", "--learn-secs", "0", "--out", out_s]).contains("seconds")
+        e.contains("the following required arguments were not provided:")
+            && e.contains("--setting <SETTING>"),
+        "{e}"
+    );
+    // A negative number reaches the option's parser, which names the option and the value.
+    let e = usage_error(&["run", "--setting", "A", "--seed", "-5"]);
+    assert!(e.contains("invalid value '-5' for '--seed <SEED>'"), "{e}");
+    let e = usage_error(&["run", "--setting", "A", "--sed", "5"]);
+    assert!(
+        e.contains("tip: a similar argument exists: '--seed'"),
+        "{e}"
     );
     assert!(!out.exists(), "a refused command creates nothing");
 
@@ -268,4 +294,148 @@ fn run_json_trace_and_render() {
             .map(String::from)
             .to_vec()
     );
+}
+
+#[test]
+fn no_arguments_list_the_commands() {
+    let o = bin().output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("Usage: alsm-sim <COMMAND>"), "{err}");
+    for cmd in [
+        "reproduce",
+        "run",
+        "trace",
+        "render",
+        "compare",
+        "baselines",
+        "fixed",
+    ] {
+        assert!(
+            err.lines().any(|l| l.trim_start().starts_with(cmd)),
+            "{cmd} missing from {err}"
+        );
+    }
+}
+
+/// The arguments of a short run: 3 s of learning, and `test` seconds of testing.
+fn short_run(test: &str) -> Vec<String> {
+    [
+        "run",
+        "--setting",
+        "A",
+        "--learn-secs",
+        "3",
+        "--test-secs",
+        test,
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+#[test]
+fn a_closed_pipe_ends_the_command_quietly() {
+    use std::process::Stdio;
+    for json in [false, true] {
+        let mut args = short_run("3");
+        if json {
+            args.push("--json".into());
+        }
+        let mut child = bin()
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The reader goes away before the run has printed anything.
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{:?}: {err}", o.status);
+        assert!(err.is_empty(), "nothing on stderr: {err}");
+    }
+}
+
+#[test]
+fn a_run_without_test_reaches_warns() {
+    // 1 s of testing cannot hold a 300 ms pause and a reach of about 1 s.
+    let o = bin().args(short_run("1")).output().unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("warning: 1 of 1 run(s) had no test reach"),
+        "{err}"
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("of 0 test reaches"));
+    let o = bin().args(short_run("3")).output().unwrap();
+    assert!(o.status.success() && o.stderr.is_empty());
+}
+
+/// Runs `args` with --json and parses its stdout.
+fn json_of<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> serde_json::Value {
+    let o = bin().args(args).arg("--json").output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn every_command_that_prints_results_speaks_json() {
+    let d = scratch("json");
+    let short = ["--learn-secs", "3", "--test-secs", "3"];
+    let path = |name: &str| d.join(name).to_str().unwrap().to_string();
+    let one = |cmd: &str, out: &str| {
+        let mut v = vec![cmd.to_string(), "--setting".into(), "A".into()];
+        v.extend(short.map(String::from));
+        v.extend(["--out".to_string(), path(out)]);
+        v
+    };
+    let many = |cmd: &str| {
+        let mut v = vec![cmd.to_string(), "--settings".into(), "A".into()];
+        v.extend(["--seeds", "201", "--threads", "1"].map(String::from));
+        v.extend(short.map(String::from));
+        v
+    };
+
+    let mut sweep = vec![
+        "reproduce",
+        "--reps",
+        "1",
+        "--settings",
+        "A",
+        "--threads",
+        "1",
+    ];
+    sweep.extend(short);
+    let out = path("sweep");
+    sweep.extend(["--out", &out]);
+    let v = json_of(&sweep);
+    assert_eq!(v["runs"].as_array().unwrap().len(), 49);
+    assert_eq!(v["analysis"]["settings"][0]["setting"], "A");
+    assert_eq!(v["files"].as_array().unwrap().len(), SWEEP_FILES.len());
+
+    let v = json_of(&one("trace", "trace"));
+    assert_eq!(v["steps"], 6000);
+    assert_eq!(v["files"].as_array().unwrap().len(), 2);
+
+    let v = json_of(&one("render", "render"));
+    assert_eq!(v["run"]["setting"], "A");
+    assert!(v["reach"].as_u64().unwrap() < v["run"]["test_reaches"].as_u64().unwrap());
+
+    let mut cmp = many("compare");
+    cmp.extend(["--out".to_string(), path("compare")]);
+    let v = json_of(&cmp);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 7, "one row per contender");
+    assert!(rows.iter().all(|r| r["result"]["setting"] == "A"));
+
+    let v = json_of(&many("baselines"));
+    let scores = v["scores"].as_array().unwrap();
+    assert_eq!(scores.len(), 5, "one score per baseline");
+    assert_eq!(scores[4]["baseline"], "chance");
+    assert_eq!(scores[4]["success"], 0.5);
+
+    let v = json_of(&many("fixed"));
+    let pairs = v["pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 1);
+    assert_eq!(pairs[0]["fixed_reaches"], pairs[0]["f32_reaches"]);
 }

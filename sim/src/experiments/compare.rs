@@ -16,6 +16,7 @@ use crate::protocol::{run, NoObserver, RunResult, Setting};
 use crate::spec::{Coords, Model, Steps};
 use alsm::rule::bits;
 use alsm::Rule;
+use serde::Serialize;
 
 /// A named configuration of the network.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,7 +62,7 @@ pub const CONTENDERS: [Contender; 7] = [
 ];
 
 /// One contender's run.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct Row {
     pub contender: &'static str,
     pub setting: Setting,

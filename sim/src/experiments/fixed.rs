@@ -19,6 +19,7 @@ use crate::spec::{Model, Steps};
 use crate::world::Point;
 use alsm::DefaultFixedNetwork as FixedNetwork;
 use alsm::{HostNetwork, Reward};
+use serde::Serialize;
 /// Mirrors a run into a fixed-point network and scores its test reaches.
 pub struct Shadow {
     pub net: FixedNetwork,
@@ -67,7 +68,7 @@ impl Observer for Shadow {
 }
 
 /// Success of the f32 network and of its fixed-point shadow on one run.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Pair {
     pub setting: Setting,
     pub seed: u64,

@@ -10,6 +10,7 @@ use crate::metrics::{EnvReading, Estimate};
 use crate::protocol::{run, NoObserver, RunResult, RunSpec, Setting};
 use crate::spec::{Coords, Model, Steps};
 use alsm::{ClSetting, LrSetting, Rule};
+use serde::Serialize;
 
 /// What to sweep.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,7 +58,7 @@ impl Experiment for SweepSpec {
 }
 
 /// One setting, aggregated.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct SettingSummary {
     pub setting: Setting,
     /// Success in percent, over every run of the setting.
@@ -96,17 +97,19 @@ pub fn lowest(xs: &[f64]) -> Vec<usize> {
 }
 
 /// One LR x CL cell of one setting.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct Cell {
     pub setting: Setting,
+    #[serde(serialize_with = "crate::table1::serialize")]
     pub lr: LrSetting,
+    #[serde(serialize_with = "crate::table1::serialize")]
     pub cl: ClSetting,
     pub success: Estimate,
     pub constant_share: f64,
 }
 
 /// Env vs !Env for one setting and one reading.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct EnvRow {
     pub setting: Setting,
     pub reading: EnvReading,
@@ -121,7 +124,7 @@ impl EnvRow {
 }
 
 /// Everything derived from the runs.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct Analysis {
     pub settings: Vec<SettingSummary>,
     pub cells: Vec<Cell>,
