@@ -34,6 +34,7 @@ pub mod render;
 pub mod report;
 pub mod rng;
 pub mod runner;
+pub mod setup;
 pub mod spec;
 pub mod table1;
 pub mod trace;

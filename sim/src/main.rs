@@ -9,9 +9,10 @@ use alsm_sim::experiments::execute;
 use alsm_sim::experiments::fixed::FixedSpec;
 use alsm_sim::experiments::sweep::SweepSpec;
 use alsm_sim::output::OutDir;
-use alsm_sim::protocol::{run, NoObserver, RunResult, RunSpec, Setting, LEARN_SECS, TEST_SECS};
+use alsm_sim::protocol::{run_any, RunResult, RunSpec, Setting, LEARN_SECS, TEST_SECS};
 use alsm_sim::report::{self, markdown, terminal};
 use alsm_sim::runner::Runner;
+use alsm_sim::setup::ExperimentFile;
 use alsm_sim::spec::{Coords, Profile, Steps};
 use alsm_sim::{render, table1, trace};
 use clap::{Args, Parser, Subcommand};
@@ -113,7 +114,43 @@ struct ReproduceArgs {
     #[command(flatten)]
     durations: Durations,
     #[command(flatten)]
+    experiment: Experiment,
+    #[command(flatten)]
     print: Print,
+}
+
+#[derive(Args)]
+struct Experiment {
+    /// An experiment file (TOML) with the network's size and values and the world's
+    /// geometry; every key it omits keeps its default (see examples/experiment.toml).
+    #[arg(long, value_name = "FILE.toml", value_parser = parse_experiment)]
+    config: Option<ExperimentFile>,
+}
+
+impl Experiment {
+    /// The line the text output adds about the file, if there is one.
+    fn line(&self) -> String {
+        self.config.as_ref().map_or(String::new(), |f| {
+            format!(
+                "experiment file {} (FNV-1a 64 {}): {} neurons\n",
+                f.path,
+                f.hash(),
+                f.setup.network.neurons
+            )
+        })
+    }
+
+    /// `value` with the file's provenance under "config", if there is a file.
+    fn record(&self, mut value: serde_json::Value) -> serde_json::Value {
+        if let Some(f) = &self.config {
+            value["config"] = f.provenance();
+        }
+        value
+    }
+}
+
+fn parse_experiment(path: &str) -> Result<ExperimentFile, String> {
+    ExperimentFile::read(path.as_ref())
 }
 
 #[derive(Args)]
@@ -165,6 +202,8 @@ impl One {
 struct RunArgs {
     #[command(flatten)]
     one: One,
+    #[command(flatten)]
+    experiment: Experiment,
     #[command(flatten)]
     print: Print,
 }
@@ -390,6 +429,7 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
         seed: a.seed,
         steps: a.durations.steps(),
         rule: a.profile.model().rule,
+        file: a.experiment.config.clone(),
     };
     let runner = a.workers.runner()?;
     let start = Instant::now();
@@ -399,22 +439,31 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     let files = out.commit()?;
     check_tested(&results);
     let text = format!(
-        "{}{} runs in {wall:.1} s on {} thread(s); {} files in {}\n",
+        "{}{}{} runs in {wall:.1} s on {} thread(s); {} files in {}\n",
         terminal::sweep_table(&analysis),
+        a.experiment.line(),
         results.len(),
         runner.threads(),
         files.len(),
         a.out.display()
     );
     let value = serde_json::json!({ "analysis": &analysis, "runs": &results, "files": &files });
-    a.print.show(&text, value)
+    a.print.show(&text, a.experiment.record(value))
 }
 
 fn run_one(a: &RunArgs) -> Result<(), Failure> {
-    let r = run(&a.one.spec(), &mut NoObserver).map_err(refused)?;
+    let spec = match &a.experiment.config {
+        Some(f) => RunSpec {
+            setup: f.setup,
+            ..a.one.spec()
+        },
+        None => a.one.spec(),
+    };
+    let r = run_any(&spec).map_err(refused)?;
     check_tested([&r]);
     let value = serde_json::json!({ "run": &r, "test_reaches": &r.reaches });
-    a.print.show(&terminal::run_text(&r), value)
+    let text = terminal::run_text(&r) + &a.experiment.line();
+    a.print.show(&text, a.experiment.record(value))
 }
 
 fn trace_one(a: &TraceArgs) -> Result<(), Failure> {

@@ -25,12 +25,12 @@
 //!   object 0 and score 50% in setting A).
 
 use crate::rng::{stream_seed, SimRng, STREAM_NETWORK, STREAM_WORLD};
+use crate::setup::Setup;
 use crate::vision::{Sto, DT, MAX_OBJECTS};
-use crate::world::{
-    noisy_rest, place_fixed, place_random, Arm, Joints, Movement, Object, Point, FIXED_A, FIXED_C,
-    GOAL_NOISE_PX, REACH_MS, RETURN_MS,
-};
-use alsm::{ClSetting, Config, HostNetwork, LrSetting, Reward, Rule};
+use crate::world::{noisy_rest, place_fixed, Arm, Joints, Motion, Movement, Object, Point, World};
+use alsm::config::{FAN_OUT, INPUT_FAN_OUT};
+use alsm::dense::DenseTables;
+use alsm::{ClSetting, Config, HostNetwork, LrSetting, Network, Reward, Rule};
 use serde::Serialize;
 
 /// Paper, Sec. IV: learning lasts about 3 minutes.
@@ -44,8 +44,17 @@ pub const INITIAL_REST_MS: u32 = 500;
 /// Chosen: clear OUT at the start of every learning reach (see the module docs).
 pub const CLEAR_OUT_AT_LEARNING_REACH: bool = true;
 
-/// Reservoir size of the HostNetwork (paper: 150), for firing rates.
-const NEURONS: f64 = 150.0;
+/// The network of a run with `N` reservoir neurons: the core's f32 network on dense input
+/// rows (`alsm::dense`), up to [`MAX_OBJECTS`] objects. `SimNetwork<150>` is
+/// [`HostNetwork`], the same results bit for bit as `alsm::DefaultNetwork` and a faster step
+/// on this host.
+pub type SimNetwork<const N: usize> = Network<
+    N,
+    MAX_OBJECTS,
+    FAN_OUT,
+    INPUT_FAN_OUT,
+    DenseTables<N, MAX_OBJECTS, FAN_OUT, INPUT_FAN_OUT>,
+>;
 
 /// The object settings of Sec. IV and Fig. 8.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, PartialOrd, Ord)]
@@ -106,20 +115,20 @@ impl Setting {
         [30.0, 20.0, 2.0, 19.0][self.index()]
     }
 
-    /// The scene during learning.
-    pub fn learning_scene(self, rng: &mut SimRng) -> Vec<Object> {
+    /// The scene during learning in `world`.
+    pub fn learning_scene(self, world: &World, rng: &mut SimRng) -> Vec<Object> {
         match self {
-            Setting::A => place_fixed(&FIXED_A),
-            Setting::C => place_fixed(&FIXED_C),
-            Setting::B | Setting::D => place_random(rng, self.n_objects(), None),
+            Setting::A => place_fixed(&world.layout_a),
+            Setting::C => place_fixed(&world.layout_c),
+            Setting::B | Setting::D => world.place_random(rng, self.n_objects(), None),
         }
     }
 
     /// The objects during testing: the same fixed positions in A and C; in B and D new
     /// random positions, each object away from where it was during learning.
-    pub fn test_scene(self, rng: &mut SimRng, learning: &[Object]) -> Vec<Object> {
+    pub fn test_scene(self, world: &World, rng: &mut SimRng, learning: &[Object]) -> Vec<Object> {
         if self.random() {
-            place_random(rng, self.n_objects(), Some(learning))
+            world.place_random(rng, self.n_objects(), Some(learning))
         } else {
             learning.to_vec()
         }
@@ -152,6 +161,9 @@ pub struct RunSpec {
     pub network_seed: Option<u64>,
     /// The learning-rule options (`alsm::rule`); `Rule::PAPER` for the paper-faithful model.
     pub rule: Rule,
+    /// The network's size and values and the world (`Setup::DEFAULT` unless an experiment
+    /// file says otherwise).
+    pub setup: Setup,
 }
 
 /// Seconds to steps (1 ms each), at least 1.
@@ -172,6 +184,7 @@ impl RunSpec {
             test_steps: secs_to_steps(TEST_SECS),
             network_seed: None,
             rule: Rule::PAPER,
+            setup: Setup::DEFAULT,
         }
     }
 
@@ -192,7 +205,7 @@ impl RunSpec {
 
     /// The core's configuration for this run.
     pub fn config(&self) -> Config {
-        Config {
+        self.setup.network.apply(Config {
             n_objects: self.setting.n_objects(),
             seed: self
                 .network_seed
@@ -202,7 +215,7 @@ impl RunSpec {
             tf: self.tf(),
             rule: self.rule,
             ..Config::default()
-        }
+        })
     }
 }
 
@@ -235,35 +248,27 @@ pub struct TestReach {
     pub steps: u32,
 }
 
-/// Hooks for the trace and the renderer; every method defaults to nothing, so the sweep's
-/// observer costs nothing.
-pub trait Observer {
+/// Hooks for the trace and the renderer, on the network `Net` the run steps; every method
+/// defaults to nothing, so the sweep's observer costs nothing.
+pub trait Observer<Net = HostNetwork> {
     /// After each step: the hand, the STO fed to the network, and the network after the step.
-    fn step(
-        &mut self,
-        _phase: Phase,
-        _stage: Stage,
-        _hand: Point,
-        _sto: &[f32],
-        _net: &HostNetwork,
-    ) {
-    }
+    fn step(&mut self, _phase: Phase, _stage: Stage, _hand: Point, _sto: &[f32], _net: &Net) {}
     /// Before the target changes.
     fn target(&mut self, _target: Option<usize>) {}
     /// Before a reward is applied; `auto` is true for the automatic end-of-reach reward
     /// (whose kind the core resolves to `kind`).
-    fn reward(&mut self, _kind: Reward, _object: Option<usize>, _auto: bool, _net: &HostNetwork) {}
+    fn reward(&mut self, _kind: Reward, _object: Option<usize>, _auto: bool, _net: &Net) {}
     /// Before OUT is cleared.
-    fn clear(&mut self, _net: &HostNetwork) {}
+    fn clear(&mut self, _net: &Net) {}
     /// When the scene changes: the arm in use and the visible objects.
     fn scene(&mut self, _phase: Phase, _visible: &[Option<Point>]) {}
     /// At the end of each test reach.
-    fn test_reach(&mut self, _reach: &TestReach, _net: &HostNetwork) {}
+    fn test_reach(&mut self, _reach: &TestReach, _net: &Net) {}
 }
 
-/// The observer that records nothing.
+/// The observer that records nothing, on a network of any size.
 pub struct NoObserver;
-impl Observer for NoObserver {}
+impl<Net> Observer<Net> for NoObserver {}
 
 /// Everything one run measured.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -348,10 +353,9 @@ impl Picker {
 }
 
 /// The stepping machinery of one run.
-struct Sim<'o, O: Observer> {
-    /// The core's default network with dense input rows (`alsm::dense`): the same results bit
-    /// for bit as `DefaultNetwork`, and a faster step on this host.
-    net: HostNetwork,
+struct Sim<'o, const N: usize, O: Observer<SimNetwork<N>>> {
+    net: SimNetwork<N>,
+    motion: Motion,
     sto: Sto,
     buf: [f32; MAX_OBJECTS],
     visible: [Option<Point>; MAX_OBJECTS],
@@ -363,7 +367,7 @@ struct Sim<'o, O: Observer> {
     reach_spikes: u64,
 }
 
-impl<O: Observer> Sim<'_, O> {
+impl<const N: usize, O: Observer<SimNetwork<N>>> Sim<'_, N, O> {
     fn set_scene(&mut self, phase: Phase, visible: &[Option<Point>]) {
         self.visible = [None; MAX_OBJECTS];
         self.visible[..visible.len()].copy_from_slice(visible);
@@ -427,7 +431,7 @@ impl<O: Observer> Sim<'_, O> {
         pause: u32,
         (phase, elapsed, length): (Phase, u32, u32),
     ) -> Result<Option<Movement>, alsm::Error> {
-        let Some(reach) = Movement::to_point(arm, rng, q, goal, GOAL_NOISE_PX, REACH_MS) else {
+        let Some(reach) = Movement::to_point(arm, rng, q, goal, &self.motion) else {
             return Ok(None);
         };
         if elapsed + pause + reach.steps > length {
@@ -450,8 +454,9 @@ impl<O: Observer> Sim<'_, O> {
         phase: Phase,
         budget: u32,
     ) -> Result<(Joints, u32), alsm::Error> {
-        let rest = noisy_rest(arm, rng);
-        let back = movement_between(rng, from, rest, RETURN_MS);
+        let m = self.motion;
+        let rest = noisy_rest(arm, rng, m.rest_noise_px);
+        let back = Movement::between(rng, from, rest, m.return_ms, &m);
         let steps = back.steps.min(budget);
         for k in 1..=steps {
             self.advance(arm, back.at(k), phase, Stage::Return)?;
@@ -460,39 +465,49 @@ impl<O: Observer> Sim<'_, O> {
     }
 }
 
-/// A joint-space movement from `start` to `goal` with motor noise.
-fn movement_between(rng: &mut SimRng, start: Joints, goal: Joints, nominal_ms: f64) -> Movement {
-    let jitter = rng.range(
-        1.0 - crate::world::DURATION_JITTER,
-        1.0 + crate::world::DURATION_JITTER,
-    );
-    Movement {
-        start,
-        goal,
-        via: Joints {
-            shoulder: crate::world::VIA_NOISE_RAD * rng.normal(),
-            elbow: crate::world::VIA_NOISE_RAD * rng.normal(),
-        },
-        steps: ((nominal_ms * jitter).round() as u32).max(2),
-    }
-}
-
 /// The world's generator of a run and the objects it placed first: the learning scene and
 /// the test scene. The protocol goes on drawing from the generator; a picture of the run
 /// needs only the scenes.
 pub fn scenes(spec: &RunSpec) -> (SimRng, Vec<Object>, Vec<Object>) {
+    let world = &spec.setup.world;
     let mut rng = SimRng::new(stream_seed(spec.seed, STREAM_WORLD));
-    let learn = spec.setting.learning_scene(&mut rng);
-    let test = spec.setting.test_scene(&mut rng, &learn);
+    let learn = spec.setting.learning_scene(world, &mut rng);
+    let test = spec.setting.test_scene(world, &mut rng, &learn);
     (rng, learn, test)
 }
 
-/// Runs one experiment.
+/// Runs one experiment on the [`HostNetwork`] (150 neurons), watched by `obs`; a spec of
+/// another size is refused (`Error::Config`): see [`run_any`].
 pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::Error> {
+    if spec.setup.network.neurons != 150 {
+        return Err(alsm::Error::Config);
+    }
+    run_sized::<150, O>(spec, obs)
+}
+
+/// Runs one experiment, unobserved, on the network of the size its setup asks for: one of
+/// the sizes compiled in (`setup::SIZES`), else `Error::Config`.
+pub fn run_any(spec: &RunSpec) -> Result<RunResult, alsm::Error> {
+    match spec.setup.network.neurons {
+        50 => run_sized::<50, _>(spec, &mut NoObserver),
+        150 => run_sized::<150, _>(spec, &mut NoObserver),
+        300 => run_sized::<300, _>(spec, &mut NoObserver),
+        1000 => run_sized::<1000, _>(spec, &mut NoObserver),
+        _ => Err(alsm::Error::Config),
+    }
+}
+
+/// Runs one experiment on a network of `N` neurons.
+fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
+    spec: &RunSpec,
+    obs: &mut O,
+) -> Result<RunResult, alsm::Error> {
     let n = spec.setting.n_objects();
+    let world = &spec.setup.world;
     let (mut rng, learn_objs, test_objs) = scenes(spec);
     let mut sim = Sim {
-        net: HostNetwork::new(&spec.config())?,
+        net: SimNetwork::<N>::new(&spec.config())?,
+        motion: world.motion,
         sto: Sto::new(),
         buf: [0.0; MAX_OBJECTS],
         visible: [None; MAX_OBJECTS],
@@ -505,10 +520,10 @@ pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::
     };
 
     // ---- Learning, with the robot's hand.
-    let robot = Arm::robot();
+    let robot = world.robot;
     let all_learn: Vec<Option<Point>> = learn_objs.iter().map(|o| Some(o.pos)).collect();
     sim.set_scene(Phase::Learn, &all_learn);
-    let mut q = noisy_rest(&robot, &mut rng);
+    let mut q = noisy_rest(&robot, &mut rng, world.motion.rest_noise_px);
     let mut elapsed: u32 = 0;
     let mut all_neg_initial = 0;
     let initial = INITIAL_REST_MS.min(spec.learn_steps);
@@ -566,8 +581,8 @@ pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::
 
     // ---- Testing, with the experimenter's hand; the target is unknown.
     sim.set_target(None)?;
-    let exp = Arm::experimenter();
-    let mut q = noisy_rest(&exp, &mut rng);
+    let exp = world.experimenter;
+    let mut q = noisy_rest(&exp, &mut rng, world.motion.rest_noise_px);
     let mut elapsed: u32 = 0;
     let mut picker = Picker::new(n);
     let mut reaches: Vec<TestReach> = Vec::new();
@@ -645,7 +660,7 @@ pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::
         if steps == 0 {
             0.0
         } else {
-            spikes as f64 / (NEURONS * steps as f64 * DT)
+            spikes as f64 / (N as f64 * steps as f64 * DT)
         }
     };
     Ok(RunResult {
@@ -667,7 +682,7 @@ pub fn run<O: Observer>(spec: &RunSpec, obs: &mut O) -> Result<RunResult, alsm::
         peak_charge: stats.peak_charge,
         constant_answer: reaches.len() > 1
             && reaches.iter().all(|r| r.predicted == reaches[0].predicted),
-        wo_mean: wo_sum / (n as f64 * NEURONS),
+        wo_mean: wo_sum / (n as f64 * N as f64),
         wo_min,
         wo_max,
         rate_rest_hz: rate(sim.rest_spikes, sim.rest_steps),
@@ -687,8 +702,9 @@ mod tests {
     fn settings_match_the_paper() {
         let mut rng = SimRng::new(1);
         for s in Setting::ALL {
-            let learn = s.learning_scene(&mut rng);
-            let test = s.test_scene(&mut rng, &learn);
+            let w = &World::DEFAULT;
+            let learn = s.learning_scene(w, &mut rng);
+            let test = s.test_scene(w, &mut rng, &learn);
             assert_eq!(learn.len(), s.n_objects());
             assert_eq!(test.len(), s.n_objects());
             for (i, a) in learn.iter().enumerate() {
@@ -700,7 +716,7 @@ mod tests {
                 Setting::A | Setting::C => {
                     // Fixed positions, unchanged in testing; only the reached object remains.
                     assert_eq!(learn, test);
-                    assert_eq!(learn, s.learning_scene(&mut rng), "fixed across runs");
+                    assert_eq!(learn, s.learning_scene(w, &mut rng), "fixed across runs");
                     for reached in 0..s.n_objects() {
                         let v = s.test_visible(&test, reached);
                         for (i, o) in v.iter().enumerate() {

@@ -5,7 +5,7 @@
 use crate::output::OutDir;
 use crate::protocol::{run, scenes, Observer, Phase, RunResult, RunSpec, Stage, TestReach};
 use crate::report::plot::{plot_both, DrawResult, Picture};
-use crate::world::{Arm, Kind, Object, Point, TABLE_X, TABLE_Y};
+use crate::world::{Arm, Kind, Object, Point};
 use alsm::HostNetwork;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -148,10 +148,9 @@ fn draw_scene<DB: DrawingBackend>(
     chosen: usize,
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
-    let table = [
-        to_px(Point::new(TABLE_X.0, TABLE_Y.1)),
-        to_px(Point::new(TABLE_X.1, TABLE_Y.0)),
-    ];
+    let world = &spec.setup.world;
+    let (tx, ty) = (world.table_x, world.table_y);
+    let table = [to_px(Point::new(tx.0, ty.1)), to_px(Point::new(tx.1, ty.0))];
     root.draw(&Rectangle::new(table, RGBColor(240, 230, 210).filled()))?;
     for (i, r) in rec.reaches.iter().enumerate() {
         if i != chosen {
@@ -178,14 +177,10 @@ fn draw_scene<DB: DrawingBackend>(
     }
     let pts: Vec<(i32, i32)> = r.path.iter().map(|&p| to_px(p)).collect();
     root.draw(&PathElement::new(pts, BLACK.stroke_width(2)))?;
-    let end = r.path.last().copied().unwrap_or(Arm::experimenter().rest);
-    draw_arm(
-        root,
-        &Arm::robot(),
-        Arm::robot().rest,
-        RGBColor(90, 90, 160),
-    )?;
-    draw_arm(root, &Arm::experimenter(), end, RGBColor(200, 120, 60))?;
+    let end = r.path.last().copied().unwrap_or(world.experimenter.rest);
+    let robot = &world.robot;
+    draw_arm(root, robot, robot.rest, RGBColor(90, 90, 160))?;
+    draw_arm(root, &world.experimenter, end, RGBColor(200, 120, 60))?;
     let font = ("sans-serif", 14).into_font();
     root.draw(&Text::new(
         format!(

@@ -14,6 +14,7 @@
 
 use crate::protocol::{secs_to_steps, RunSpec, Setting, LEARN_SECS, TEST_SECS};
 use crate::rng::run_seed;
+use crate::setup::Setup;
 use alsm::{ClSetting, LrSetting, Rule};
 
 /// How long a run learns and tests, in 1 ms steps.
@@ -136,7 +137,7 @@ impl Coords {
     }
 
     /// `model` learning on these coordinates' world for `steps`; the network's seed derives
-    /// from the run seed too.
+    /// from the run seed too. The network's other values and the world are the defaults.
     pub fn spec(&self, model: &Model, steps: Steps) -> RunSpec {
         RunSpec {
             setting: self.setting,
@@ -148,6 +149,7 @@ impl Coords {
             test_steps: steps.test,
             network_seed: None,
             rule: model.rule,
+            setup: Setup::DEFAULT,
         }
     }
 }

@@ -129,8 +129,8 @@ impl Object {
     }
 }
 
-/// A planar arm with two revolute joints.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A planar arm with two revolute joints; angles in radians.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Arm {
     pub base: Point,
     pub l1: f64,
@@ -146,7 +146,7 @@ fn wrap_from(a: f64, lo: f64) -> f64 {
 }
 
 impl Arm {
-    pub fn robot() -> Self {
+    pub const fn robot() -> Self {
         Arm {
             base: ROBOT_BASE,
             l1: ROBOT_LINKS.0,
@@ -157,7 +157,7 @@ impl Arm {
         }
     }
 
-    pub fn experimenter() -> Self {
+    pub const fn experimenter() -> Self {
         Arm {
             base: EXPERIMENTER_BASE,
             l1: EXPERIMENTER_LINKS.0,
@@ -233,51 +233,154 @@ impl Arm {
     }
 }
 
-/// Whether both arms can reach `p`, and it lies where objects may be placed.
-pub fn placeable(p: Point) -> bool {
-    let robot = Arm::robot();
-    let exp = Arm::experimenter();
-    p.x >= TABLE_X.0
-        && p.x <= TABLE_X.1
-        && p.y >= TABLE_Y.0
-        && p.y <= TABLE_Y.1
-        && robot.reachable(p, REACH_MARGIN)
-        && exp.reachable(p, REACH_MARGIN)
-        && p.dist(robot.rest) >= MIN_REACH_LENGTH
-        && p.dist(exp.rest) >= MIN_REACH_LENGTH
+/// How the hands move: the durations and the motor noise of every movement.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Motion {
+    /// Nominal duration of a reach (ms).
+    pub reach_ms: f64,
+    /// Nominal duration of the return to rest (ms).
+    pub return_ms: f64,
+    /// Relative jitter of a movement's duration.
+    pub duration_jitter: f64,
+    /// Standard deviation of where a reach ends around the object (px).
+    pub goal_noise_px: f64,
+    /// Standard deviation of the resting position (px).
+    pub rest_noise_px: f64,
+    /// Standard deviation of the smooth mid-course deviation of each joint (rad).
+    pub via_noise_rad: f64,
+}
+
+impl Motion {
+    /// The constants below.
+    pub const DEFAULT: Motion = Motion {
+        reach_ms: REACH_MS,
+        return_ms: RETURN_MS,
+        duration_jitter: DURATION_JITTER,
+        goal_noise_px: GOAL_NOISE_PX,
+        rest_noise_px: REST_NOISE_PX,
+        via_noise_rad: VIA_NOISE_RAD,
+    };
+}
+
+/// Everything about the world a run happens in: both arms, where objects may lie, the fixed
+/// layouts of settings A and C, and how the hands move. [`World::DEFAULT`] is the constants of
+/// this module; an experiment file may change any of it (`crate::setup`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct World {
+    pub robot: Arm,
+    pub experimenter: Arm,
+    /// The table random objects are placed on (x and y ranges, px).
+    pub table_x: (f64, f64),
+    pub table_y: (f64, f64),
+    /// How far inside each arm's annulus of reach a placement keeps (px).
+    pub reach_margin: f64,
+    /// Least distance between two random objects (px).
+    pub min_spacing: f64,
+    /// Least distance of an object from either resting hand (px).
+    pub min_reach_length: f64,
+    /// Least distance each random object moves between learning and testing (px).
+    pub min_move: f64,
+    /// The fixed positions of settings A and C.
+    pub layout_a: [Point; 2],
+    pub layout_c: [Point; 4],
+    pub motion: Motion,
+}
+
+impl World {
+    /// The constants of this module.
+    pub const DEFAULT: World = World {
+        robot: Arm::robot(),
+        experimenter: Arm::experimenter(),
+        table_x: TABLE_X,
+        table_y: TABLE_Y,
+        reach_margin: REACH_MARGIN,
+        min_spacing: MIN_SPACING,
+        min_reach_length: MIN_REACH_LENGTH,
+        min_move: MIN_MOVE,
+        layout_a: FIXED_A,
+        layout_c: FIXED_C,
+        motion: Motion::DEFAULT,
+    };
+
+    /// Whether both arms can reach `p`, and it lies where objects may be placed.
+    pub fn placeable(&self, p: Point) -> bool {
+        let (robot, exp) = (&self.robot, &self.experimenter);
+        p.x >= self.table_x.0
+            && p.x <= self.table_x.1
+            && p.y >= self.table_y.0
+            && p.y <= self.table_y.1
+            && robot.reachable(p, self.reach_margin)
+            && exp.reachable(p, self.reach_margin)
+            && p.dist(robot.rest) >= self.min_reach_length
+            && p.dist(exp.rest) >= self.min_reach_length
+    }
+
+    /// Whether `p` keeps the spacing from every object of `placed`, and, if `avoid` is given,
+    /// keeps `min_move` from `avoid[placed.len()]` (the old position of the object it would be).
+    fn fits(&self, p: Point, placed: &[Object], avoid: Option<&[Object]>) -> bool {
+        let spaced = placed.iter().all(|o| o.pos.dist(p) >= self.min_spacing);
+        let moved = avoid
+            .and_then(|a| a.get(placed.len()))
+            .is_none_or(|old| old.pos.dist(p) >= self.min_move);
+        spaced && moved && self.placeable(p)
+    }
+
+    /// `n` objects at random, at least `min_spacing` apart, each reachable by both arms. If
+    /// `avoid` is given, object i also keeps `min_move` away from `avoid[i]` (its old
+    /// position).
+    pub fn place_random(
+        &self,
+        rng: &mut SimRng,
+        n: usize,
+        avoid: Option<&[Object]>,
+    ) -> Vec<Object> {
+        loop {
+            let mut placed: Vec<Object> = Vec::with_capacity(n);
+            for _ in 0..PLACEMENT_TRIES {
+                if placed.len() == n {
+                    break;
+                }
+                let p = Point::new(
+                    rng.range(self.table_x.0, self.table_x.1),
+                    rng.range(self.table_y.0, self.table_y.1),
+                );
+                if self.fits(p, &placed, avoid) {
+                    placed.push(Object::new(placed.len(), p));
+                }
+            }
+            if placed.len() == n {
+                return placed;
+            }
+        }
+    }
+
+    /// Whether random placement can succeed for `n` objects, in learning and then in testing:
+    /// a greedy pass over a grid on the table finds `n` spaced objects and then `n` more that
+    /// each moved away from the first. [`World::place_random`] retries until it succeeds, so
+    /// a world that fails here must be refused before a run.
+    pub fn room_for(&self, n: usize) -> bool {
+        const GRID: usize = 60;
+        let at = |i: usize, (lo, hi): (f64, f64)| lo + (hi - lo) * i as f64 / GRID as f64;
+        let greedy = |avoid: Option<&[Object]>| {
+            let mut placed = Vec::with_capacity(n);
+            for i in 0..=GRID {
+                for j in 0..=GRID {
+                    let p = Point::new(at(i, self.table_x), at(j, self.table_y));
+                    if placed.len() < n && self.fits(p, &placed, avoid) {
+                        placed.push(Object::new(placed.len(), p));
+                    }
+                }
+            }
+            placed
+        };
+        let learn = greedy(None);
+        learn.len() == n && greedy(Some(&learn)).len() == n
+    }
 }
 
 /// Chosen: attempts before a random placement gives up and starts over. Four objects 70 px
 /// apart on a 150 x 230 px table fit easily; this only bounds the loop.
 const PLACEMENT_TRIES: usize = 10_000;
-
-/// `n` objects at random, at least MIN_SPACING apart, each reachable by both arms. If
-/// `avoid` is given, object i also keeps MIN_MOVE away from `avoid[i]` (its old position).
-pub fn place_random(rng: &mut SimRng, n: usize, avoid: Option<&[Object]>) -> Vec<Object> {
-    loop {
-        let mut placed: Vec<Object> = Vec::with_capacity(n);
-        for _ in 0..PLACEMENT_TRIES {
-            if placed.len() == n {
-                break;
-            }
-            let p = Point::new(
-                rng.range(TABLE_X.0, TABLE_X.1),
-                rng.range(TABLE_Y.0, TABLE_Y.1),
-            );
-            let i = placed.len();
-            let spaced = placed.iter().all(|o| o.pos.dist(p) >= MIN_SPACING);
-            let moved = avoid
-                .and_then(|a| a.get(i))
-                .is_none_or(|old| old.pos.dist(p) >= MIN_MOVE);
-            if spaced && moved && placeable(p) {
-                placed.push(Object::new(i, p));
-            }
-        }
-        if placed.len() == n {
-            return placed;
-        }
-    }
-}
 
 /// Fixed objects at `positions`.
 pub fn place_fixed(positions: &[Point]) -> Vec<Object> {
@@ -321,34 +424,44 @@ pub fn min_jerk(s: f64) -> f64 {
 }
 
 impl Movement {
-    /// A movement of `arm` from `start` to the point `to`, with motor noise from `rng`.
-    /// `nominal_ms` is the duration before jitter. Returns None if `to` (with noise) is out
-    /// of reach, which a placement that passed `placeable` avoids.
+    /// A movement of `arm` from `start` to the point `to`, with the motor noise of
+    /// `motion`: the hand ends `goal_noise_px` around `to`, after about `reach_ms`. Returns
+    /// None if `to` (with noise) is out of reach, which a placement that passed
+    /// [`World::placeable`] avoids.
     pub fn to_point(
         arm: &Arm,
         rng: &mut SimRng,
         start: Joints,
         to: Point,
-        goal_noise: f64,
-        nominal_ms: f64,
+        motion: &Motion,
     ) -> Option<Self> {
-        let goal_p = Point::new(
-            to.x + goal_noise * rng.normal(),
-            to.y + goal_noise * rng.normal(),
-        );
+        let noise = motion.goal_noise_px;
+        let goal_p = Point::new(to.x + noise * rng.normal(), to.y + noise * rng.normal());
         let goal = arm.ik(goal_p).or_else(|| arm.ik(to))?;
-        let jitter = rng.range(1.0 - DURATION_JITTER, 1.0 + DURATION_JITTER);
+        Some(Movement::between(rng, start, goal, motion.reach_ms, motion))
+    }
+
+    /// A joint-space movement from `start` to `goal` of about `nominal_ms`, with the
+    /// duration jitter and the mid-course deviation of `motion`.
+    pub fn between(
+        rng: &mut SimRng,
+        start: Joints,
+        goal: Joints,
+        nominal_ms: f64,
+        motion: &Motion,
+    ) -> Self {
+        let jitter = motion.duration_jitter;
+        let jitter = rng.range(1.0 - jitter, 1.0 + jitter);
         let via = Joints {
-            shoulder: VIA_NOISE_RAD * rng.normal(),
-            elbow: VIA_NOISE_RAD * rng.normal(),
+            shoulder: motion.via_noise_rad * rng.normal(),
+            elbow: motion.via_noise_rad * rng.normal(),
         };
-        let steps = ((nominal_ms * jitter).round() as u32).max(2);
-        Some(Movement {
+        Movement {
             start,
             goal,
             via,
-            steps,
-        })
+            steps: ((nominal_ms * jitter).round() as u32).max(2),
+        }
     }
 
     /// The pose after `k` of `steps` steps (k = steps is the end).
@@ -367,11 +480,11 @@ impl Movement {
     }
 }
 
-/// A resting pose near the arm's rest point, with motor noise.
-pub fn noisy_rest(arm: &Arm, rng: &mut SimRng) -> Joints {
+/// A resting pose near the arm's rest point, `noise_px` around it.
+pub fn noisy_rest(arm: &Arm, rng: &mut SimRng, noise_px: f64) -> Joints {
     let p = Point::new(
-        arm.rest.x + REST_NOISE_PX * rng.normal(),
-        arm.rest.y + REST_NOISE_PX * rng.normal(),
+        arm.rest.x + noise_px * rng.normal(),
+        arm.rest.y + noise_px * rng.normal(),
     );
     arm.ik(p).unwrap_or_else(|| arm.rest_joints())
 }
@@ -443,14 +556,14 @@ mod tests {
     fn fixed_positions_are_placeable_and_spaced() {
         for set in [&FIXED_A[..], &FIXED_C[..]] {
             for (i, a) in set.iter().enumerate() {
-                assert!(placeable(*a), "{a:?}");
+                assert!(World::DEFAULT.placeable(*a), "{a:?}");
                 for b in &set[i + 1..] {
                     assert!(a.dist(*b) >= 100.0 - 1e-9);
                 }
             }
         }
         assert!((FIXED_A[0].dist(FIXED_A[1]) - 100.0).abs() < 1e-9);
-        assert!(placeable(ROBOT_REST) || Arm::robot().ik(ROBOT_REST).is_some());
+        assert!(World::DEFAULT.placeable(ROBOT_REST) || Arm::robot().ik(ROBOT_REST).is_some());
         assert!(Arm::experimenter().ik(EXPERIMENTER_REST).is_some());
     }
 
@@ -459,17 +572,17 @@ mod tests {
         let mut rng = SimRng::new(11);
         for n in [2, 4] {
             for _ in 0..200 {
-                let objs = place_random(&mut rng, n, None);
+                let objs = World::DEFAULT.place_random(&mut rng, n, None);
                 assert_eq!(objs.len(), n);
                 for (i, a) in objs.iter().enumerate() {
-                    assert!(placeable(a.pos));
+                    assert!(World::DEFAULT.placeable(a.pos));
                     assert!(Arm::robot().ik(a.pos).is_some());
                     assert!(Arm::experimenter().ik(a.pos).is_some());
                     for b in &objs[i + 1..] {
                         assert!(a.pos.dist(b.pos) >= MIN_SPACING);
                     }
                 }
-                let moved = place_random(&mut rng, n, Some(&objs));
+                let moved = World::DEFAULT.place_random(&mut rng, n, Some(&objs));
                 for (old, new) in objs.iter().zip(&moved) {
                     assert!(old.pos.dist(new.pos) >= MIN_MOVE);
                 }
@@ -482,8 +595,7 @@ mod tests {
         let arm = Arm::robot();
         let mut rng = SimRng::new(5);
         let start = arm.rest_joints();
-        let m =
-            Movement::to_point(&arm, &mut rng, start, FIXED_A[0], GOAL_NOISE_PX, REACH_MS).unwrap();
+        let m = Movement::to_point(&arm, &mut rng, start, FIXED_A[0], &Motion::DEFAULT).unwrap();
         assert_eq!(m.at(0), start);
         let end = arm.fk(m.at(m.steps));
         assert!(end.dist(FIXED_A[0]) < 5.0 * GOAL_NOISE_PX + 1.0);

@@ -439,3 +439,140 @@ fn every_command_that_prints_results_speaks_json() {
     assert_eq!(pairs.len(), 1);
     assert_eq!(pairs[0]["fixed_reaches"], pairs[0]["f32_reaches"]);
 }
+
+/// The committed example experiment file.
+fn example_file() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/experiment.toml")
+}
+
+/// `run --json` of setting `setting` (3 s + 3 s), with `--config FILE` if given.
+fn run_json(setting: &str, config: Option<&Path>) -> serde_json::Value {
+    let mut args: Vec<std::ffi::OsString> = ["run", "--setting", setting, "--seed", "2"]
+        .into_iter()
+        .chain(["--learn-secs", "3", "--test-secs", "3"])
+        .map(Into::into)
+        .collect();
+    if let Some(f) = config {
+        args.extend(["--config".into(), f.into()]);
+    }
+    json_of(&args)
+}
+
+#[test]
+fn an_experiment_file_sets_the_network_and_the_world() {
+    let d = scratch("config");
+    let config = |name: &str, text: &str| {
+        let f = d.join(name);
+        fs::write(&f, text).unwrap();
+        f
+    };
+
+    // The example lists every default: its run is the run without a file, and the output
+    // records the file.
+    let example = example_file();
+    let plain = run_json("A", None);
+    assert!(plain.get("config").is_none(), "no file, no provenance");
+    let v = run_json("A", Some(&example));
+    assert_eq!(v["run"], plain["run"]);
+    assert_eq!(v["test_reaches"], plain["test_reaches"]);
+    let text = fs::read_to_string(&example).unwrap();
+    assert_eq!(v["config"]["text"], text.as_str());
+    assert_eq!(v["config"]["fnv1a64"].as_str().unwrap().len(), 16);
+    assert_eq!(v["config"]["setup"]["network"]["neurons"], 150);
+
+    // Another size and eta: they are in force and change the run.
+    let small = config("small.toml", "[network]\nneurons = 50\neta = 0.05\n");
+    let v = run_json("A", Some(&small));
+    assert_eq!(v["config"]["setup"]["network"]["neurons"], 50);
+    // f32 values, widened to f64 in the JSON.
+    let eta = v["config"]["setup"]["network"]["eta"].as_f64();
+    assert_eq!(eta, Some(f64::from(0.05f32)));
+    assert_eq!(v["config"]["setup"]["network"]["charge_unit"], 30.0);
+    assert_ne!(v["run"], plain["run"]);
+
+    // The world: setting A's objects elsewhere change what the hand does.
+    let moved = config(
+        "moved.toml",
+        "[world]\nlayout_a = [[180, 140], [260, 260]]\n",
+    );
+    let v = run_json("A", Some(&moved));
+    assert_eq!(v["config"]["setup"]["world"]["layout_a"][1]["x"], 260.0);
+    assert_ne!(v["run"]["rate_reach_hz"], plain["run"]["rate_reach_hz"]);
+
+    // The text output names the file; a sweep keeps a copy and names its hash.
+    let o = bin()
+        .args(short_run("3"))
+        .arg("--config")
+        .arg(&small)
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("small.toml") && out.contains("50 neurons"),
+        "{out}"
+    );
+    let sweep_dir = d.join("sweep");
+    let o = bin()
+        .args([
+            "reproduce",
+            "--reps",
+            "1",
+            "--settings",
+            "A",
+            "--threads",
+            "1",
+        ])
+        .args([
+            "--learn-secs",
+            "2",
+            "--test-secs",
+            "2",
+            "--json",
+            "--config",
+        ])
+        .arg(&small)
+        .arg("--out")
+        .arg(&sweep_dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let hash = v["config"]["fnv1a64"].as_str().unwrap();
+    assert_eq!(
+        fs::read(sweep_dir.join("experiment.toml")).unwrap(),
+        fs::read(&small).unwrap()
+    );
+    let md = fs::read_to_string(sweep_dir.join("REPORT.md")).unwrap();
+    assert!(md.contains(hash) && md.contains("50 reservoir neurons"));
+}
+
+#[test]
+fn an_experiment_file_with_a_bad_key_or_value_is_refused_by_name() {
+    let d = scratch("bad-config");
+    let refused = |name: &str, text: &str| {
+        let f = d.join(name);
+        fs::write(&f, text).unwrap();
+        let f = f.to_str().unwrap().to_string();
+        let e = usage_error(&["run", "--setting", "A", "--config", &f]);
+        assert!(e.contains("--config"), "{e}");
+        e
+    };
+    let e = refused("unknown.toml", "[network]\netaa = 0.02\n");
+    assert!(e.contains("unknown field `etaa`"), "{e}");
+    let e = refused("table.toml", "[tables]\n");
+    assert!(e.contains("unknown field `tables`"), "{e}");
+    let e = refused("eta.toml", "[network]\neta = -0.5\n");
+    assert!(e.contains("network.eta = -0.5 is out of range"), "{e}");
+    let e = refused("size.toml", "[network]\nneurons = 64\n");
+    assert!(e.contains("network.neurons is out of range"), "{e}");
+    let e = refused(
+        "layout.toml",
+        "[world]\nlayout_c = [[170, 150], [170, 250], [270, 150], [600, 250]]\n",
+    );
+    assert!(e.contains("world.layout_c[3]"), "{e}");
+    let e = refused("arm.toml", "[world.robot]\nelbow_deg = [160, 0]\n");
+    assert!(e.contains("world.robot.elbow_deg"), "{e}");
+    let missing = d.join("absent.toml");
+    let e = usage_error(&["reproduce", "--config", missing.to_str().unwrap()]);
+    assert!(e.contains("cannot read"), "{e}");
+}

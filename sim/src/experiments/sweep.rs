@@ -7,7 +7,8 @@
 
 use super::Experiment;
 use crate::metrics::{EnvReading, Estimate};
-use crate::protocol::{run, NoObserver, RunResult, RunSpec, Setting};
+use crate::protocol::{run_any, RunResult, RunSpec, Setting};
+use crate::setup::{ExperimentFile, Setup};
 use crate::spec::{Coords, Model, Steps};
 use alsm::{ClSetting, LrSetting, Rule};
 use serde::Serialize;
@@ -21,11 +22,21 @@ pub struct SweepSpec {
     pub steps: Steps,
     /// The learning-rule options of every run (`Rule::PAPER` for the paper's sweep).
     pub rule: Rule,
+    /// The experiment file whose network and world every run uses; None for the defaults.
+    pub file: Option<ExperimentFile>,
+}
+
+impl SweepSpec {
+    /// The network and world of every run.
+    pub fn setup(&self) -> Setup {
+        self.file.as_ref().map_or(Setup::DEFAULT, |f| f.setup)
+    }
 }
 
 /// The runs of the grid, in order: setting, LR, CL, repetition.
 pub fn grid(spec: &SweepSpec) -> Vec<RunSpec> {
     let mut runs = Vec::with_capacity(spec.settings.len() * 49 * spec.reps);
+    let setup = spec.setup();
     for &setting in &spec.settings {
         for lr in LrSetting::all() {
             for cl in ClSetting::all() {
@@ -36,7 +47,10 @@ pub fn grid(spec: &SweepSpec) -> Vec<RunSpec> {
                 };
                 for rep in 0..spec.reps {
                     let at = Coords::of_model(spec.seed, setting, &model, rep);
-                    runs.push(at.spec(&model, spec.steps));
+                    runs.push(RunSpec {
+                        setup,
+                        ..at.spec(&model, spec.steps)
+                    });
                 }
             }
         }
@@ -53,7 +67,7 @@ impl Experiment for SweepSpec {
     }
 
     fn run(&self, job: &RunSpec) -> Result<RunResult, alsm::Error> {
-        run(job, &mut NoObserver)
+        run_any(job)
     }
 }
 

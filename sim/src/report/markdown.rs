@@ -100,6 +100,15 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
         spec.steps.learn as f64 / 1000.0,
         spec.steps.test as f64 / 1000.0,
     );
+    if let Some(f) = &spec.file {
+        let _ = writeln!(
+            m,
+            "Network and world: those of the experiment file `{}` (FNV-1a 64 `{}`; keys it leaves out keep their defaults), copied here as `experiment.toml`; {} reservoir neurons.\n",
+            f.path,
+            f.hash(),
+            f.setup.network.neurons
+        );
+    }
     if spec.rule != alsm::Rule::PAPER {
         let _ = writeln!(
             m,

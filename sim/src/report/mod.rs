@@ -15,8 +15,12 @@ use crate::protocol::RunResult;
 use crate::trace::{c_header, Trace};
 use plot::{plot_both, CompareChart, Fig10, Heatmap};
 
+/// Where a sweep run from an experiment file keeps the file's copy.
+pub const EXPERIMENT_COPY: &str = "experiment.toml";
+
 /// The sweep's files: runs.csv, summary.csv, env.csv, REPORT.md, a heat map per setting
-/// and Fig. 10 (SVG and PNG). Returns the analysis they were made from.
+/// and Fig. 10 (SVG and PNG), and the experiment file's copy if there is one. Returns the
+/// analysis they were made from.
 pub fn write_sweep(
     out: &mut OutDir,
     spec: &SweepSpec,
@@ -27,6 +31,9 @@ pub fn write_sweep(
     out.write("summary.csv", &csv::summary(&a)?)?;
     out.write("env.csv", &csv::env(&a)?)?;
     out.write("REPORT.md", markdown::report_md(spec, &a).as_bytes())?;
+    if let Some(f) = &spec.file {
+        out.write(EXPERIMENT_COPY, f.text.as_bytes())?;
+    }
     for s in a.settings.iter().map(|s| s.setting) {
         let map = Heatmap {
             analysis: &a,
