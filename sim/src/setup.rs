@@ -27,8 +27,10 @@ use std::path::Path;
 /// size, and each size is compiled in); `[network] neurons` picks one.
 pub const SIZES: [usize; 4] = [50, 150, 300, 1000];
 
-/// The network's values that the command line does not set.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// The network's values that the command line does not set; the `[network]` table of an
+/// experiment file, whose absent keys keep [`NetParams::DEFAULT`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct NetParams {
     /// Reservoir neurons, one of [`SIZES`].
     pub neurons: usize,
@@ -66,6 +68,12 @@ impl NetParams {
             readout_init: self.readout_init,
             ..base
         }
+    }
+}
+
+impl Default for NetParams {
+    fn default() -> Self {
+        NetParams::DEFAULT
     }
 }
 
@@ -138,22 +146,11 @@ type Pair = [f64; 2];
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct File {
-    network: Option<NetworkFile>,
+    #[serde(default)]
+    network: NetParams,
     world: Option<WorldFile>,
-    motion: Option<MotionFile>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NetworkFile {
-    neurons: Option<usize>,
-    eta: Option<f32>,
-    charge_unit: Option<f32>,
-    inhibitory_ratio: Option<f32>,
-    spectral_radius: Option<f32>,
-    recurrent_gain: Option<f32>,
-    input_gain: Option<f32>,
-    readout_init: Option<f32>,
+    #[serde(default)]
+    motion: Motion,
 }
 
 #[derive(Deserialize)]
@@ -179,17 +176,6 @@ struct ArmFile {
     shoulder_deg: Option<Pair>,
     elbow_deg: Option<Pair>,
     rest: Option<Pair>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MotionFile {
-    reach_ms: Option<f64>,
-    return_ms: Option<f64>,
-    duration_jitter: Option<f64>,
-    goal_noise_px: Option<f64>,
-    rest_noise_px: Option<f64>,
-    via_noise_rad: Option<f64>,
 }
 
 /// Sets `*slot` to `value` if there is one.
@@ -218,64 +204,50 @@ fn need(ok: bool, name: &str, must: &str) -> Result<(), String> {
 
 impl File {
     fn setup(&self) -> Result<Setup, String> {
-        let mut s = Setup::DEFAULT;
-        if let Some(n) = &self.network {
-            s.network = n.params()?;
-        }
+        let mut s = Setup {
+            network: self.network,
+            ..Setup::DEFAULT
+        };
         if let Some(w) = &self.world {
             w.apply(&mut s.world);
         }
-        if let Some(m) = &self.motion {
-            m.apply(&mut s.world.motion);
-        }
+        s.world.motion = self.motion;
+        check_network(&s.network)?;
         check_world(&s.world)?;
         Ok(s)
     }
 }
 
-impl NetworkFile {
-    /// The defaults with the file's values, each checked alone by the core's validation, so
-    /// that a refusal names the key.
-    fn params(&self) -> Result<NetParams, String> {
-        let mut p = NetParams::DEFAULT;
-        if let Some(n) = self.neurons {
-            need(
-                SIZES.contains(&n),
-                "network.neurons",
-                "one of the sizes alsm-sim is built with: 50, 150, 300 or 1000",
-            )?;
-            p.neurons = n;
-        }
-        type Slot = fn(&mut NetParams) -> &mut f32;
-        let keys: [(&str, Option<f32>, Slot); 7] = [
-            ("eta", self.eta, |p| &mut p.eta),
-            ("charge_unit", self.charge_unit, |p| &mut p.charge_unit),
-            ("inhibitory_ratio", self.inhibitory_ratio, |p| {
-                &mut p.inhibitory_ratio
-            }),
-            ("spectral_radius", self.spectral_radius, |p| {
-                &mut p.spectral_radius
-            }),
-            ("recurrent_gain", self.recurrent_gain, |p| {
-                &mut p.recurrent_gain
-            }),
-            ("input_gain", self.input_gain, |p| &mut p.input_gain),
-            ("readout_init", self.readout_init, |p| &mut p.readout_init),
-        ];
-        for (name, value, slot) in keys {
-            let Some(v) = value else { continue };
-            let mut alone = NetParams::DEFAULT;
-            *slot(&mut alone) = v;
-            *slot(&mut p) = v;
-            let valid = alone.apply(Config::default()).validate(MAX_OBJECTS).is_ok();
-            need(
-                valid,
-                &format!("network.{name} = {v}"),
-                "within the range alsm::Config::validate accepts (see alsm::config)",
-            )?;
-        }
-        Ok(p)
+/// Checks `p`: a size compiled in, and each value alone within the core's own validation
+/// ([`Config::validate`]), so that a refusal names its key.
+pub fn check_network(p: &NetParams) -> Result<(), String> {
+    need(
+        SIZES.contains(&p.neurons),
+        &format!("network.neurons = {}", p.neurons),
+        "one of the sizes alsm-sim is built with: 50, 150, 300 or 1000",
+    )?;
+    type Slot = fn(&mut NetParams) -> &mut f32;
+    let keys: [(&str, Slot); 7] = [
+        ("eta", |p| &mut p.eta),
+        ("charge_unit", |p| &mut p.charge_unit),
+        ("inhibitory_ratio", |p| &mut p.inhibitory_ratio),
+        ("spectral_radius", |p| &mut p.spectral_radius),
+        ("recurrent_gain", |p| &mut p.recurrent_gain),
+        ("input_gain", |p| &mut p.input_gain),
+        ("readout_init", |p| &mut p.readout_init),
+    ];
+    for (name, slot) in keys {
+        let v = *slot(&mut p.clone());
+        let mut alone = NetParams::DEFAULT;
+        *slot(&mut alone) = v;
+        let valid = alone.apply(Config::default()).validate(MAX_OBJECTS).is_ok();
+        need(
+            valid,
+            &format!("network.{name} = {v}"),
+            "within the range alsm::Config::validate accepts (see alsm::config)",
+        )?;
     }
+    Ok(())
 }
 
 impl ArmFile {
@@ -306,17 +278,6 @@ impl WorldFile {
         if let Some(a) = &self.experimenter {
             a.apply(&mut w.experimenter);
         }
-    }
-}
-
-impl MotionFile {
-    fn apply(&self, m: &mut Motion) {
-        set(&mut m.reach_ms, self.reach_ms);
-        set(&mut m.return_ms, self.return_ms);
-        set(&mut m.duration_jitter, self.duration_jitter);
-        set(&mut m.goal_noise_px, self.goal_noise_px);
-        set(&mut m.rest_noise_px, self.rest_noise_px);
-        set(&mut m.via_noise_rad, self.via_noise_rad);
     }
 }
 
@@ -373,18 +334,15 @@ pub fn check_world(w: &World) -> Result<(), String> {
         "world.table_y",
         "[low, high] with low < high",
     )?;
-    for (key, x) in [
-        ("reach_margin", w.reach_margin),
-        ("min_spacing", w.min_spacing),
-        ("min_reach_length", w.min_reach_length),
-        ("min_move", w.min_move),
-    ] {
-        need(
-            finite_at_least(x, 0.0),
-            &format!("world.{key}"),
-            "finite and >= 0",
-        )?;
-    }
+    non_negative(
+        "world",
+        &[
+            ("reach_margin", w.reach_margin),
+            ("min_spacing", w.min_spacing),
+            ("min_reach_length", w.min_reach_length),
+            ("min_move", w.min_move),
+        ],
+    )?;
     let layouts = [("layout_a", &w.layout_a[..]), ("layout_c", &w.layout_c[..])];
     for (key, layout) in layouts {
         for (i, p) in layout.iter().enumerate() {
@@ -414,14 +372,22 @@ pub fn check_world(w: &World) -> Result<(), String> {
         "motion.duration_jitter",
         "in [0, 1)",
     )?;
-    for (key, x) in [
-        ("goal_noise_px", m.goal_noise_px),
-        ("rest_noise_px", m.rest_noise_px),
-        ("via_noise_rad", m.via_noise_rad),
-    ] {
+    non_negative(
+        "motion",
+        &[
+            ("goal_noise_px", m.goal_noise_px),
+            ("rest_noise_px", m.rest_noise_px),
+            ("via_noise_rad", m.via_noise_rad),
+        ],
+    )
+}
+
+/// Refuses the first of `values` (keys of the table `table`) that is negative or not finite.
+fn non_negative(table: &str, values: &[(&str, f64)]) -> Result<(), String> {
+    for &(key, x) in values {
         need(
             finite_at_least(x, 0.0),
-            &format!("motion.{key}"),
+            &format!("{table}.{key}"),
             "finite and >= 0",
         )?;
     }
@@ -467,24 +433,30 @@ mod tests {
 
     #[test]
     fn refusals_name_the_key() {
-        let e = parse("[network]\netaa = 1\n").unwrap_err();
-        assert!(e.contains("unknown field `etaa`"), "{e}");
-        let e = parse("[world.robot]\nlink = [1, 2]\n").unwrap_err();
-        assert!(e.contains("unknown field `link`"), "{e}");
-        let e = parse("[network]\nneurons = 64\n").unwrap_err();
-        assert!(e.contains("network.neurons"), "{e}");
-        let e = parse("[network]\neta = -1\n").unwrap_err();
-        assert!(e.contains("network.eta = -1"), "{e}");
-        let e = parse("[network]\ninput_gain = nan\n").unwrap_err();
-        assert!(e.contains("network.input_gain"), "{e}");
-        let e = parse("[world]\nlayout_a = [[220, 150], [900, 250]]\n").unwrap_err();
-        assert!(e.contains("world.layout_a[1]"), "{e}");
-        let e = parse("[world.experimenter]\nlinks = [0, 150]\n").unwrap_err();
-        assert!(e.contains("world.experimenter.links"), "{e}");
-        let e = parse("[world]\nmin_spacing = 400\n").unwrap_err();
-        assert!(e.contains("room for 4 objects"), "{e}");
-        let e = parse("[motion]\nduration_jitter = 1.5\n").unwrap_err();
-        assert!(e.contains("motion.duration_jitter"), "{e}");
+        for (text, named) in [
+            ("[network]\netaa = 1\n", "unknown field `etaa`"),
+            ("[world.robot]\nlink = [1, 2]\n", "unknown field `link`"),
+            ("[network]\nneurons = 64\n", "network.neurons = 64"),
+            ("[network]\neta = -1\n", "network.eta = -1"),
+            ("[network]\ninput_gain = nan\n", "network.input_gain"),
+            (
+                "[world]\nlayout_a = [[220, 150], [900, 250]]\n",
+                "world.layout_a[1]",
+            ),
+            (
+                "[world.experimenter]\nlinks = [0, 150]\n",
+                "world.experimenter.links",
+            ),
+            ("[world]\nmin_spacing = 400\n", "room for 4 objects"),
+            (
+                "[motion]\nduration_jitter = 1.5\n",
+                "motion.duration_jitter",
+            ),
+            ("[motion]\ngoal_noise_px = -2\n", "motion.goal_noise_px"),
+        ] {
+            let e = parse(text).unwrap_err();
+            assert!(e.contains(named), "{text:?}: {e}");
+        }
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //! Every value the paper leaves open is a named constant below, with why it was chosen.
 
 use crate::rng::SimRng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// A point or a vector in the plane, in pixels.
@@ -233,8 +233,11 @@ impl Arm {
     }
 }
 
-/// How the hands move: the durations and the motor noise of every movement.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// How the hands move: the durations and the motor noise of every movement. It is the
+/// `[motion]` table of an experiment file (`crate::setup`), whose absent keys keep
+/// [`Motion::DEFAULT`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Motion {
     /// Nominal duration of a reach (ms).
     pub reach_ms: f64,
@@ -248,6 +251,12 @@ pub struct Motion {
     pub rest_noise_px: f64,
     /// Standard deviation of the smooth mid-course deviation of each joint (rad).
     pub via_noise_rad: f64,
+}
+
+impl Default for Motion {
+    fn default() -> Self {
+        Motion::DEFAULT
+    }
 }
 
 impl Motion {

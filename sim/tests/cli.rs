@@ -371,6 +371,17 @@ fn a_run_without_test_reaches_warns() {
     assert!(o.status.success() && o.stderr.is_empty());
 }
 
+/// A sweep of one setting and one repetition on one thread (add the durations).
+const TINY_SWEEP: [&str; 7] = [
+    "reproduce",
+    "--reps",
+    "1",
+    "--settings",
+    "A",
+    "--threads",
+    "1",
+];
+
 /// Runs `args` with --json and parses its stdout.
 fn json_of<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> serde_json::Value {
     let o = bin().args(args).arg("--json").output().unwrap();
@@ -396,15 +407,7 @@ fn every_command_that_prints_results_speaks_json() {
         v
     };
 
-    let mut sweep = vec![
-        "reproduce",
-        "--reps",
-        "1",
-        "--settings",
-        "A",
-        "--threads",
-        "1",
-    ];
+    let mut sweep = TINY_SWEEP.to_vec();
     sweep.extend(short);
     let out = path("sweep");
     sweep.extend(["--out", &out]);
@@ -440,6 +443,13 @@ fn every_command_that_prints_results_speaks_json() {
     assert_eq!(pairs[0]["fixed_reaches"], pairs[0]["f32_reaches"]);
 }
 
+/// Writes `text` into the file `name` of `dir`.
+fn write_file(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let f = dir.join(name);
+    fs::write(&f, text).unwrap();
+    f
+}
+
 /// The committed example experiment file.
 fn example_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/experiment.toml")
@@ -461,11 +471,7 @@ fn run_json(setting: &str, config: Option<&Path>) -> serde_json::Value {
 #[test]
 fn an_experiment_file_sets_the_network_and_the_world() {
     let d = scratch("config");
-    let config = |name: &str, text: &str| {
-        let f = d.join(name);
-        fs::write(&f, text).unwrap();
-        f
-    };
+    let config = |name: &str, text: &str| write_file(&d, name, text);
 
     // The example lists every default: its run is the run without a file, and the output
     // records the file.
@@ -513,15 +519,7 @@ fn an_experiment_file_sets_the_network_and_the_world() {
     );
     let sweep_dir = d.join("sweep");
     let o = bin()
-        .args([
-            "reproduce",
-            "--reps",
-            "1",
-            "--settings",
-            "A",
-            "--threads",
-            "1",
-        ])
+        .args(TINY_SWEEP)
         .args([
             "--learn-secs",
             "2",
@@ -549,29 +547,30 @@ fn an_experiment_file_sets_the_network_and_the_world() {
 #[test]
 fn an_experiment_file_with_a_bad_key_or_value_is_refused_by_name() {
     let d = scratch("bad-config");
-    let refused = |name: &str, text: &str| {
-        let f = d.join(name);
-        fs::write(&f, text).unwrap();
-        let f = f.to_str().unwrap().to_string();
-        let e = usage_error(&["run", "--setting", "A", "--config", &f]);
-        assert!(e.contains("--config"), "{e}");
-        e
-    };
-    let e = refused("unknown.toml", "[network]\netaa = 0.02\n");
-    assert!(e.contains("unknown field `etaa`"), "{e}");
-    let e = refused("table.toml", "[tables]\n");
-    assert!(e.contains("unknown field `tables`"), "{e}");
-    let e = refused("eta.toml", "[network]\neta = -0.5\n");
-    assert!(e.contains("network.eta = -0.5 is out of range"), "{e}");
-    let e = refused("size.toml", "[network]\nneurons = 64\n");
-    assert!(e.contains("network.neurons is out of range"), "{e}");
-    let e = refused(
-        "layout.toml",
-        "[world]\nlayout_c = [[170, 150], [170, 250], [270, 150], [600, 250]]\n",
-    );
-    assert!(e.contains("world.layout_c[3]"), "{e}");
-    let e = refused("arm.toml", "[world.robot]\nelbow_deg = [160, 0]\n");
-    assert!(e.contains("world.robot.elbow_deg"), "{e}");
+    for (text, named) in [
+        ("[network]\netaa = 0.02\n", "unknown field `etaa`"),
+        ("[tables]\n", "unknown field `tables`"),
+        (
+            "[network]\neta = -0.5\n",
+            "network.eta = -0.5 is out of range",
+        ),
+        (
+            "[network]\nneurons = 64\n",
+            "network.neurons = 64 is out of range",
+        ),
+        (
+            "[world]\nlayout_c = [[170, 150], [170, 250], [270, 150], [600, 250]]\n",
+            "world.layout_c[3]",
+        ),
+        (
+            "[world.robot]\nelbow_deg = [160, 0]\n",
+            "world.robot.elbow_deg",
+        ),
+    ] {
+        let f = write_file(&d, "bad.toml", text);
+        let e = usage_error(&["run", "--setting", "A", "--config", f.to_str().unwrap()]);
+        assert!(e.contains("--config") && e.contains(named), "{text:?}: {e}");
+    }
     let missing = d.join("absent.toml");
     let e = usage_error(&["reproduce", "--config", missing.to_str().unwrap()]);
     assert!(e.contains("cannot read"), "{e}");
