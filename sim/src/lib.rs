@@ -10,7 +10,8 @@
 //!    in settings A-D, and the per-run metrics and diagnostics.
 //! 4. [`spec`]: every run's spec, from a sweep seed, the run's coordinates and the network
 //!    it runs; [`rng`]: the seeds and the world's generator; [`table1`]: the LR and CL
-//!    settings by name.
+//!    settings by name; [`setup`]: the network's size and values and the world, the
+//!    defaults or an experiment file's.
 //! 5. [`runner`]: the one parallel runner (threads, progress bar, results in job order).
 //! 6. [`experiments`]: the sweep (Fig. 9 and 10), `compare` (the improved profile and its
 //!    ablation), `baselines` and `fixed` (the fixed-point step), each a list of jobs for the
