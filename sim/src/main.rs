@@ -51,6 +51,17 @@ enum Cmd {
     Baselines(BaselinesArgs),
     /// The fixed-point step (the Cortex-M0 build's) against the f32 step on the same runs.
     Fixed(FixedArgs),
+    /// Draw the pictures again from the CSVs of a `reproduce` or `compare` output directory.
+    Plot(PlotArgs),
+}
+
+#[derive(Args)]
+struct PlotArgs {
+    /// Directory holding runs.csv and/or compare.csv.
+    from: PathBuf,
+    /// Output directory for the pictures (default: the one read).
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args, Clone, Copy)]
@@ -426,6 +437,15 @@ fn fixed(a: &FixedArgs) -> Result<(), String> {
     Ok(())
 }
 
+fn replot(a: &PlotArgs) -> Result<(), String> {
+    let dir = a.out.as_ref().unwrap_or(&a.from);
+    let mut out = OutDir::prepare(dir)?;
+    let read = report::replot(&a.from, &mut out)?;
+    let files = out.commit()?;
+    println!("{} pictures drawn from {} into {}", files.len(), read.join(" and "), dir.display());
+    Ok(())
+}
+
 fn main_inner(cli: Cli) -> Result<(), String> {
     match cli.cmd {
         Cmd::Reproduce(a) => reproduce(&a),
@@ -435,6 +455,7 @@ fn main_inner(cli: Cli) -> Result<(), String> {
         Cmd::Compare(a) => compare(&a),
         Cmd::Baselines(a) => baselines(&a),
         Cmd::Fixed(a) => fixed(&a),
+        Cmd::Plot(a) => replot(&a),
     }
 }
 

@@ -31,7 +31,7 @@ use crate::world::{
     GOAL_NOISE_PX, REACH_MS, RETURN_MS,
 };
 use alsm::{ClSetting, Config, HostNetwork, LrSetting, Reward, Rule};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Paper, Sec. IV: learning lasts about 3 minutes.
 pub const LEARN_SECS: f64 = 180.0;
@@ -48,7 +48,7 @@ pub const CLEAR_OUT_AT_LEARNING_REACH: bool = true;
 const NEURONS: f64 = 150.0;
 
 /// The object settings of Sec. IV and Fig. 8.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
 pub enum Setting {
     A,
     B,
@@ -265,13 +265,19 @@ pub trait Observer {
 pub struct NoObserver;
 impl Observer for NoObserver {}
 
-/// Everything one run measured.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// Everything one run measured (a row of runs.csv, which reads back into it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
     pub setting: Setting,
-    #[serde(serialize_with = "crate::table1::serialize")]
+    #[serde(
+        serialize_with = "crate::table1::serialize",
+        deserialize_with = "crate::table1::deserialize"
+    )]
     pub lr: LrSetting,
-    #[serde(serialize_with = "crate::table1::serialize")]
+    #[serde(
+        serialize_with = "crate::table1::serialize",
+        deserialize_with = "crate::table1::deserialize"
+    )]
     pub cl: ClSetting,
     pub rep: usize,
     pub seed: u64,

@@ -9,7 +9,7 @@
 //! default setting.
 
 use alsm::{ClSetting, LrSetting};
-use serde::Serializer;
+use serde::{Deserialize, Deserializer, Serializer};
 
 /// A column of Table I: seven settings, named by a letter and their index.
 pub trait Table1: Copy + PartialEq + 'static {
@@ -73,6 +73,12 @@ pub fn parse<T: Table1>(s: &str) -> Result<T, String> {
 /// Writes a setting as its name (`#[serde(serialize_with = "...")]`).
 pub fn serialize<T: Table1, S: Serializer>(x: &T, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(name(*x))
+}
+
+/// Reads a setting from its name (`#[serde(deserialize_with = "...")]`).
+pub fn deserialize<'de, T: Table1, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
+    let s = String::deserialize(d)?;
+    parse(&s).map_err(serde::de::Error::custom)
 }
 
 #[cfg(test)]

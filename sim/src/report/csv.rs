@@ -5,7 +5,8 @@
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::Row;
 use crate::experiments::sweep::Analysis;
-use crate::protocol::RunResult;
+use crate::protocol::{RunResult, Setting};
+use super::plot::Success;
 use crate::table1;
 use crate::trace::{Trace, OP_CLEAR, OP_REWARD, OP_STEPS, OP_TARGET};
 use serde::Serialize;
@@ -47,6 +48,38 @@ fn num(x: f64) -> String {
 /// runs.csv: one row per run of the sweep, with every diagnostic.
 pub fn runs(results: &[RunResult]) -> Result<Vec<u8>, String> {
     serialized("runs.csv", results)
+}
+
+/// Reads runs.csv back: the same results (the floats are written in full, so they read
+/// back to the same bits).
+pub fn read_runs(bytes: &[u8]) -> Result<Vec<RunResult>, String> {
+    let mut r = csv::Reader::from_reader(bytes);
+    r.deserialize()
+        .enumerate()
+        .map(|(i, row)| row.map_err(|e| format!("runs.csv, row {}: {e}", i + 1)))
+        .collect()
+}
+
+/// Reads the contender, setting and success columns of compare.csv back.
+pub fn read_compare(bytes: &[u8]) -> Result<Vec<Success>, String> {
+    #[derive(serde::Deserialize)]
+    struct Line {
+        contender: String,
+        setting: Setting,
+        success: f64,
+    }
+    let mut r = csv::Reader::from_reader(bytes);
+    r.deserialize()
+        .enumerate()
+        .map(|(i, row)| {
+            let l: Line = row.map_err(|e| format!("compare.csv, row {}: {e}", i + 1))?;
+            Ok(Success {
+                contender: l.contender,
+                setting: l.setting,
+                success: l.success,
+            })
+        })
+        .collect()
 }
 
 /// summary.csv: one row per setting, then one per LR x CL cell.

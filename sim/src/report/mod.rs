@@ -6,6 +6,7 @@ pub mod csv;
 pub mod markdown;
 pub mod plot;
 pub mod terminal;
+pub mod typeset;
 
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::{CompareSpec, Row};
@@ -13,7 +14,10 @@ use crate::experiments::sweep::{analyse, Analysis, SweepSpec};
 use crate::output::OutDir;
 use crate::protocol::RunResult;
 use crate::trace::{c_header, Trace};
-use plot::{plot_both, CompareChart, Fig10, Heatmap};
+use crate::protocol::Setting;
+use plot::{plot_both, CompareChart, Fig10, Heatmap, Success, FIG10_SIZE, HEATMAP_SIZE};
+use std::fs;
+use std::path::Path;
 
 /// The sweep's files: runs.csv, summary.csv, env.csv, REPORT.md, a heat map per setting
 /// and Fig. 10 (SVG and PNG). Returns the analysis they were made from.
@@ -27,15 +31,55 @@ pub fn write_sweep(
     out.write("summary.csv", &csv::summary(&a)?)?;
     out.write("env.csv", &csv::env(&a)?)?;
     out.write("REPORT.md", markdown::report_md(spec, &a).as_bytes())?;
+    plot_sweep(out, &a)?;
+    Ok(a)
+}
+
+/// The sweep's pictures: a heat map per setting and Fig. 10.
+fn plot_sweep(out: &mut OutDir, a: &Analysis) -> Result<(), String> {
     for s in a.settings.iter().map(|s| s.setting) {
         let map = Heatmap {
-            analysis: &a,
+            analysis: a,
             setting: s,
         };
-        plot_both(out, &format!("heatmap_{}", s.name()), (560, 390), &map)?;
+        plot_both(out, &format!("heatmap_{}", s.name()), HEATMAP_SIZE, &map)?;
     }
-    plot_both(out, "fig10", (760, 420), &Fig10(&a))?;
-    Ok(a)
+    plot_both(out, "fig10", FIG10_SIZE, &Fig10(a))
+}
+
+/// `compare`'s picture.
+fn plot_compare(out: &mut OutDir, settings: &[Setting], scores: &[Success]) -> Result<(), String> {
+    let chart = CompareChart { settings, scores };
+    plot_both(out, "compare", FIG10_SIZE, &chart)
+}
+
+/// `plot`: draws again the pictures of the CSVs in `from` (runs.csv: the sweep's; compare.csv:
+/// `compare`'s) into `out`, from the numbers alone, without running anything. Returns the
+/// CSVs read.
+pub fn replot(from: &Path, out: &mut OutDir) -> Result<Vec<&'static str>, String> {
+    let read = |name: &str| {
+        let path = from.join(name);
+        path.exists()
+            .then(|| fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display())))
+            .transpose()
+    };
+    let mut done = Vec::new();
+    if let Some(bytes) = read("runs.csv")? {
+        plot_sweep(out, &analyse(&csv::read_runs(&bytes)?))?;
+        done.push("runs.csv");
+    }
+    if let Some(bytes) = read("compare.csv")? {
+        let scores = csv::read_compare(&bytes)?;
+        let mut settings: Vec<Setting> = scores.iter().map(|s| s.setting).collect();
+        settings.sort();
+        settings.dedup();
+        plot_compare(out, &settings, &scores)?;
+        done.push("compare.csv");
+    }
+    if done.is_empty() {
+        return Err(format!("{} has neither runs.csv nor compare.csv", from.display()));
+    }
+    Ok(done)
 }
 
 /// `compare`'s files: compare.csv, COMPARE.md and compare.svg/png. Returns the markdown
@@ -44,7 +88,7 @@ pub fn write_compare(out: &mut OutDir, spec: &CompareSpec, rows: &[Row]) -> Resu
     let tables = markdown::compare_tables(spec, rows);
     out.write("compare.csv", &csv::compare(rows)?)?;
     out.write("COMPARE.md", markdown::compare_md(&tables).as_bytes())?;
-    plot_both(out, "compare", (760, 420), &CompareChart { spec, rows })?;
+    plot_compare(out, &spec.settings, &Success::of(rows))?;
     Ok(tables)
 }
 

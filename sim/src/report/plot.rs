@@ -2,15 +2,20 @@
 //! as SVG and as PNG ([`plot_both`]). The sweep's Fig. 9-style heat maps and Fig. 10-style
 //! bar chart and `compare`'s bar chart are here; `render` draws a run with the same means.
 
-use crate::experiments::compare::{self, CompareSpec, Row, CONTENDERS, IMPROVED};
+use crate::experiments::compare::{Row, CONTENDERS, IMPROVED};
 use crate::experiments::sweep::Analysis;
 use crate::output::OutDir;
 use crate::protocol::Setting;
+use crate::metrics::Estimate;
 use crate::table1;
 use alsm::{ClSetting, LrSetting};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters_backend::FontTransform;
+
+use super::typeset::{self, Typeset};
 
 /// What a drawing call returns on backend `DB`.
 pub type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -20,20 +25,19 @@ pub trait Picture {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB>;
 }
 
-/// Registers the embedded font once: plotters' ab_glyph backend needs a font in memory, so
-/// PNG text works on a machine with no system fonts at all.
+/// Registers the embedded font once under the family every picture names, so that
+/// anything plotters measures itself is measured in the same font; [`Typeset`] draws it.
 fn ensure_font() {
     static FONT: std::sync::Once = std::sync::Once::new();
     FONT.call_once(|| {
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            epaint_default_fonts::HACK_REGULAR,
-        );
+        let _ = plotters::style::register_font(SANS, FontStyle::Normal, typeset::FONT_BYTES);
     });
 }
 
-/// Draws `p` on `root` and writes it out; errors name `file`.
+/// The family name every text style uses.
+pub const SANS: &str = "sans-serif";
+
+/// Draws `p` on `root` and presents it; errors name `file`.
 fn paint<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     p: &impl Picture,
@@ -43,6 +47,15 @@ fn paint<DB: DrawingBackend>(
     root.present().map_err(|e| format!("{file}: {e:?}"))
 }
 
+/// The SVG of `p`, its text as outlines of the embedded font.
+pub fn svg_of(size: (u32, u32), p: &impl Picture, file: &str) -> Result<String, String> {
+    ensure_font();
+    let (mut svg, mut paths) = (String::new(), Vec::new());
+    let backend = Typeset::outlined(SVGBackend::with_string(&mut svg, size), &mut paths);
+    paint(backend.into_drawing_area(), p, file)?;
+    typeset::outline_svg(&svg, &paths).map_err(|e| format!("{file}: {e}"))
+}
+
 /// Draws `p` into `name`.svg and `name`.png in `out` (temporary names; the caller commits).
 pub fn plot_both(
     out: &mut OutDir,
@@ -50,13 +63,38 @@ pub fn plot_both(
     size: (u32, u32),
     p: &impl Picture,
 ) -> Result<(), String> {
-    ensure_font();
     let svg = format!("{name}.svg");
-    let path = out.temp_path(&svg);
-    paint(SVGBackend::new(&path, size).into_drawing_area(), p, &svg)?;
+    let text = svg_of(size, p, &svg)?;
+    out.write(&svg, text.as_bytes())?;
     let png = format!("{name}.png");
     let path = out.temp_path(&png);
-    paint(BitMapBackend::new(&path, size).into_drawing_area(), p, &png)
+    let backend = Typeset::raster(BitMapBackend::new(&path, size));
+    paint(backend.into_drawing_area(), p, &png)
+}
+
+/// Canvas of a heat map and of a bar chart (px).
+pub const HEATMAP_SIZE: (u32, u32) = (640, 410);
+pub const FIG10_SIZE: (u32, u32) = (800, 500);
+
+/// The chance line's colour and its name in legends.
+const CHANCE: RGBColor = RGBColor(200, 30, 30);
+const CHANCE_NAME: &str = "chance";
+
+/// Chance success (%) in setting `s`: one of its objects picked at random.
+pub fn chance_pct(s: Setting) -> f64 {
+    100.0 / s.n_objects() as f64
+}
+
+/// `text` of `size` px with its anchor (`h`, `v`) at `at`, on the canvas.
+fn text_at<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    text: &str,
+    at: (i32, i32),
+    size: u32,
+    (h, v): (HPos, VPos),
+) -> DrawResult<DB> {
+    let style = TextStyle::from((SANS, size).into_font()).pos(Pos::new(h, v));
+    root.draw(&Text::new(text.to_string(), at, style))
 }
 
 /// A colour from white (0%) to dark blue (100%).
@@ -66,7 +104,7 @@ fn heat(p: f64) -> RGBColor {
     RGBColor(lerp(247.0, 8.0), lerp(251.0, 48.0), lerp(255.0, 107.0))
 }
 
-/// Fig. 9 for one setting: the mean success of every LR x CL cell.
+/// Fig. 9 for one setting: the mean success of every LR x CL cell, with a colour bar.
 pub struct Heatmap<'a> {
     pub analysis: &'a Analysis,
     pub setting: Setting,
@@ -75,46 +113,40 @@ pub struct Heatmap<'a> {
 impl Picture for Heatmap<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let (a, s) = (self.analysis, self.setting);
+        let mid = (HPos::Center, VPos::Center);
         root.fill(&WHITE)?;
-        let font = ("sans-serif", 16).into_font();
-        let small = ("sans-serif", 13).into_font();
-        let mean = a
-            .settings
-            .iter()
-            .find(|x| x.setting == s)
-            .map_or(f64::NAN, |x| x.success.mean);
-        root.draw(&Text::new(
-            format!(
-                "Setting {}: success % per LR x CL (mean {:.1}%, paper {:.2}%)",
+        let summary = a.settings.iter().find(|x| x.setting == s);
+        let mean = summary.map_or(f64::NAN, |x| x.success.mean);
+        text_at(
+            root,
+            &format!(
+                "Setting {}: success % per LR × CL (mean {:.1} %, paper {:.1} %)",
                 s.name(),
                 mean,
                 s.paper_success()
             ),
-            (20, 12),
-            font.clone(),
-        ))?;
-        let (x0, y0, cw, ch) = (60i32, 60i32, 62i32, 44i32);
+            (HEATMAP_SIZE.0 as i32 / 2, 12),
+            17,
+            (HPos::Center, VPos::Top),
+        )?;
+        let (x0, y0, cw, ch) = (70i32, 76i32, 60i32, 42i32);
+        text_at(root, "CL setting", (x0 + 7 * cw / 2, 44), 14, mid)?;
         for cl in ClSetting::all() {
-            let col = cl.index() as i32;
-            root.draw(&Text::new(
-                table1::name(cl),
-                (x0 + col * cw + cw / 2 - 8, y0 - 20),
-                font.clone(),
-            ))?;
+            let x = x0 + cl.index() as i32 * cw + cw / 2;
+            text_at(root, table1::name(cl), (x, y0 - 12), 14, mid)?;
         }
-        root.draw(&Text::new("CL", (x0 + 7 * cw + 10, y0 - 20), font.clone()))?;
-        root.draw(&Text::new("LR", (15, y0 + 7 * ch + 8), font.clone()))?;
+        let lr_label = TextStyle::from((SANS, 14).into_font().transform(FontTransform::Rotate270))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        root.draw(&Text::new("LR setting", (18, y0 + 7 * ch / 2), lr_label))?;
+        let mut reps = 0;
         for lr in LrSetting::all() {
-            let row = lr.index() as i32;
-            root.draw(&Text::new(
-                table1::name(lr),
-                (20, y0 + row * ch + ch / 2 - 8),
-                font.clone(),
-            ))?;
+            let y = y0 + lr.index() as i32 * ch;
+            text_at(root, table1::name(lr), (x0 - 18, y + ch / 2), 14, mid)?;
             for cl in ClSetting::all() {
-                let col = cl.index() as i32;
-                let p = a.cell(s, lr, cl).map_or(f64::NAN, |c| c.success.mean);
-                let (x, y) = (x0 + col * cw, y0 + row * ch);
+                let x = x0 + cl.index() as i32 * cw;
+                let cell = a.cell(s, lr, cl);
+                reps = reps.max(cell.map_or(0, |c| c.success.n));
+                let p = cell.map_or(f64::NAN, |c| c.success.mean);
                 let fill = if p.is_finite() {
                     heat(p)
                 } else {
@@ -126,50 +158,145 @@ impl Picture for Heatmap<'_> {
                 ))?;
                 if p.is_finite() {
                     let colour = if p > 55.0 { WHITE } else { BLACK };
+                    let style = TextStyle::from((SANS, 14).into_font().color(&colour))
+                        .pos(Pos::new(HPos::Center, VPos::Center));
                     root.draw(&Text::new(
                         format!("{p:.0}"),
-                        (x + cw / 2 - 10, y + ch / 2 - 8),
-                        small.clone().color(&colour),
+                        (x + cw / 2 - 1, y + ch / 2 - 1),
+                        style,
                     ))?;
                 }
             }
         }
+        // The colour bar: 0 % at the bottom to 100 % at the top of the grid, the
+        // setting's chance marked.
+        let (bx, top, bottom) = (x0 + 7 * cw + 22, y0, y0 + 7 * ch - 2);
+        let to_y = |p: f64| bottom - ((bottom - top) as f64 * p / 100.0).round() as i32;
+        let steps = 50;
+        for k in 0..steps {
+            let (lo, hi) = (100.0 * k as f64 / steps as f64, 100.0 * (k + 1) as f64 / steps as f64);
+            root.draw(&Rectangle::new(
+                [(bx, to_y(hi)), (bx + 16, to_y(lo))],
+                heat((lo + hi) / 2.0).filled(),
+            ))?;
+        }
+        root.draw(&Rectangle::new([(bx, top), (bx + 16, bottom)], BLACK))?;
+        for p in [0.0, 25.0, 50.0, 75.0, 100.0] {
+            let y = to_y(p);
+            root.draw(&PathElement::new(vec![(bx + 16, y), (bx + 20, y)], BLACK))?;
+            text_at(
+                root,
+                &format!("{p:.0}"),
+                (bx + 23, y),
+                13,
+                (HPos::Left, VPos::Center),
+            )?;
+        }
+        let y = to_y(chance_pct(s));
+        root.draw(&PathElement::new(
+            vec![(bx - 3, y), (bx + 19, y)],
+            CHANCE.stroke_width(2),
+        ))?;
+        let chance = TextStyle::from((SANS, 12).into_font().color(&CHANCE))
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        root.draw(&Text::new("chance", (bx + 50, y), chance))?;
+        text_at(root, "%", (bx + 8, top - 12), 13, mid)?;
+        text_at(
+            root,
+            &format!(
+                "Each cell: mean success over {reps} repetitions. Chance ({} objects): {:.0} %.",
+                s.n_objects(),
+                chance_pct(s)
+            ),
+            (20, bottom + 26),
+            13,
+            (HPos::Left, VPos::Center),
+        )?;
         Ok(())
     }
 }
 
 type Bars<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// The frame of a bar chart: `groups` groups side by side on x, success % on y up to
-/// `top` (the room above 100 holds the labels and the legend). `light_mesh` keeps the
-/// y axis's fine grid lines.
+/// The top of the canvas holds the title and a row of legend entries; the bottom, the
+/// group names and the notes. Both are outside the plotting area, so they cover no bar.
+const HEADER: u32 = 62;
+const FOOTER: u32 = 78;
+
+/// A bar chart's frame: the title and `legend` above, `notes` (one line each) below,
+/// and between them success % from 0 to 100 over `groups` groups side by side, each
+/// group named under the axis.
 fn bar_chart<'a, DB: DrawingBackend>(
     root: &'a DrawingArea<DB, Shift>,
-    caption: &str,
-    groups: f64,
-    top: f64,
-    light_mesh: bool,
+    title: &str,
+    legend: &[(&str, RGBColor)],
+    groups: &[String],
+    notes: &[String],
 ) -> Result<Bars<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
+    let (w, h) = (FIG10_SIZE.0 as i32, FIG10_SIZE.1 as i32);
+    text_at(root, title, (w / 2, 10), 18, (HPos::Center, VPos::Top))?;
     let mut chart = ChartBuilder::on(root)
-        .caption(caption, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(30)
-        .y_label_area_size(45)
-        .build_cartesian_2d(0.0..groups, 0.0..top)?;
-    let mut mesh = chart.configure_mesh();
-    mesh.disable_x_mesh().disable_x_axis();
-    if !light_mesh {
-        mesh.light_line_style(TRANSPARENT);
-    }
-    mesh.y_desc("success %")
-        .label_style(("sans-serif", 13))
+        .margin_left(12)
+        .margin_right(20)
+        .margin_top(HEADER)
+        .margin_bottom(FOOTER)
+        .y_label_area_size(52)
+        .build_cartesian_2d(0.0..groups.len().max(1) as f64, 0.0..100.0)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .disable_x_axis()
+        .light_line_style(TRANSPARENT)
+        .y_labels(6)
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .y_desc("success %")
+        .label_style((SANS, 14))
+        .axis_desc_style((SANS, 15))
         .draw()?;
+    // The x axis itself, without ticks.
+    let (left, bottom) = chart.backend_coord(&(0.0, 0.0));
+    let (right, _) = chart.backend_coord(&(groups.len() as f64, 0.0));
+    root.draw(&PathElement::new(vec![(left, bottom), (right, bottom)], BLACK))?;
+    for (i, g) in groups.iter().enumerate() {
+        let (x, _) = chart.backend_coord(&(i as f64 + 0.5, 0.0));
+        text_at(root, g, (x, bottom + 6), 15, (HPos::Center, VPos::Top))?;
+    }
+    // The legend: one row, centred.
+    let widths: Vec<i32> = legend
+        .iter()
+        .map(|(name, _)| *name)
+        .chain([CHANCE_NAME])
+        .map(|name| {
+            let (tw, _) = root.estimate_text_size(name, &TextStyle::from((SANS, 14).into_font())).unwrap_or((0, 0));
+            24 + tw as i32
+        })
+        .collect();
+    let gap = 26;
+    let total: i32 = widths.iter().sum::<i32>() + gap * (widths.len() as i32 - 1).max(0);
+    let mut x = (w - total) / 2;
+    let y = 44;
+    for (k, width) in widths.iter().enumerate() {
+        let Some((name, colour)) = legend.get(k) else {
+            // The last entry: the chance line.
+            root.draw(&PathElement::new(vec![(x, y), (x + 7, y)], CHANCE.stroke_width(2)))?;
+            root.draw(&PathElement::new(vec![(x + 10, y), (x + 17, y)], CHANCE.stroke_width(2)))?;
+            text_at(root, CHANCE_NAME, (x + 22, y), 14, (HPos::Left, VPos::Center))?;
+            break;
+        };
+        root.draw(&Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.filled()))?;
+        text_at(root, name, (x + 22, y), 14, (HPos::Left, VPos::Center))?;
+        x += width + gap;
+    }
+    for (k, note) in notes.iter().enumerate() {
+        let y = h - FOOTER as i32 + 34 + 18 * k as i32;
+        text_at(root, note, (16, y), 13, (HPos::Left, VPos::Center))?;
+    }
     Ok(chart)
 }
 
 /// One bar from x to x + width at height `mean`, with its 95% interval (clipped to
-/// 0-100) as a whisker when `half_width` is finite.
+/// 0-100) as a whisker with caps when `half_width` is finite.
 fn bar<DB: DrawingBackend>(
     chart: &mut Bars<'_, DB>,
     x: f64,
@@ -177,50 +304,54 @@ fn bar<DB: DrawingBackend>(
     (mean, half_width): (f64, f64),
     colour: RGBColor,
 ) -> DrawResult<DB> {
+    if !mean.is_finite() {
+        return Ok(());
+    }
     chart.draw_series(std::iter::once(Rectangle::new(
         [(x, 0.0), (x + width, mean)],
         colour.filled(),
     )))?;
     if half_width.is_finite() {
-        let xm = x + width / 2.0;
-        chart.draw_series(std::iter::once(PathElement::new(
-            vec![
-                (xm, (mean - half_width).max(0.0)),
-                (xm, (mean + half_width).min(100.0)),
-            ],
-            BLACK.stroke_width(1),
-        )))?;
+        let (xm, cap) = (x + width / 2.0, width / 4.0);
+        let (lo, hi) = ((mean - half_width).max(0.0), (mean + half_width).min(100.0));
+        let lines = [
+            vec![(xm, lo), (xm, hi)],
+            vec![(xm - cap, lo), (xm + cap, lo)],
+            vec![(xm - cap, hi), (xm + cap, hi)],
+        ];
+        chart.draw_series(
+            lines
+                .into_iter()
+                .map(|l| PathElement::new(l, BLACK.stroke_width(1))),
+        )?;
     }
     Ok(())
 }
 
-/// Text at a point of the chart.
-fn label<DB: DrawingBackend>(
+/// The chance line of setting `s` across group `i`.
+fn chance_line<DB: DrawingBackend>(
     chart: &mut Bars<'_, DB>,
-    text: &str,
-    at: (f64, f64),
-    size: u32,
+    i: usize,
+    s: Setting,
 ) -> DrawResult<DB> {
-    chart.draw_series(std::iter::once(Text::new(
-        text.to_string(),
-        at,
-        ("sans-serif", size).into_font(),
-    )))?;
+    let y = chance_pct(s);
+    let (from, to) = (i as f64 + 0.06, i as f64 + 0.94);
+    chart.draw_series(DashedLineSeries::new(
+        [(from, y), (to, y)],
+        6,
+        4,
+        CHANCE.stroke_width(2),
+    ))?;
     Ok(())
 }
 
-/// A legend entry: a swatch from `x` to `x + width`, `height` tall, at `y`.
-fn swatch<DB: DrawingBackend>(
-    chart: &mut Bars<'_, DB>,
-    (x, y): (f64, f64),
-    (width, height): (f64, f64),
-    colour: RGBColor,
-) -> DrawResult<DB> {
-    chart.draw_series(std::iter::once(Rectangle::new(
-        [(x, y), (x + width, y + height)],
-        colour.filled(),
-    )))?;
-    Ok(())
+/// The notes under a bar chart: what the whiskers and the chance line are.
+fn notes(what: &str) -> [String; 2] {
+    [
+        format!("Bars: mean success {what}; whiskers: 95 % confidence interval of that mean"),
+        "(Student t, cut at 0 and 100 %). Chance: 100 % / the number of objects (2 in A and B, 4 in C and D)."
+            .to_string(),
+    ]
 }
 
 /// Fig. 10: Env (either / both adaptive) against !Env, per setting.
@@ -229,19 +360,45 @@ pub struct Fig10<'a>(pub &'a Analysis);
 impl Picture for Fig10<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let a = self.0;
-        let n = a.settings.len().max(1) as f64;
-        let mut chart = bar_chart(
-            root,
-            "Success %: Env (either / both adaptive) vs !Env",
-            n,
-            122.0,
-            false,
-        )?;
         let colours = [
             RGBColor(38, 139, 210),
             RGBColor(42, 161, 152),
             RGBColor(160, 160, 160),
         ];
+        let legend = [
+            ("Env (LR or CL adaptive)", colours[0]),
+            ("Env (LR and CL adaptive)", colours[1]),
+            ("!Env (neither adaptive)", colours[2]),
+        ];
+        let groups: Vec<String> = a
+            .settings
+            .iter()
+            .map(|s| {
+                format!(
+                    "{}  (paper gain +{:.0})",
+                    s.setting.name(),
+                    s.setting.paper_env_gain()
+                )
+            })
+            .collect();
+        let runs = a
+            .settings
+            .first()
+            .and_then(|s| a.env_both(s.setting))
+            .map_or(String::new(), |(e1, e2)| {
+                format!(
+                    " ({}, {} and {} runs per setting)",
+                    e1.env.n, e2.env.n, e1.not_env.n
+                )
+            });
+        let notes = notes(&format!("over the group's runs{runs}"));
+        let mut chart = bar_chart(
+            root,
+            "Success %: Env against !Env per setting (Fig. 10)",
+            &legend,
+            &groups,
+            &notes,
+        )?;
         for (i, s) in a.settings.iter().enumerate() {
             let base = i as f64;
             let Some((e1, e2)) = a.env_both(s.setting) else {
@@ -249,75 +406,90 @@ impl Picture for Fig10<'_> {
             };
             let bars = [e1.env, e2.env, e1.not_env];
             for (k, est) in bars.iter().enumerate() {
-                if !est.mean.is_finite() {
-                    continue;
-                }
-                let x = base + 0.15 + 0.23 * k as f64;
+                let x = base + 0.15 + 0.24 * k as f64;
                 bar(&mut chart, x, 0.2, (est.mean, est.half_width), colours[k])?;
             }
-            let text = format!(
-                "{}  (paper +{:.0})",
-                s.setting.name(),
-                s.setting.paper_env_gain()
-            );
-            label(&mut chart, &text, (base + 0.2, 106.0), 14)?;
-        }
-        let legend = ["Env (either)", "Env (both)", "!Env"];
-        for (k, name) in legend.iter().enumerate() {
-            // One row above the bars, left to right.
-            let (x, y) = (0.05 + 0.8 * k as f64 * n / 4.0f64.max(n), 114.0);
-            swatch(
-                &mut chart,
-                (x, y),
-                (0.05 * n / 4.0f64.max(n), 4.0),
-                colours[k],
-            )?;
-            label(
-                &mut chart,
-                name,
-                (x + 0.07 * n / 4.0f64.max(n), y + 5.0),
-                13,
-            )?;
+            chance_line(&mut chart, i, s.setting)?;
         }
         Ok(())
+    }
+}
+
+/// One contender's success on one (setting, seed), as `compare` measured it (0..1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Success {
+    pub contender: String,
+    pub setting: Setting,
+    pub success: f64,
+}
+
+impl Success {
+    pub fn of(rows: &[Row]) -> Vec<Success> {
+        rows.iter()
+            .map(|r| Success {
+                contender: r.contender.to_string(),
+                setting: r.setting,
+                success: r.result.success,
+            })
+            .collect()
     }
 }
 
 /// `compare`'s chart: per setting, the paper's mean and the success of the faithful rule
 /// (R6/L6 and R0/L6) and of the improved profile.
 pub struct CompareChart<'a> {
-    pub spec: &'a CompareSpec,
-    pub rows: &'a [Row],
+    pub settings: &'a [Setting],
+    pub scores: &'a [Success],
 }
 
 impl Picture for CompareChart<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let shown = [CONTENDERS[0], CONTENDERS[1], IMPROVED];
-        let n = self.spec.settings.len().max(1) as f64;
-        let mut chart = bar_chart(root, "Success %: paper, faithful, improved", n, 118.0, true)?;
+        let shown = [CONTENDERS[0].name, CONTENDERS[1].name, IMPROVED.name];
         let colours = [
             RGBColor(160, 160, 160),
             RGBColor(38, 139, 210),
             RGBColor(42, 161, 152),
-            RGBColor(220, 50, 47),
+            RGBColor(108, 113, 196),
         ];
-        for (i, &s) in self.spec.settings.iter().enumerate() {
+        let legend = [
+            ("paper (reported mean)", colours[0]),
+            (shown[0], colours[1]),
+            (shown[1], colours[2]),
+            (shown[2], colours[3]),
+        ];
+        let groups: Vec<String> = self.settings.iter().map(|s| s.name().to_string()).collect();
+        let estimate = |name: &str, s: Setting| {
+            let xs: Vec<f64> = self
+                .scores
+                .iter()
+                .filter(|r| r.contender == name && r.setting == s)
+                .map(|r| 100.0 * r.success)
+                .collect();
+            Estimate::of(&xs)
+        };
+        let seeds = self
+            .settings
+            .first()
+            .map_or(0, |&s| estimate(shown[0], s).n);
+        let notes = notes(&format!("over {seeds} seeds (the paper's bar: its reported mean)"));
+        let mut chart = bar_chart(
+            root,
+            "Success %: the paper, the faithful rule and the improved profile",
+            &legend,
+            &groups,
+            &notes,
+        )?;
+        for (i, &s) in self.settings.iter().enumerate() {
             let base = i as f64;
             let mut bars = vec![(s.paper_success(), f64::NAN)];
-            for c in &shown {
-                let e = compare::estimate(self.rows, c.name, s, |r| r.success);
+            for name in shown {
+                let e = estimate(name, s);
                 bars.push((e.mean, e.half_width));
             }
             for (k, &b) in bars.iter().enumerate() {
                 bar(&mut chart, base + 0.1 + 0.2 * k as f64, 0.17, b, colours[k])?;
             }
-            label(&mut chart, s.name(), (base + 0.45, 104.0), 15)?;
-        }
-        let names = ["paper", shown[0].name, shown[1].name, shown[2].name];
-        for (k, name) in names.iter().enumerate() {
-            let x = 0.05 + k as f64 * n / 4.0;
-            swatch(&mut chart, (x, 110.0), (0.04 * n, 4.0), colours[k])?;
-            label(&mut chart, name, (x + 0.05 * n, 115.0), 13)?;
+            chance_line(&mut chart, i, s)?;
         }
         Ok(())
     }
