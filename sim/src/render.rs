@@ -5,7 +5,7 @@
 use crate::output::OutDir;
 use crate::protocol::{run, scenes, Observer, Phase, RunResult, RunSpec, Stage, TestReach};
 use crate::report::plot::{plot_both, DrawResult, Picture};
-use crate::world::{Arm, Kind, Object, Point, TABLE_X, TABLE_Y};
+use crate::world::{object_name, Arm, Kind, Object, Point, TABLE_X, TABLE_Y};
 use alsm::HostNetwork;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -55,11 +55,13 @@ impl Observer for Recorder {
     }
 }
 
-/// Canvas of the scene picture (px); the world's y axis points up, the picture's down.
-const SCENE_SIZE: (u32, u32) = (560, 400);
+/// Canvas of the scene picture (px): the world's 560 x 400 px, then a strip for the
+/// objects' names. The world's y axis points up, the picture's down.
+const SCENE_SIZE: (u32, u32) = (560, 440);
+const WORLD_HEIGHT: i32 = 400;
 
 fn to_px(p: Point) -> (i32, i32) {
-    (p.x.round() as i32, SCENE_SIZE.1 as i32 - p.y.round() as i32)
+    (p.x.round() as i32, WORLD_HEIGHT - p.y.round() as i32)
 }
 
 fn rgb(m: (u8, u8, u8)) -> RGBColor {
@@ -171,10 +173,24 @@ fn draw_scene<DB: DrawingBackend>(
     let Some(r) = rec.reaches.get(chosen) else {
         return Ok(());
     };
-    for (o, v) in objects.iter().zip(&r.visible) {
+    for (i, (o, v)) in objects.iter().zip(&r.visible).enumerate() {
         if v.is_some() {
             draw_object(root, o, true)?;
+            let (x, y) = to_px(o.pos);
+            root.draw(&Text::new(i.to_string(), (x + 12, y - 6), ("sans-serif", 13)))?;
         }
+    }
+    // The key: each object's glyph, number and name, in a row under the world.
+    let key_y = WORLD_HEIGHT + 20;
+    for (i, o) in objects.iter().enumerate() {
+        let x = 20 + 135 * i as i32;
+        let o = Object {
+            pos: Point::new(f64::from(x), f64::from(WORLD_HEIGHT - key_y)),
+            ..*o
+        };
+        draw_object(root, &o, true)?;
+        let name = format!("{i}: {}", object_name(i));
+        root.draw(&Text::new(name, (x + 16, key_y - 8), ("sans-serif", 14)))?;
     }
     let pts: Vec<(i32, i32)> = r.path.iter().map(|&p| to_px(p)).collect();
     root.draw(&PathElement::new(pts, BLACK.stroke_width(2)))?;
@@ -189,12 +205,13 @@ fn draw_scene<DB: DrawingBackend>(
     let font = ("sans-serif", 14).into_font();
     root.draw(&Text::new(
         format!(
-            "Setting {} (R{} L{}), test reach {} to object {}: predicted {} ({})",
+            "Setting {} (R{} L{}), test reach {} to object {} ({}): predicted {} ({})",
             spec.setting.name(),
             spec.lr.index(),
             spec.cl.index(),
             chosen,
             r.reach.object,
+            object_name(r.reach.object),
             r.reach.predicted,
             if r.reach.success { "right" } else { "wrong" }
         ),
@@ -214,7 +231,7 @@ fn draw_scene<DB: DrawingBackend>(
     if spec.setting.random() {
         root.draw(&Text::new(
             "outlines: learning positions",
-            (10, SCENE_SIZE.1 as i32 - 22),
+            (10, WORLD_HEIGHT - 22),
             ("sans-serif", 12).into_font(),
         ))?;
     }
@@ -240,61 +257,64 @@ fn draw_outputs<DB: DrawingBackend>(
     let mut chart = ChartBuilder::on(root)
         .caption(
             format!(
-                "OUT during the test reach to object {} ({})",
+                "OUT during the test reach to object {} ({}), {} at the end",
                 r.reach.object,
-                if r.reach.success {
-                    "right at the end"
-                } else {
-                    "wrong at the end"
-                }
+                object_name(r.reach.object),
+                if r.reach.success { "right" } else { "wrong" }
             ),
             ("sans-serif", 16),
         )
         .margin(12)
-        .x_label_area_size(35)
-        .y_label_area_size(60)
+        // The key goes in the room on the right, off the curves.
+        .margin_right(KEY_WIDTH)
+        .x_label_area_size(40)
+        .y_label_area_size(64)
         .build_cartesian_2d(0.0..steps, (lo - pad)..(hi + pad))?;
     chart
         .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
         .x_desc("ms into the reach")
         .y_desc("OUT")
-        .label_style(("sans-serif", 12))
+        .label_style(("sans-serif", 13))
         .draw()?;
+    let (key_x, mut key_y) = (OUTPUTS_SIZE.0 as i32 - KEY_WIDTH as i32 + 8, 60);
+    let mut key = |name: String, style: ShapeStyle| -> DrawResult<DB> {
+        root.draw(&PathElement::new(vec![(key_x, key_y), (key_x + 18, key_y)], style))?;
+        let at = (key_x + 24, key_y - 7);
+        root.draw(&Text::new(name, at, ("sans-serif", 13)))?;
+        key_y += 22;
+        Ok(())
+    };
     for (i, o) in objects.iter().enumerate() {
         let c = rgb(o.marker);
-        chart
-            .draw_series(LineSeries::new(
-                r.outputs
-                    .iter()
-                    .enumerate()
-                    .map(|(k, v)| (k as f64 + 1.0, v[i] as f64)),
-                c.stroke_width(2),
-            ))?
-            .label(format!("object {i} ({:?})", o.kind))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
+        chart.draw_series(LineSeries::new(
+            r.outputs
+                .iter()
+                .enumerate()
+                .map(|(k, v)| (k as f64 + 1.0, v[i] as f64)),
+            c.stroke_width(2),
+        ))?;
+        key(format!("{i}: {}", object_name(i)), c.stroke_width(2))?;
     }
     if let Some(f) = r.reach.early_fraction {
         let x = f * steps;
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(x, lo - pad), (x, hi + pad)],
-                BLACK.stroke_width(1),
-            )))?
-            .label(format!(
-                "right for good from {:.0}% of the reach",
-                100.0 * f
-            ))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK.stroke_width(1)));
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(x, lo - pad), (x, hi + pad)],
+            BLACK.stroke_width(1),
+        )))?;
+        key(
+            format!("right for good after {:.0} % of it", 100.0 * f),
+            BLACK.stroke_width(1),
+        )?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 12))
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()?;
     Ok(())
 }
+
+/// Canvas of the outputs picture, and the width on its right that holds the key (px).
+const OUTPUTS_SIZE: (u32, u32) = (760, 380);
+const KEY_WIDTH: u32 = 230;
 
 /// Runs `spec`, then draws scene.svg/png and outputs.svg/png for test reach `chosen` (or the
 /// first reach whose prediction became right for good, if None). Returns the run's result and
@@ -332,6 +352,6 @@ pub fn render(
         reach: &rec.reaches[chosen],
         objects: &test,
     };
-    plot_both(out, "outputs", (640, 380), &outputs)?;
+    plot_both(out, "outputs", OUTPUTS_SIZE, &outputs)?;
     Ok((result, chosen))
 }

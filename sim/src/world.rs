@@ -111,6 +111,32 @@ pub const MARKERS: [(u8, u8, u8); 8] = [
     (203, 75, 22),
 ];
 
+/// The marker colours' names, in the order of [`MARKERS`].
+pub const MARKER_NAMES: [&str; 8] = [
+    "red", "blue", "green", "magenta", "ochre", "teal", "violet", "orange",
+];
+
+impl Kind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Mug => "mug",
+            Kind::Star => "star",
+            Kind::Ball => "ball",
+        }
+    }
+}
+
+/// What pictures call object `index` of a scene: its marker colour and its kind ("red mug").
+/// Kinds repeat from the fourth object on (two mugs in C and D); the colours do not, up to
+/// eight objects, so no two objects of a scene share a name.
+pub fn object_name(index: usize) -> String {
+    format!(
+        "{} {}",
+        MARKER_NAMES[index % MARKER_NAMES.len()],
+        KINDS[index % KINDS.len()].name()
+    )
+}
+
 /// One object on the table. Its index in the scene is its input and output channel.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Object {
@@ -379,6 +405,16 @@ pub fn noisy_rest(arm: &Arm, rng: &mut SimRng) -> Joints {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn objects_of_a_scene_have_distinct_names() {
+        let names: Vec<String> = (0..MARKERS.len()).map(object_name).collect();
+        assert_eq!(names[0], "red mug");
+        assert_eq!(names[3], "magenta mug");
+        for (i, a) in names.iter().enumerate() {
+            assert!(names[i + 1..].iter().all(|b| b != a), "{a} is used twice");
+        }
+    }
 
     fn round_trip(arm: &Arm) {
         let mut rng = SimRng::new(3);
