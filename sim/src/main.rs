@@ -442,7 +442,12 @@ fn replot(a: &PlotArgs) -> Result<(), String> {
     let mut out = OutDir::prepare(dir)?;
     let read = report::replot(&a.from, &mut out)?;
     let files = out.commit()?;
-    println!("{} pictures drawn from {} into {}", files.len(), read.join(" and "), dir.display());
+    println!(
+        "{} pictures drawn from {} into {}",
+        files.len(),
+        read.join(" and "),
+        dir.display()
+    );
     Ok(())
 }
 

@@ -177,7 +177,11 @@ fn draw_scene<DB: DrawingBackend>(
         if v.is_some() {
             draw_object(root, o, true)?;
             let (x, y) = to_px(o.pos);
-            root.draw(&Text::new(i.to_string(), (x + 12, y - 6), ("sans-serif", 13)))?;
+            root.draw(&Text::new(
+                i.to_string(),
+                (x + 12, y - 6),
+                ("sans-serif", 13),
+            ))?;
         }
     }
     // The key: each object's glyph, number and name, in a row under the world.
@@ -281,7 +285,10 @@ fn draw_outputs<DB: DrawingBackend>(
         .draw()?;
     let (key_x, mut key_y) = (OUTPUTS_SIZE.0 as i32 - KEY_WIDTH as i32 + 8, 60);
     let mut key = |name: String, style: ShapeStyle| -> DrawResult<DB> {
-        root.draw(&PathElement::new(vec![(key_x, key_y), (key_x + 18, key_y)], style))?;
+        root.draw(&PathElement::new(
+            vec![(key_x, key_y), (key_x + 18, key_y)],
+            style,
+        ))?;
         let at = (key_x + 24, key_y - 7);
         root.draw(&Text::new(name, at, ("sans-serif", 13)))?;
         key_y += 22;

@@ -2,11 +2,11 @@
 //! (the columns are its fields, in order), or a header and rows of text (for columns that
 //! are formatted, such as `num`'s four decimals or an empty cell for "none").
 
+use super::plot::Success;
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::Row;
 use crate::experiments::sweep::Analysis;
 use crate::protocol::{RunResult, Setting};
-use super::plot::Success;
 use crate::table1;
 use crate::trace::{Trace, OP_CLEAR, OP_REWARD, OP_STEPS, OP_TARGET};
 use serde::Serialize;

@@ -13,8 +13,8 @@ use crate::experiments::compare::{CompareSpec, Row};
 use crate::experiments::sweep::{analyse, Analysis, SweepSpec};
 use crate::output::OutDir;
 use crate::protocol::RunResult;
-use crate::trace::{c_header, Trace};
 use crate::protocol::Setting;
+use crate::trace::{c_header, Trace};
 use plot::{plot_both, CompareChart, Fig10, Heatmap, Success, FIG10_SIZE, HEATMAP_SIZE};
 use std::fs;
 use std::path::Path;
@@ -77,7 +77,10 @@ pub fn replot(from: &Path, out: &mut OutDir) -> Result<Vec<&'static str>, String
         done.push("compare.csv");
     }
     if done.is_empty() {
-        return Err(format!("{} has neither runs.csv nor compare.csv", from.display()));
+        return Err(format!(
+            "{} has neither runs.csv nor compare.csv",
+            from.display()
+        ));
     }
     Ok(done)
 }

@@ -4,9 +4,9 @@
 
 use crate::experiments::compare::{Row, CONTENDERS, IMPROVED};
 use crate::experiments::sweep::Analysis;
+use crate::metrics::Estimate;
 use crate::output::OutDir;
 use crate::protocol::Setting;
-use crate::metrics::Estimate;
 use crate::table1;
 use alsm::{ClSetting, LrSetting};
 use plotters::coord::types::RangedCoordf64;
@@ -85,15 +85,26 @@ pub fn chance_pct(s: Setting) -> f64 {
     100.0 / s.n_objects() as f64
 }
 
-/// `text` of `size` px with its anchor (`h`, `v`) at `at`, on the canvas.
+/// Black `text` of `size` px with its anchor (`h`, `v`) at `at`, on the canvas.
 fn text_at<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     text: &str,
     at: (i32, i32),
     size: u32,
+    anchor: (HPos, VPos),
+) -> DrawResult<DB> {
+    coloured_text_at(root, text, at, (size, BLACK), anchor)
+}
+
+/// [`text_at`] in `colour`.
+fn coloured_text_at<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    text: &str,
+    at: (i32, i32),
+    (size, colour): (u32, RGBColor),
     (h, v): (HPos, VPos),
 ) -> DrawResult<DB> {
-    let style = TextStyle::from((SANS, size).into_font()).pos(Pos::new(h, v));
+    let style = (SANS, size).into_font().color(&colour).pos(Pos::new(h, v));
     root.draw(&Text::new(text.to_string(), at, style))
 }
 
@@ -158,13 +169,8 @@ impl Picture for Heatmap<'_> {
                 ))?;
                 if p.is_finite() {
                     let colour = if p > 55.0 { WHITE } else { BLACK };
-                    let style = TextStyle::from((SANS, 14).into_font().color(&colour))
-                        .pos(Pos::new(HPos::Center, VPos::Center));
-                    root.draw(&Text::new(
-                        format!("{p:.0}"),
-                        (x + cw / 2 - 1, y + ch / 2 - 1),
-                        style,
-                    ))?;
+                    let at = (x + cw / 2 - 1, y + ch / 2 - 1);
+                    coloured_text_at(root, &format!("{p:.0}"), at, (14, colour), mid)?;
                 }
             }
         }
@@ -174,7 +180,10 @@ impl Picture for Heatmap<'_> {
         let to_y = |p: f64| bottom - ((bottom - top) as f64 * p / 100.0).round() as i32;
         let steps = 50;
         for k in 0..steps {
-            let (lo, hi) = (100.0 * k as f64 / steps as f64, 100.0 * (k + 1) as f64 / steps as f64);
+            let (lo, hi) = (
+                100.0 * k as f64 / steps as f64,
+                100.0 * (k + 1) as f64 / steps as f64,
+            );
             root.draw(&Rectangle::new(
                 [(bx, to_y(hi)), (bx + 16, to_y(lo))],
                 heat((lo + hi) / 2.0).filled(),
@@ -197,9 +206,8 @@ impl Picture for Heatmap<'_> {
             vec![(bx - 3, y), (bx + 19, y)],
             CHANCE.stroke_width(2),
         ))?;
-        let chance = TextStyle::from((SANS, 12).into_font().color(&CHANCE))
-            .pos(Pos::new(HPos::Left, VPos::Center));
-        root.draw(&Text::new("chance", (bx + 50, y), chance))?;
+        let left = (HPos::Left, VPos::Center);
+        coloured_text_at(root, CHANCE_NAME, (bx + 50, y), (12, CHANCE), left)?;
         text_at(root, "%", (bx + 8, top - 12), 13, mid)?;
         text_at(
             root,
@@ -257,7 +265,10 @@ fn bar_chart<'a, DB: DrawingBackend>(
     // The x axis itself, without ticks.
     let (left, bottom) = chart.backend_coord(&(0.0, 0.0));
     let (right, _) = chart.backend_coord(&(groups.len() as f64, 0.0));
-    root.draw(&PathElement::new(vec![(left, bottom), (right, bottom)], BLACK))?;
+    root.draw(&PathElement::new(
+        vec![(left, bottom), (right, bottom)],
+        BLACK,
+    ))?;
     for (i, g) in groups.iter().enumerate() {
         let (x, _) = chart.backend_coord(&(i as f64 + 0.5, 0.0));
         text_at(root, g, (x, bottom + 6), 15, (HPos::Center, VPos::Top))?;
@@ -268,7 +279,9 @@ fn bar_chart<'a, DB: DrawingBackend>(
         .map(|(name, _)| *name)
         .chain([CHANCE_NAME])
         .map(|name| {
-            let (tw, _) = root.estimate_text_size(name, &TextStyle::from((SANS, 14).into_font())).unwrap_or((0, 0));
+            let (tw, _) = root
+                .estimate_text_size(name, &TextStyle::from((SANS, 14).into_font()))
+                .unwrap_or((0, 0));
             24 + tw as i32
         })
         .collect();
@@ -279,12 +292,27 @@ fn bar_chart<'a, DB: DrawingBackend>(
     for (k, width) in widths.iter().enumerate() {
         let Some((name, colour)) = legend.get(k) else {
             // The last entry: the chance line.
-            root.draw(&PathElement::new(vec![(x, y), (x + 7, y)], CHANCE.stroke_width(2)))?;
-            root.draw(&PathElement::new(vec![(x + 10, y), (x + 17, y)], CHANCE.stroke_width(2)))?;
-            text_at(root, CHANCE_NAME, (x + 22, y), 14, (HPos::Left, VPos::Center))?;
+            root.draw(&PathElement::new(
+                vec![(x, y), (x + 7, y)],
+                CHANCE.stroke_width(2),
+            ))?;
+            root.draw(&PathElement::new(
+                vec![(x + 10, y), (x + 17, y)],
+                CHANCE.stroke_width(2),
+            ))?;
+            text_at(
+                root,
+                CHANCE_NAME,
+                (x + 22, y),
+                14,
+                (HPos::Left, VPos::Center),
+            )?;
             break;
         };
-        root.draw(&Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.filled()))?;
+        root.draw(&Rectangle::new(
+            [(x, y - 6), (x + 16, y + 6)],
+            colour.filled(),
+        ))?;
         text_at(root, name, (x + 22, y), 14, (HPos::Left, VPos::Center))?;
         x += width + gap;
     }
@@ -471,7 +499,9 @@ impl Picture for CompareChart<'_> {
             .settings
             .first()
             .map_or(0, |&s| estimate(shown[0], s).n);
-        let notes = notes(&format!("over {seeds} seeds (the paper's bar: its reported mean)"));
+        let notes = notes(&format!(
+            "over {seeds} seeds (the paper's bar: its reported mean)"
+        ));
         let mut chart = bar_chart(
             root,
             "Success %: the paper, the faithful rule and the improved profile",

@@ -59,7 +59,11 @@ fn layout(text: &str, size: f64) -> Line {
 
 /// Maps a point of a laid-out line to the canvas: the style's anchor at `pos`, then its
 /// rotation about `pos`.
-fn placer<S: BackendTextStyle>(line: &Line, style: &S, pos: BackendCoord) -> impl Fn(Point) -> Point {
+fn placer<S: BackendTextStyle>(
+    line: &Line,
+    style: &S,
+    pos: BackendCoord,
+) -> impl Fn(Point) -> Point {
     let anchor = style.anchor();
     let dx = match anchor.h_pos {
         HPos::Left => 0.0,
@@ -318,5 +322,51 @@ impl<B: DrawingBackend> DrawingBackend for Typeset<'_, B> {
             });
         }
         result
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_font_has_the_figures_characters() {
+        for c in "Setting A: success % per LR × CL (mean 62.2 %) !Env 0123456789".chars() {
+            assert!(FONT.glyph_id(c).0 != 0 || c == ' ', "no glyph for '{c}'");
+        }
+    }
+
+    #[test]
+    fn a_line_is_as_wide_as_its_advances_and_its_outline_fits_the_box() {
+        let line = layout("Hello", 20.0);
+        assert_eq!(line.glyphs.len(), 5);
+        assert!(line.width > 30.0 && line.width < 80.0, "{}", line.width);
+        let style = TextStyle::from(("sans-serif", 20).into_font());
+        let d = outline_path(&line, placer(&line, &style, (100, 50)));
+        let nums: Vec<f32> = d
+            .split(|c: char| c.is_ascii_alphabetic() || c == ' ')
+            .filter_map(|s| s.parse().ok())
+            .collect();
+        for p in nums.chunks(2) {
+            assert!((99.0..=101.0 + line.width).contains(&p[0]), "x {}", p[0]);
+            assert!((50.0..=50.0 + line.height).contains(&p[1]), "y {}", p[1]);
+        }
+        assert_eq!(
+            d.matches('M').count(),
+            7,
+            "H, e and o of two contours each, l, l: {d}"
+        );
+    }
+
+    #[test]
+    fn outlines_replace_text_elements_one_for_one() {
+        let svg = "<svg><text x=\"1\">a</text><rect/><text x=\"2\">b</text></svg>";
+        let paths = ["<path d=\"A\"/>".to_string(), "<path d=\"B\"/>".to_string()];
+        assert_eq!(
+            outline_svg(svg, &paths).unwrap(),
+            "<svg><path d=\"A\"/><rect/><path d=\"B\"/></svg>"
+        );
+        assert!(outline_svg(svg, &paths[..1]).is_err());
+        assert!(outline_svg(svg, &[paths[0].clone(), paths[1].clone(), paths[1].clone()]).is_err());
     }
 }
