@@ -174,6 +174,21 @@ fn the_committed_results_draw_fit_to_publish() {
             assert_bar_chart(name, &svg);
         }
     }
+    // The committed pictures are what this code draws from the committed CSVs.
+    for (dir, name) in [
+        ("", "fig10"),
+        ("", "heatmap_A"),
+        ("", "heatmap_D"),
+        ("improved", "compare"),
+    ] {
+        for ext in ["svg", "png"] {
+            let f = format!("{name}.{ext}");
+            assert!(
+                fs::read(out.join(&f)).unwrap() == fs::read(results().join(dir).join(&f)).unwrap(),
+                "results/{dir}/{f} is stale: redraw it with `alsm-sim plot`"
+            );
+        }
+    }
     let d = read_svg(&out.join("heatmap_D.svg"));
     assert!(d.has("Each cell: mean success over 3 repetitions. Chance (4 objects): 25 %."));
 }
