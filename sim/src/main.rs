@@ -54,6 +54,19 @@ enum Cmd {
     Baselines(BaselinesArgs),
     /// The fixed-point step (the Cortex-M0 build's) against the f32 step on the same runs.
     Fixed(FixedArgs),
+    /// Draw the pictures again from the CSVs of a `reproduce` or `compare` output directory.
+    Plot(PlotArgs),
+}
+
+#[derive(Args)]
+struct PlotArgs {
+    /// Directory holding runs.csv and/or compare.csv.
+    from: PathBuf,
+    /// Output directory for the pictures (default: the one read).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    print: Print,
 }
 
 #[derive(Args, Clone, Copy)]
@@ -568,6 +581,20 @@ fn fixed(a: &FixedArgs) -> Result<(), Failure> {
     a.print.show(&text, serde_json::json!({ "pairs": &pairs }))
 }
 
+fn replot(a: &PlotArgs) -> Result<(), Failure> {
+    let dir = a.out.as_ref().unwrap_or(&a.from);
+    let mut out = OutDir::prepare(dir)?;
+    let read = report::replot(&a.from, &mut out)?;
+    let files = out.commit()?;
+    let text = format!(
+        "{} pictures drawn from {} into {}\n",
+        files.len(),
+        read.join(" and "),
+        dir.display()
+    );
+    a.print.show(&text, serde_json::json!({ "read": read, "files": files }))
+}
+
 fn main_inner(cli: Cli) -> Result<(), Failure> {
     match cli.cmd {
         Cmd::Reproduce(a) => reproduce(&a),
@@ -577,6 +604,7 @@ fn main_inner(cli: Cli) -> Result<(), Failure> {
         Cmd::Compare(a) => compare(&a),
         Cmd::Baselines(a) => baselines(&a),
         Cmd::Fixed(a) => fixed(&a),
+        Cmd::Plot(a) => replot(&a),
     }
 }
 

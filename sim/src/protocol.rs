@@ -31,7 +31,7 @@ use crate::world::{noisy_rest, place_fixed, Arm, Joints, Motion, Movement, Objec
 use alsm::config::{FAN_OUT, INPUT_FAN_OUT};
 use alsm::dense::DenseTables;
 use alsm::{ClSetting, Config, HostNetwork, LrSetting, Network, Reward, Rule};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Paper, Sec. IV: learning lasts about 3 minutes.
 pub const LEARN_SECS: f64 = 180.0;
@@ -57,7 +57,7 @@ pub type SimNetwork<const N: usize> = Network<
 >;
 
 /// The object settings of Sec. IV and Fig. 8.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
 pub enum Setting {
     A,
     B,
@@ -270,13 +270,19 @@ pub trait Observer<Net = HostNetwork> {
 pub struct NoObserver;
 impl<Net> Observer<Net> for NoObserver {}
 
-/// Everything one run measured.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// Everything one run measured (a row of runs.csv, which reads back into it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
     pub setting: Setting,
-    #[serde(serialize_with = "crate::table1::serialize")]
+    #[serde(
+        serialize_with = "crate::table1::serialize",
+        deserialize_with = "crate::table1::deserialize"
+    )]
     pub lr: LrSetting,
-    #[serde(serialize_with = "crate::table1::serialize")]
+    #[serde(
+        serialize_with = "crate::table1::serialize",
+        deserialize_with = "crate::table1::deserialize"
+    )]
     pub cl: ClSetting,
     pub rep: usize,
     pub seed: u64,
