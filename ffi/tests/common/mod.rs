@@ -17,26 +17,29 @@ pub fn root() -> PathBuf {
 /// in a target directory of its own, and returns the library's path. `target/debug/lib*.a`
 /// is not what `cargo test` just built, so the tests never link that (TOOLCHAIN pitfall 4).
 pub fn build_staticlib(target: Option<&str>) -> PathBuf {
+    build_staticlib_profile(target, true)
+}
+
+/// As `build_staticlib`, in the release profile or (`release` false) the debug one.
+pub fn build_staticlib_profile(target: Option<&str>, release: bool) -> PathBuf {
     let target_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("capi");
     let mut cmd = Command::new(env!("CARGO"));
     cmd.current_dir(root())
-        .args([
-            "build",
-            "--quiet",
-            "--release",
-            "--manifest-path",
-            "capi/Cargo.toml",
-        ])
+        .args(["build", "--quiet", "--manifest-path", "capi/Cargo.toml"])
         .arg("--target-dir")
         .arg(&target_dir);
+    if release {
+        cmd.arg("--release");
+    }
     if let Some(t) = target {
         cmd.args(["--target", t]);
     }
     let status = cmd.status().expect("run cargo build for capi/");
     assert!(status.success(), "building libalsm.a failed");
+    let profile = if release { "release" } else { "debug" };
     let dir = match target {
-        Some(t) => target_dir.join(t).join("release"),
-        None => target_dir.join("release"),
+        Some(t) => target_dir.join(t).join(profile),
+        None => target_dir.join(profile),
     };
     let lib = dir.join("libalsm.a");
     assert!(lib.exists(), "{} missing", lib.display());
