@@ -1,0 +1,109 @@
+# Builds libalsm.a with cargo and installs it as a CMake and pkg-config package:
+#
+#   cmake -S . -B build [-DCMAKE_TOOLCHAIN_FILE=cmake/cortex-m4f.cmake]
+#   cmake --build build
+#   cmake --install build --prefix /opt/alsm
+#
+# The library is built for the toolchain's target: the host by default, the Rust target
+# that a file in cmake/ names otherwise (ALSM_RUST_TARGET). An install holds one target's
+# library, so install each target into a prefix of its own. docs/packaging.md has the rest.
+cmake_minimum_required(VERSION 3.16)
+
+# The version is the header's, so the package and alsm_version() cannot disagree.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/include/alsm.h" alsm_version_lines
+     REGEX "^#define ALSM_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(line IN LISTS alsm_version_lines)
+  string(REGEX MATCH "ALSM_VERSION_([A-Z]+) ([0-9]+)" _ "${line}")
+  set(alsm_version_${CMAKE_MATCH_1} "${CMAKE_MATCH_2}")
+endforeach()
+project(alsm
+        VERSION ${alsm_version_MAJOR}.${alsm_version_MINOR}.${alsm_version_PATCH}
+        DESCRIPTION "Adaptive Liquid State Machine: a static C library with no allocation"
+        LANGUAGES C)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(ALSM_RUST_TARGET "" CACHE STRING
+    "Rust target triple of libalsm.a; empty for the host (the cmake/ toolchain files set it)")
+if(CMAKE_CROSSCOMPILING AND ALSM_RUST_TARGET STREQUAL "")
+  message(FATAL_ERROR "Cross-compiling: set ALSM_RUST_TARGET or use a toolchain file from cmake/")
+endif()
+# cargo's own target directory for capi/ by default, so a build here and a plain
+# `cargo build --manifest-path capi/Cargo.toml` share their work.
+if(DEFINED ENV{CARGO_TARGET_DIR})
+  set(alsm_default_target_dir "$ENV{CARGO_TARGET_DIR}")
+else()
+  set(alsm_default_target_dir "${CMAKE_CURRENT_SOURCE_DIR}/capi/target")
+endif()
+set(ALSM_CARGO_TARGET_DIR "${alsm_default_target_dir}" CACHE PATH "cargo --target-dir for capi/")
+find_program(CARGO cargo HINTS "$ENV{CARGO_HOME}/bin" "$ENV{HOME}/.cargo/bin")
+if(NOT CARGO)
+  message(FATAL_ERROR "cargo not found (install Rust with rustup, or set -DCARGO=/path/to/cargo)")
+endif()
+
+if(ALSM_RUST_TARGET STREQUAL "")
+  set(alsm_target_args "")
+  set(alsm_lib "${ALSM_CARGO_TARGET_DIR}/release/libalsm.a")
+else()
+  set(alsm_target_args --target "${ALSM_RUST_TARGET}")
+  set(alsm_lib "${ALSM_CARGO_TARGET_DIR}/${ALSM_RUST_TARGET}/release/libalsm.a")
+endif()
+
+# What a program that links the library needs besides it. A hosted link needs only the C
+# library, which every hosted link has (abort, memcpy; the Rust maths is in the archive),
+# so nothing is added there; a program's own maths still needs -lm. On bare metal the
+# archive carries every function in separate sections and the image should keep only
+# those it calls.
+if(ALSM_RUST_TARGET MATCHES "-none-")
+  set(ALSM_LINK_OPTIONS "-Wl,--gc-sections")
+else()
+  set(ALSM_LINK_OPTIONS "")
+endif()
+string(REPLACE ";" " " ALSM_PC_LIBS_EXTRA "${ALSM_LINK_OPTIONS}")
+if(ALSM_RUST_TARGET STREQUAL "")
+  set(ALSM_TARGET_LABEL "the host")
+else()
+  set(ALSM_TARGET_LABEL "${ALSM_RUST_TARGET}")
+endif()
+
+# cargo decides what is up to date, so it runs on every build.
+add_custom_target(alsm_cargo ALL
+  COMMAND "${CARGO}" build --release --manifest-path "${CMAKE_CURRENT_SOURCE_DIR}/capi/Cargo.toml"
+          ${alsm_target_args} --target-dir "${ALSM_CARGO_TARGET_DIR}"
+  BYPRODUCTS "${alsm_lib}"
+  WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
+  COMMENT "cargo build of libalsm.a for ${ALSM_TARGET_LABEL}"
+  USES_TERMINAL VERBATIM)
+
+# The same target for a project that adds this directory (add_subdirectory, FetchContent).
+add_library(alsm STATIC IMPORTED GLOBAL)
+set_target_properties(alsm PROPERTIES
+  IMPORTED_LOCATION "${alsm_lib}"
+  INTERFACE_INCLUDE_DIRECTORIES "${CMAKE_CURRENT_SOURCE_DIR}/include"
+  INTERFACE_LINK_OPTIONS "${ALSM_LINK_OPTIONS}")
+add_dependencies(alsm alsm_cargo)
+add_library(alsm::alsm ALIAS alsm)
+
+install(FILES include/alsm.h DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+install(FILES "${alsm_lib}" DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+
+set(alsm_cmake_dir "${CMAKE_INSTALL_LIBDIR}/cmake/alsm")
+configure_package_config_file(cmake/alsmConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/alsmConfig.cmake"
+  INSTALL_DESTINATION "${alsm_cmake_dir}"
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_LIBDIR)
+# 0.x: a new minor version may change the API, so only the same minor version matches.
+# The pointer-size check this file also makes keeps a host package from a firmware build.
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/alsmConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/alsmConfig.cmake"
+              "${CMAKE_CURRENT_BINARY_DIR}/alsmConfigVersion.cmake"
+        DESTINATION "${alsm_cmake_dir}")
+
+# The .pc file finds the prefix from its own place (pkg-config's pcfiledir), so it stays
+# right under `cmake --install --prefix` and when the tree is moved.
+file(RELATIVE_PATH ALSM_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+string(REGEX REPLACE "/$" "" ALSM_PC_TO_PREFIX "${ALSM_PC_TO_PREFIX}")
+configure_file(cmake/alsm.pc.in "${CMAKE_CURRENT_BINARY_DIR}/alsm.pc" @ONLY)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/alsm.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")

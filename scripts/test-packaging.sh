@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# The C packages: CMake builds libalsm.a through cargo and installs it; a separate project
+# finds it with find_package(alsm) and runs on the host; a program builds with
+# `pkg-config --cflags --libs alsm` and runs; the same consumer builds for the Cortex-M4F and
+# the Cortex-M0 with the toolchain files in cmake/. Everything goes to a temporary directory
+# except cargo's work, which stays in capi/target (shared with a plain cargo build).
+#
+# Needs cmake, pkg-config (installed here if missing, on Debian), cargo with the
+# thumbv7em-none-eabihf and thumbv6m-none-eabi targets, a host cc and arm-none-eabi-gcc
+# (scripts/setup.sh installs those).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+
+as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
+missing=()
+command -v cmake >/dev/null || missing+=(cmake)
+command -v pkg-config >/dev/null || missing+=(pkg-config)
+if [ ${#missing[@]} -gt 0 ]; then
+  as_root apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+step() { echo "== $*"; }
+quiet() { "$@" >"$tmp/log" 2>&1 || { cat "$tmp/log"; echo "FAILED: $*"; exit 1; }; }
+
+# Configures, builds and installs the library into $tmp/<name>; extra arguments go to
+# the configure step (a toolchain file).
+install_alsm() {
+  local name=$1
+  shift
+  quiet cmake -S "$root" -B "$tmp/build-$name" -DCMAKE_BUILD_TYPE=Release "$@"
+  quiet cmake --build "$tmp/build-$name"
+  quiet cmake --install "$tmp/build-$name" --prefix "$tmp/$name"
+  for f in include/alsm.h lib/libalsm.a lib/cmake/alsm/alsmConfig.cmake \
+           lib/cmake/alsm/alsmConfigVersion.cmake lib/pkgconfig/alsm.pc; do
+    [ -f "$tmp/$name/$f" ] || { echo "FAILED: $name install lacks $f"; exit 1; }
+  done
+}
+
+# Configures and builds c_examples/cmake against the package in $tmp/<name>.
+build_consumer() {
+  local name=$1
+  shift
+  quiet cmake -S "$root/c_examples/cmake" -B "$tmp/consumer-$name" \
+    -DCMAKE_PREFIX_PATH="$tmp/$name" "$@"
+  quiet cmake --build "$tmp/consumer-$name"
+}
+
+# The last line of learn_two_objects is "correct <c> of 20"; chance is 10.
+check_learned() {
+  local out=$1 correct
+  correct=$(awk '/^correct /{print $2}' <<<"$out")
+  if [ -z "$correct" ] || [ "$correct" -lt 18 ]; then
+    echo "$out"
+    echo "FAILED: the consumer predicted ${correct:-nothing} of 20"
+    exit 1
+  fi
+}
+
+step "host: cmake build + install"
+install_alsm host
+step "host: find_package(alsm) consumer, built and run"
+build_consumer host
+out=$("$tmp/consumer-host/learn_two_objects")
+check_learned "$out"
+echo "$out" | tail -1
+
+step "host: a program built with pkg-config --cflags --libs alsm, run"
+export PKG_CONFIG_PATH="$tmp/host/lib/pkgconfig"
+header_version=$(awk '/#define ALSM_VERSION_(MAJOR|MINOR|PATCH) /{printf "%s%s", sep, $3; sep="."}' include/alsm.h)
+[ "$(pkg-config --modversion alsm)" = "$header_version" ] \
+  || { echo "FAILED: alsm.pc version $(pkg-config --modversion alsm), header $header_version"; exit 1; }
+# shellcheck disable=SC2046 # pkg-config's output is meant to be split into arguments
+cc -std=c99 -Wall -Wextra -Wpedantic -Werror c_examples/host/bad_inputs.c \
+  $(pkg-config --cflags --libs alsm) -o "$tmp/bad_inputs"
+quiet "$tmp/bad_inputs"
+unset PKG_CONFIG_PATH
+
+# Each Cortex-M package, then the consumer for that core (built, not run: it links newlib's
+# stubs rather than a board's startup code). The host consumer must refuse an M4F package.
+for core in cortex-m4f cortex-m0; do
+  step "$core: cmake build + install, consumer built with the toolchain file"
+  install_alsm "$core" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/$core.cmake"
+  build_consumer "$core" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/$core.cmake"
+  image="$tmp/consumer-$core/learn_two_objects"
+  # (grep reads whole outputs here: with pipefail, grep -q in a pipe can fail the writer)
+  grep -q 'Machine: *ARM' <<<"$(arm-none-eabi-readelf -h "$image")" \
+    || { echo "FAILED: $image is not an ARM image"; exit 1; }
+  grep -q ' alsm_step$' <<<"$(arm-none-eabi-readelf -sW "$image")" \
+    || { echo "FAILED: $image does not contain alsm_step"; exit 1; }
+done
+step "host consumer refuses the Cortex-M4F package"
+if cmake -S c_examples/cmake -B "$tmp/consumer-mismatch" -DCMAKE_PREFIX_PATH="$tmp/cortex-m4f" \
+  >"$tmp/log" 2>&1; then
+  echo "FAILED: a host build accepted the Cortex-M4F package"
+  exit 1
+fi
+grep -q '(32bit)' "$tmp/log" || { cat "$tmp/log"; exit 1; }
+echo "packaging: all checks passed"
