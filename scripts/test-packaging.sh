@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The C packages: CMake builds libalsm.a through cargo and installs it; a separate project
-# finds it with find_package(alsm) and runs on the host; a program builds with
+# finds it with find_package(alsm) and runs on the host, and so does one that adds the
+# source tree with add_subdirectory; a program builds with
 # `pkg-config --cflags --libs alsm` and runs; the same consumer builds for the Cortex-M4F and
 # the Cortex-M0 with the toolchain files in cmake/. Everything goes to a temporary directory
 # except cargo's work, which stays in capi/target (shared with a plain cargo build).
@@ -67,6 +68,19 @@ build_consumer host
 out=$("$tmp/consumer-host/learn_two_objects")
 check_learned "$out"
 echo "$out" | tail -1
+
+step "host: a project that adds the source tree with add_subdirectory, built and run"
+mkdir -p "$tmp/subdir"
+cat >"$tmp/subdir/CMakeLists.txt" <<CMAKE
+cmake_minimum_required(VERSION 3.16)
+project(alsm_subdir LANGUAGES C)
+add_subdirectory("$root" alsm)
+add_executable(learn_two_objects "$root/c_examples/host/learn_two_objects.c")
+target_link_libraries(learn_two_objects PRIVATE alsm::alsm)
+CMAKE
+quiet cmake -S "$tmp/subdir" -B "$tmp/subdir/build"
+quiet cmake --build "$tmp/subdir/build"
+check_learned "$("$tmp/subdir/build/learn_two_objects")"
 
 step "host: a program built with pkg-config --cflags --libs alsm, run"
 export PKG_CONFIG_PATH="$tmp/host/lib/pkgconfig"
