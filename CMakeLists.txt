@@ -51,10 +51,10 @@ else()
 endif()
 
 # What a program that links the library needs besides it. A hosted link needs only the C
-# library, which every hosted link has (abort, memcpy; the Rust maths is in the archive),
-# so nothing is added there; a program's own maths still needs -lm. On bare metal the
-# archive carries every function in separate sections and the image should keep only
-# those it calls.
+# library, which every hosted link has (abort and the mem* functions; the Rust maths is in
+# the archive), so nothing is added there; a program's own maths still needs -lm. On bare
+# metal the archive carries every function in a section of its own and the image should
+# keep only those it calls.
 if(ALSM_RUST_TARGET MATCHES "-none-")
   set(ALSM_LINK_OPTIONS "-Wl,--gc-sections")
 else()
