@@ -95,6 +95,7 @@ unset PKG_CONFIG_PATH
 
 # Each Cortex-M package, then the consumer for that core (built, not run: it links newlib's
 # stubs rather than a board's startup code). The host consumer must refuse an M4F package.
+declare -A core_arch=([cortex-m4f]=v7E-M [cortex-m0]=v6S-M)
 for core in cortex-m4f cortex-m0; do
   step "$core: cmake build + install, consumer built with the toolchain file"
   install_alsm "$core" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/$core.cmake"
@@ -105,6 +106,9 @@ for core in cortex-m4f cortex-m0; do
     || { echo "FAILED: $image is not an ARM image"; exit 1; }
   grep -q ' alsm_step$' <<<"$(arm-none-eabi-readelf -sW "$image")" \
     || { echo "FAILED: $image does not contain alsm_step"; exit 1; }
+  # The toolchain file's core flags reached the compiler (the architecture gcc recorded).
+  grep -q "Tag_CPU_arch: ${core_arch[$core]}\$" <<<"$(arm-none-eabi-readelf -A "$image")" \
+    || { echo "FAILED: $image is not built for ${core_arch[$core]}"; exit 1; }
 done
 step "host consumer refuses the Cortex-M4F package"
 if cmake -S c_examples/cmake -B "$tmp/consumer-mismatch" -DCMAKE_PREFIX_PATH="$tmp/cortex-m4f" \
