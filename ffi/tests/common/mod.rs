@@ -82,8 +82,8 @@ pub fn compile_c(sources: &[&Path], lib: &Path, out: &Path, extra: &[&str]) {
         .args(extra)
         .args(sources)
         .arg(lib)
-        // --gc-sections drops the unused unwinding glue a no_std staticlib carries
-        // (TOOLCHAIN pitfall 3); libm serves the C examples' own maths.
+        // --gc-sections drops what the programs do not call (tests/plain_link.rs links
+        // without it); libm serves the C examples' own maths.
         .args(["-Wl,--gc-sections", "-lm", "-o"])
         .arg(out);
     let output = cmd.output().expect("run the C compiler");
