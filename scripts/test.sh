@@ -24,6 +24,9 @@ for target in thumbv7em-none-eabihf thumbv6m-none-eabi; do
   cargo build --release --manifest-path capi/Cargo.toml --target "$target"
 done
 
+echo "== the C packages: CMake, pkg-config, the Cortex-M toolchain files"
+bash scripts/test-packaging.sh
+
 echo "== the work per step: instructions under callgrind against bench/icount.baseline"
 bash bench/icount.sh
 
