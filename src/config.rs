@@ -122,6 +122,41 @@ pub struct Config {
     pub rule: Rule,
 }
 
+/// The names of [`Config`]'s real-valued parameters (each the field's), for the tools that
+/// set them one at a time by name: experiment files, language bindings.
+pub const PARAMETERS: [&str; 7] = [
+    "eta",
+    "charge_unit",
+    "inhibitory_ratio",
+    "spectral_radius",
+    "recurrent_gain",
+    "input_gain",
+    "readout_init",
+];
+
+impl Config {
+    /// The real-valued parameter called `name`, one of [`PARAMETERS`]; None for any other
+    /// name.
+    pub fn parameter_mut(&mut self, name: &str) -> Option<&mut f32> {
+        Some(match name {
+            "eta" => &mut self.eta,
+            "charge_unit" => &mut self.charge_unit,
+            "inhibitory_ratio" => &mut self.inhibitory_ratio,
+            "spectral_radius" => &mut self.spectral_radius,
+            "recurrent_gain" => &mut self.recurrent_gain,
+            "input_gain" => &mut self.input_gain,
+            "readout_init" => &mut self.readout_init,
+            _ => return None,
+        })
+    }
+
+    /// The value of the parameter called `name` (see [`parameter_mut`](Self::parameter_mut)).
+    pub fn parameter(&self, name: &str) -> Option<f32> {
+        let mut copy = *self;
+        copy.parameter_mut(name).map(|v| *v)
+    }
+}
+
 impl Default for Config {
     fn default() -> Self {
         Config {
@@ -183,5 +218,28 @@ impl Config {
         let share = r / (1.0 + r);
         let count = libm::roundf(share * n as f32);
         (count as usize).min(n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_parameter_name_is_its_own_field() {
+        // Setting one parameter changes the configuration and no other parameter.
+        for name in PARAMETERS {
+            let mut c = Config::default();
+            *c.parameter_mut(name).unwrap() = 123.0;
+            assert_ne!(c, Config::default(), "{name}");
+            for other in PARAMETERS.iter().filter(|&&o| o != name) {
+                assert_eq!(c.parameter(other), Config::default().parameter(other));
+            }
+        }
+        let mut c = Config::default();
+        *c.parameter_mut("input_gain").unwrap() = 7.0;
+        assert_eq!((c.input_gain, c.parameter("input_gain")), (7.0, Some(7.0)));
+        assert_eq!(c.parameter("neurons"), None);
+        assert!(c.parameter_mut("Eta").is_none());
     }
 }

@@ -265,16 +265,12 @@ struct RenderArgs {
     reach: Option<usize>,
 }
 
+/// What compare, baselines and fixed take beside their seeds: the settings, the workers,
+/// the durations and how to print.
 #[derive(Args)]
-struct CompareArgs {
-    /// Sweep seeds to run, comma-separated (validation: 101-106; fresh: 201-206).
-    #[arg(long, default_value = "201,202,203,204,205,206", value_parser = parse_seeds)]
-    seeds: SeedList,
+struct Batch {
     #[command(flatten)]
     settings: Settings,
-    /// Output directory.
-    #[arg(long, default_value = "results/improved")]
-    out: PathBuf,
     #[command(flatten)]
     workers: Workers,
     #[command(flatten)]
@@ -284,9 +280,19 @@ struct CompareArgs {
 }
 
 #[derive(Args)]
-struct BaselinesArgs {
+struct CompareArgs {
+    /// Sweep seeds to run, comma-separated (validation: 101-106; fresh: 201-206).
+    #[arg(long, default_value = "201,202,203,204,205,206", value_parser = parse_seeds)]
+    seeds: SeedList,
+    /// Output directory.
+    #[arg(long, default_value = "results/improved")]
+    out: PathBuf,
     #[command(flatten)]
-    settings: Settings,
+    batch: Batch,
+}
+
+#[derive(Args)]
+struct BaselinesArgs {
     /// The `run --seed` values, comma-separated (a range a-b is accepted too).
     #[arg(long, default_value = "201,202,203", value_parser = parse_seeds)]
     seeds: SeedList,
@@ -297,11 +303,7 @@ struct BaselinesArgs {
     #[arg(long)]
     tune: bool,
     #[command(flatten)]
-    workers: Workers,
-    #[command(flatten)]
-    durations: Durations,
-    #[command(flatten)]
-    print: Print,
+    batch: Batch,
 }
 
 #[derive(Args)]
@@ -309,17 +311,11 @@ struct FixedArgs {
     /// Sweep seeds, comma-separated or a range a-b.
     #[arg(long, default_value = "201-206", value_parser = parse_seeds)]
     seeds: SeedList,
-    #[command(flatten)]
-    settings: Settings,
     /// paper: R6/L6 and the paper's rule; improved: R0/L6 and the improved rule options.
     #[arg(long, value_enum, default_value_t = Profile::Paper)]
     profile: Profile,
     #[command(flatten)]
-    workers: Workers,
-    #[command(flatten)]
-    durations: Durations,
-    #[command(flatten)]
-    print: Print,
+    batch: Batch,
 }
 
 #[derive(Clone, Debug)]
@@ -517,11 +513,11 @@ fn render_one(a: &RenderArgs) -> Result<(), Failure> {
 fn compare(a: &CompareArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
     let spec = CompareSpec {
-        settings: a.settings.settings.0.clone(),
+        settings: a.batch.settings.settings.0.clone(),
         seeds: a.seeds.0.clone(),
-        steps: a.durations.steps(),
+        steps: a.batch.durations.steps(),
     };
-    let runner = a.workers.runner()?;
+    let runner = a.batch.workers.runner()?;
     let start = Instant::now();
     let rows = execute(&spec, &runner)?;
     let tables = report::write_compare(&mut out, &spec, &rows)?;
@@ -534,17 +530,17 @@ fn compare(a: &CompareArgs) -> Result<(), Failure> {
         a.out.display()
     );
     let value = serde_json::json!({ "rows": &rows, "files": &files });
-    a.print.show(&text, value)
+    a.batch.print.show(&text, value)
 }
 
 fn baselines(a: &BaselinesArgs) -> Result<(), Failure> {
     let out = a.out.as_deref().map(OutDir::prepare).transpose()?;
     let spec = Baselines {
-        settings: a.settings.settings.0.clone(),
+        settings: a.batch.settings.settings.0.clone(),
         seeds: a.seeds.0.clone(),
-        steps: a.durations.steps(),
+        steps: a.batch.durations.steps(),
     };
-    let runner = a.workers.runner()?;
+    let runner = a.batch.workers.runner()?;
     if a.tune {
         let rows: Vec<_> = execute(&Tuning(spec), &runner)?.concat();
         let mut files = Vec::new();
@@ -553,7 +549,7 @@ fn baselines(a: &BaselinesArgs) -> Result<(), Failure> {
             files = out.commit()?;
         }
         let value = serde_json::json!({ "tuning": &rows, "files": &files });
-        return a.print.show(&terminal::tuning_text(&rows), value);
+        return a.batch.print.show(&terminal::tuning_text(&rows), value);
     }
     let scores: Vec<_> = execute(&spec, &runner)?.concat();
     let mut text = terminal::baselines_table(&scores);
@@ -564,21 +560,23 @@ fn baselines(a: &BaselinesArgs) -> Result<(), Failure> {
         text += &format!("{} file(s) written\n", files.len());
     }
     let value = serde_json::json!({ "scores": &scores, "files": &files });
-    a.print.show(&text, value)
+    a.batch.print.show(&text, value)
 }
 
 fn fixed(a: &FixedArgs) -> Result<(), Failure> {
     let spec = FixedSpec {
-        settings: a.settings.settings.0.clone(),
+        settings: a.batch.settings.settings.0.clone(),
         seeds: a.seeds.0.clone(),
         model: a.profile.model(),
-        steps: a.durations.steps(),
+        steps: a.batch.durations.steps(),
     };
-    let pairs = execute(&spec, &a.workers.runner()?)?;
+    let pairs = execute(&spec, &a.batch.workers.runner()?)?;
     let untested = pairs.iter().filter(|p| p.f32_reaches == 0).count();
     warn_untested(untested, pairs.len());
     let text = markdown::fixed_table(&spec.settings, &pairs);
-    a.print.show(&text, serde_json::json!({ "pairs": &pairs }))
+    a.batch
+        .print
+        .show(&text, serde_json::json!({ "pairs": &pairs }))
 }
 
 fn replot(a: &PlotArgs) -> Result<(), Failure> {
@@ -592,7 +590,8 @@ fn replot(a: &PlotArgs) -> Result<(), Failure> {
         read.join(" and "),
         dir.display()
     );
-    a.print.show(&text, serde_json::json!({ "read": read, "files": files }))
+    a.print
+        .show(&text, serde_json::json!({ "read": read, "files": files }))
 }
 
 fn main_inner(cli: Cli) -> Result<(), Failure> {

@@ -15,11 +15,10 @@
 
 use crate::vision::MAX_OBJECTS;
 use crate::world::{Arm, Motion, Point, World};
-use alsm::config::{
-    CHARGE_UNIT, ETA, INHIBITORY_RATIO, INPUT_GAIN, READOUT_INIT, RECURRENT_GAIN, SPECTRAL_RADIUS,
-};
+use alsm::config::PARAMETERS;
 use alsm::Config;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -28,52 +27,77 @@ use std::path::Path;
 pub const SIZES: [usize; 4] = [50, 150, 300, 1000];
 
 /// The network's values that the command line does not set; the `[network]` table of an
-/// experiment file, whose absent keys keep [`NetParams::DEFAULT`].
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+/// experiment file. Absent keys keep [`NetParams::DEFAULT`]: 150 neurons and the core's own
+/// values, which the provenance shows in force.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(try_from = "BTreeMap<String, f64>")]
 pub struct NetParams {
     /// Reservoir neurons, one of [`SIZES`].
     pub neurons: usize,
-    pub eta: f32,
-    pub charge_unit: f32,
-    pub inhibitory_ratio: f32,
-    pub spectral_radius: f32,
-    pub recurrent_gain: f32,
-    pub input_gain: f32,
-    pub readout_init: f32,
+    /// The values given for the core's real-valued parameters, in the order of their names in
+    /// [`PARAMETERS`]; None keeps the core's.
+    pub values: [Option<f32>; PARAMETERS.len()],
 }
 
 impl NetParams {
     /// The paper's 150 neurons and the core's defaults (`alsm::config`).
     pub const DEFAULT: NetParams = NetParams {
         neurons: 150,
-        eta: ETA,
-        charge_unit: CHARGE_UNIT,
-        inhibitory_ratio: INHIBITORY_RATIO,
-        spectral_radius: SPECTRAL_RADIUS,
-        recurrent_gain: RECURRENT_GAIN,
-        input_gain: INPUT_GAIN,
-        readout_init: READOUT_INIT,
+        values: [None; PARAMETERS.len()],
     };
 
-    /// `base` with these values in place of its own.
-    pub fn apply(&self, base: Config) -> Config {
-        Config {
-            eta: self.eta,
-            charge_unit: self.charge_unit,
-            inhibitory_ratio: self.inhibitory_ratio,
-            spectral_radius: self.spectral_radius,
-            recurrent_gain: self.recurrent_gain,
-            input_gain: self.input_gain,
-            readout_init: self.readout_init,
-            ..base
+    /// `base` with the values given in place of its own.
+    pub fn apply(&self, mut base: Config) -> Config {
+        for (name, value) in PARAMETERS.iter().zip(self.values) {
+            if let (Some(slot), Some(v)) = (base.parameter_mut(name), value) {
+                *slot = v;
+            }
         }
+        base
     }
 }
 
 impl Default for NetParams {
     fn default() -> Self {
         NetParams::DEFAULT
+    }
+}
+
+/// A `[network]` table: `neurons` and any of [`PARAMETERS`], nothing else.
+impl TryFrom<BTreeMap<String, f64>> for NetParams {
+    type Error = String;
+
+    fn try_from(table: BTreeMap<String, f64>) -> Result<Self, String> {
+        let mut p = NetParams::DEFAULT;
+        for (key, v) in table {
+            if key == "neurons" {
+                let whole = v.fract() == 0.0 && (0.0..=usize::MAX as f64).contains(&v);
+                need(whole, &format!("network.neurons = {v}"), "a whole number")?;
+                p.neurons = v as usize;
+            } else if let Some(i) = PARAMETERS.iter().position(|n| *n == key) {
+                p.values[i] = Some(v as f32);
+            } else {
+                return Err(format!(
+                    "unknown field `{key}`, expected `neurons` or one of {}",
+                    PARAMETERS.map(|n| format!("`{n}`")).join(", ")
+                ));
+            }
+        }
+        Ok(p)
+    }
+}
+
+/// Written with every value in force: the ones given and the core's for the rest.
+impl Serialize for NetParams {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let in_force = self.apply(Config::default());
+        let mut map = s.serialize_map(Some(1 + PARAMETERS.len()))?;
+        map.serialize_entry("neurons", &self.neurons)?;
+        for name in PARAMETERS {
+            map.serialize_entry(name, &in_force.parameter(name))?;
+        }
+        map.end()
     }
 }
 
@@ -226,23 +250,14 @@ pub fn check_network(p: &NetParams) -> Result<(), String> {
         &format!("network.neurons = {}", p.neurons),
         "one of the sizes alsm-sim is built with: 50, 150, 300 or 1000",
     )?;
-    type Slot = fn(&mut NetParams) -> &mut f32;
-    let keys: [(&str, Slot); 7] = [
-        ("eta", |p| &mut p.eta),
-        ("charge_unit", |p| &mut p.charge_unit),
-        ("inhibitory_ratio", |p| &mut p.inhibitory_ratio),
-        ("spectral_radius", |p| &mut p.spectral_radius),
-        ("recurrent_gain", |p| &mut p.recurrent_gain),
-        ("input_gain", |p| &mut p.input_gain),
-        ("readout_init", |p| &mut p.readout_init),
-    ];
-    for (name, slot) in keys {
-        let v = *slot(&mut p.clone());
-        let mut alone = NetParams::DEFAULT;
-        *slot(&mut alone) = v;
-        let valid = alone.apply(Config::default()).validate(MAX_OBJECTS).is_ok();
+    for (name, v) in PARAMETERS.iter().zip(p.values) {
+        let Some(v) = v else { continue };
+        let mut alone = Config::default();
+        if let Some(slot) = alone.parameter_mut(name) {
+            *slot = v;
+        }
         need(
-            valid,
+            alone.validate(MAX_OBJECTS).is_ok(),
             &format!("network.{name} = {v}"),
             "within the range alsm::Config::validate accepts (see alsm::config)",
         )?;
@@ -420,8 +435,9 @@ mod tests {
         )
         .unwrap();
         assert_eq!(s.network.neurons, 300);
-        assert_eq!(s.network.eta, 0.02);
-        assert_eq!(s.network.charge_unit, CHARGE_UNIT);
+        let given = s.network.apply(Config::default());
+        assert_eq!(given.eta, 0.02);
+        assert_eq!(given.charge_unit, alsm::config::CHARGE_UNIT);
         assert_eq!(s.world.robot.shoulder.0, Arm::robot().shoulder.0);
         assert_eq!(s.world.robot.shoulder.1, 80.0 * PI / 180.0);
         assert_eq!(s.world.robot.elbow, Arm::robot().elbow);

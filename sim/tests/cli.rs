@@ -3,20 +3,14 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_alsm-sim"))
-}
+mod support;
+use support::bin;
 
 /// A fresh, empty scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli")
-        .join(name);
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
+    support::scratch("cli", name)
 }
 
 fn sweep(out: &Path, threads: u32) -> Output {
@@ -247,18 +241,7 @@ fn run_json_trace_and_render() {
 
     let t = d.join("trace");
     let o = bin()
-        .args([
-            "trace",
-            "--setting",
-            "A",
-            "--seed",
-            "1",
-            "--learn-secs",
-            "2",
-            "--test-secs",
-            "2",
-            "--out",
-        ])
+        .args("trace --setting A --seed 1 --learn-secs 2 --test-secs 2 --out".split(' '))
         .arg(&t)
         .output()
         .unwrap();
@@ -272,18 +255,7 @@ fn run_json_trace_and_render() {
 
     let r = d.join("render");
     let o = bin()
-        .args([
-            "render",
-            "--setting",
-            "D",
-            "--seed",
-            "1",
-            "--learn-secs",
-            "3",
-            "--test-secs",
-            "4",
-            "--out",
-        ])
+        .args("render --setting D --seed 1 --learn-secs 3 --test-secs 4 --out".split(' '))
         .arg(&r)
         .output()
         .unwrap();
@@ -302,15 +274,7 @@ fn no_arguments_list_the_commands() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("Usage: alsm-sim <COMMAND>"), "{err}");
-    for cmd in [
-        "reproduce",
-        "run",
-        "trace",
-        "render",
-        "compare",
-        "baselines",
-        "fixed",
-    ] {
+    for cmd in "reproduce run trace render compare baselines fixed plot".split(' ') {
         assert!(
             err.lines().any(|l| l.trim_start().starts_with(cmd)),
             "{cmd} missing from {err}"
