@@ -13,7 +13,7 @@ use alsm_sim::protocol::{run_any, RunResult, RunSpec, Setting, LEARN_SECS, TEST_
 use alsm_sim::report::{self, markdown, terminal};
 use alsm_sim::runner::Runner;
 use alsm_sim::setup::ExperimentFile;
-use alsm_sim::spec::{Coords, Profile, Steps};
+use alsm_sim::spec::{single_run, valid_secs, Profile, Steps, MAX_SECS};
 use alsm_sim::{render, table1, trace};
 use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
@@ -21,9 +21,6 @@ use std::io::{ErrorKind, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
-
-/// Longest phase accepted (s): one hour keeps the step counts far inside u32.
-const MAX_SECS: f64 = 3600.0;
 
 #[derive(Parser)]
 #[command(
@@ -203,11 +200,14 @@ impl One {
         let model = self
             .profile
             .model_with(self.lr, self.cl, self.rule.map(Rule));
-        let at = Coords::of_model(self.seed, self.setting, &model, self.rep as usize);
-        RunSpec {
-            network_seed: self.network_seed,
-            ..at.spec(&model, self.durations.steps())
-        }
+        single_run(
+            self.seed,
+            self.setting,
+            &model,
+            self.rep as usize,
+            self.network_seed,
+            self.durations.steps(),
+        )
     }
 }
 
@@ -367,7 +367,7 @@ fn parse_secs(s: &str) -> Result<f64, String> {
     let x: f64 = s
         .parse()
         .map_err(|_| format!("'{s}' is not a number of seconds"))?;
-    if x.is_finite() && x > 0.0 && x <= MAX_SECS {
+    if valid_secs(x) {
         Ok(x)
     } else {
         Err(format!("{s}: expected seconds in (0, {MAX_SECS}]"))

@@ -17,6 +17,15 @@ use crate::rng::run_seed;
 use crate::setup::Setup;
 use alsm::{ClSetting, LrSetting, Rule};
 
+/// Longest phase a run accepts (s): one hour keeps the step counts far inside u32.
+pub const MAX_SECS: f64 = 3600.0;
+
+/// Whether `secs` is a duration a run accepts for its learning or testing phase:
+/// finite, positive and at most [`MAX_SECS`].
+pub fn valid_secs(secs: f64) -> bool {
+    secs.is_finite() && secs > 0.0 && secs <= MAX_SECS
+}
+
 /// How long a run learns and tests, in 1 ms steps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Steps {
@@ -93,6 +102,23 @@ impl Profile {
             cl: cl.unwrap_or(m.cl),
             rule: rule.unwrap_or(m.rule),
         }
+    }
+}
+
+/// The run that `alsm-sim run` (and `trace`, `render`, and the Python package's
+/// `alsm.sim.run`) makes of its arguments: `model` at its own cell of sweep `seed`,
+/// repetition `rep`, with the network's seed given or derived from the run's.
+pub fn single_run(
+    seed: u64,
+    setting: Setting,
+    model: &Model,
+    rep: usize,
+    network_seed: Option<u64>,
+    steps: Steps,
+) -> RunSpec {
+    RunSpec {
+        network_seed,
+        ..Coords::of_model(seed, setting, model, rep).spec(model, steps)
     }
 }
 
