@@ -10,7 +10,7 @@ use crate::{profile, refused, table1_setting};
 use alsm::persist::{stored_arithmetic, ARITHMETIC_FIXED};
 use alsm::{Config, DefaultFixedNetwork, HostNetwork, Learner, Reward};
 use numpy::ndarray::Array1;
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
@@ -131,7 +131,8 @@ fn reward_name(kind: Reward) -> &'static str {
 
 /// The STO values of `sto` as rows of `n`, checked whole before any step: `ndim` 1 for one
 /// step, 2 for `(T, n)`; every value finite. Copied in logical order, so any memory layout
-/// (a transposed or sliced array) gives the same rows.
+/// (a transposed or sliced array) gives the same rows. The arrays come in with any number
+/// of dimensions, so that a wrong shape is a ValueError like any other bad input.
 fn sto_rows(sto: numpy::ndarray::ArrayViewD<'_, f32>, n: usize, ndim: usize) -> PyResult<Vec<f32>> {
     if sto.ndim() != ndim || sto.shape().last() != Some(&n) {
         let wanted = if ndim == 1 {
@@ -289,9 +290,9 @@ impl Network {
     }
 
     /// One 1 ms step: `sto` holds one STO value per object (shape `(n_objects,)`).
-    fn step(&mut self, sto: PyArrayLike1<'_, f32, AllowTypeChange>) -> PyResult<()> {
+    fn step(&mut self, sto: PyArrayLikeDyn<'_, f32, AllowTypeChange>) -> PyResult<()> {
         let n = self.n_objects();
-        let row = sto_rows(sto.as_array().into_dyn(), n, 1)?;
+        let row = sto_rows(sto.as_array(), n, 1)?;
         each!(&mut self.net, net => net.step(&row)).map_err(refused)
     }
 
@@ -301,10 +302,10 @@ impl Network {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        sto: PyArrayLike2<'py, f32, AllowTypeChange>,
+        sto: PyArrayLikeDyn<'py, f32, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let n = self.n_objects();
-        let rows = sto_rows(sto.as_array().into_dyn(), n, 2)?;
+        let rows = sto_rows(sto.as_array(), n, 2)?;
         let mut outputs = vec![0.0f32; rows.len()];
         let net = &mut self.net;
         // Long runs let other Python threads go on meanwhile.

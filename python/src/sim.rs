@@ -1,9 +1,9 @@
 //! `alsm.sim`: the simulator's runs from Python, through the library code that
 //! `alsm-sim run` and `alsm-sim reproduce` use.
 //!
-//! A record is the simulator's `RunResult` as serde writes it (the `run` object of
-//! `alsm-sim run --json`), read back by Python's `json`, so that the two cannot differ in
-//! a name, a type or a digit.
+//! A record is the simulator's `RunResult::record`, the `run` object that
+//! `alsm-sim run --json` prints, read back by Python's `json`, so that the two cannot
+//! differ in a name, a type or a digit.
 
 use crate::{refused, table1_setting};
 use alsm_sim::experiments::execute;
@@ -16,9 +16,10 @@ use alsm_sim::spec::{single_run, valid_secs, Steps, MAX_SECS};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 
-/// `value` (the serde form of records) as Python objects, by `json.loads`.
-fn to_python<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(value).map_err(refused)?;
+/// Records (`RunResult::record`, the simulator's JSON form) as Python objects, read by
+/// `json.loads` as a reader of `alsm-sim run --json` would.
+fn to_python<'py>(py: Python<'py>, records: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(records).map_err(refused)?;
     py.import("json")?.call_method1("loads", (text,))
 }
 
@@ -82,7 +83,7 @@ pub fn sim_run<'py>(
     let result: RunResult = py
         .detach(|| run(&spec, &mut NoObserver))
         .map_err(|e| refused(format!("the core refused a step: {e:?}")))?;
-    to_python(py, &result)
+    to_python(py, &result.record())
 }
 
 /// The settings, as "A,C" or ["A", "C"]; sorted, each once (as `--settings`).
@@ -154,5 +155,6 @@ pub fn sim_reproduce<'py>(
     if let Some(dir) = out_dir {
         dir.commit().map_err(refused)?;
     }
-    to_python(py, &results)
+    let records = results.iter().map(RunResult::record).collect();
+    to_python(py, &serde_json::Value::Array(records))
 }

@@ -470,7 +470,7 @@ fn run_one(a: &RunArgs) -> Result<(), Failure> {
     };
     let r = run_any(&spec).map_err(refused)?;
     check_tested([&r]);
-    let value = serde_json::json!({ "run": &r, "test_reaches": &r.reaches });
+    let value = serde_json::json!({ "run": r.record(), "test_reaches": &r.reaches });
     let text = terminal::run_text(&r) + &a.experiment.line();
     a.print.show(&text, a.experiment.record(value))
 }

@@ -318,6 +318,17 @@ pub struct RunResult {
     pub reaches: Vec<TestReach>,
 }
 
+impl RunResult {
+    /// The run's record, as `alsm-sim run --json` prints it (its `run` object) and the
+    /// Python package's `alsm.sim.run` returns it: serde's form as a `serde_json::Value`,
+    /// in which each f32 is widened to the f64 of the same value (`wo_max` reads
+    /// 2.514822483062744, not 2.5148225), so that a reader gets the f32 exactly.
+    pub fn record(&self) -> serde_json::Value {
+        // A derived Serialize of plain numbers, strings and bools cannot fail.
+        serde_json::to_value(self).unwrap_or_default()
+    }
+}
+
 /// Whether `object` holds the strict maximum of `out`: the protocol's judgement of a
 /// prediction (a tie is none), for the f32 network's outputs, the fixed-point network's and
 /// a baseline's scores alike.
