@@ -13,6 +13,9 @@ python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet ./python pytest numpy
 
-# The tests compare alsm.sim.run with the alsm-sim binary of this checkout.
+# The tests compare alsm.sim.run with the alsm-sim binary of this checkout (the debug
+# build that `cargo test --workspace` has made already, wherever the target dir is).
 cargo build --quiet -p alsm-sim
-ALSM_SIM="$PWD/target/debug/alsm-sim" "$venv/bin/python" -m pytest -q python/tests
+target_dir="$(cargo metadata --format-version 1 --no-deps |
+  python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')"
+ALSM_SIM="$target_dir/debug/alsm-sim" "$venv/bin/python" -m pytest -q python/tests

@@ -51,7 +51,7 @@ class Network:
         """The number of objects: inputs per step and outputs."""
     @property
     def arithmetic(self) -> Literal["f32", "fixed"]:
-        """"f32" or "fixed"."""
+        """Either "f32" or "fixed"."""
     @property
     def target(self) -> Optional[int]:
         """The correct object while learning, or None (testing)."""

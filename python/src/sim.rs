@@ -28,6 +28,10 @@ fn setting(name: &str) -> PyResult<Setting> {
         .ok_or_else(|| refused(format!("unknown setting '{name}' (expected A, B, C or D)")))
 }
 
+// The defaults of `learn_secs` and `test_secs` are written as literals, so that Python's
+// signatures show them; they are the simulator's.
+const _: () = assert!(LEARN_SECS == 180.0 && TEST_SECS == 30.0);
+
 /// The durations, refused as `alsm-sim --learn-secs/--test-secs` refuse them.
 fn steps(learn_secs: f64, test_secs: f64) -> PyResult<Steps> {
     for (name, secs) in [("learn_secs", learn_secs), ("test_secs", test_secs)] {
@@ -51,7 +55,7 @@ fn steps(learn_secs: f64, test_secs: f64) -> PyResult<Steps> {
 #[pyfunction]
 #[pyo3(signature = (
     setting, seed = 1, profile = "paper", lr = None, cl = None, rule = None, rep = 0,
-    network_seed = None, learn_secs = LEARN_SECS, test_secs = TEST_SECS
+    network_seed = None, learn_secs = 180.0, test_secs = 30.0
 ))]
 #[allow(clippy::too_many_arguments)] // the options of `alsm-sim run`, one keyword each
 pub fn sim_run<'py>(
@@ -111,8 +115,8 @@ fn settings(value: &Bound<'_, PyAny>) -> PyResult<Vec<Setting>> {
 /// terminal only).
 #[pyfunction]
 #[pyo3(signature = (
-    settings = None, reps = 3, seed = 1, profile = "paper", learn_secs = LEARN_SECS,
-    test_secs = TEST_SECS, threads = None, out = None, progress = true
+    settings = None, reps = 3, seed = 1, profile = "paper", learn_secs = 180.0,
+    test_secs = 30.0, threads = None, out = None, progress = true
 ))]
 #[allow(clippy::too_many_arguments)] // the options of `alsm-sim reproduce`, one keyword each
 pub fn sim_reproduce<'py>(

@@ -199,3 +199,10 @@ def test_pickle_and_copy_go_through_the_blob():
     for other in (pickle.loads(pickle.dumps(net)), copy.deepcopy(net), copy.copy(net)):
         assert other is not net
         assert other.save() == net.save()
+
+
+def test_the_package_docstring_example_runs():
+    import doctest
+
+    result = doctest.testmod(alsm)
+    assert result.attempted > 0 and result.failed == 0
