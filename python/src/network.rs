@@ -17,8 +17,15 @@ use pyo3::types::{PyBytes, PyDict};
 /// The capacity of both networks: at most this many objects.
 pub const MAX_OBJECTS: usize = 8;
 
-/// One network of either arithmetic. Boxed: a network is 12-17 KiB, and a Python object
-/// is moved around by pointer anyway.
+// Both networks hold MAX_OBJECTS objects: their largest blobs are those of that many.
+const _: () = assert!(
+    <HostNetwork as Learner>::SAVE_MAX_SIZE == alsm::persist::blob_size(150, MAX_OBJECTS)
+        && <DefaultFixedNetwork as Learner>::SAVE_MAX_SIZE
+            == alsm::persist::fixed_blob_size(150, MAX_OBJECTS)
+);
+
+/// One network of either arithmetic. Boxed: a network is about 12 KiB, and a Python
+/// object is moved around by pointer anyway.
 #[derive(Clone)]
 enum Net {
     F32(Box<HostNetwork>),

@@ -131,8 +131,12 @@ pub fn sim_reproduce<'py>(
     out: Option<PathBuf>,
     progress: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
+    // The bounds of `alsm-sim reproduce --reps` and `--threads`.
     if !(1..=1000).contains(&reps) {
         return Err(refused(format!("reps = {reps}: expected 1..=1000")));
+    }
+    if threads.is_some_and(|t| !(1..=1024).contains(&t)) {
+        return Err(refused(format!("threads = {threads:?}: expected 1..=1024")));
     }
     let spec = SweepSpec {
         settings: match settings {

@@ -106,3 +106,5 @@ def test_reproduce_takes_a_list_of_settings_once_each_in_order():
         alsm.sim.reproduce(settings="A,Q", reps=1)
     with pytest.raises(ValueError):
         alsm.sim.reproduce(settings="A", reps=0)
+    with pytest.raises(ValueError):
+        alsm.sim.reproduce(settings="A", reps=1, threads=0)
