@@ -92,6 +92,7 @@ def sim_run(
     network_seed: Optional[int] = None,
     learn_secs: float = 180.0,
     test_secs: float = 30.0,
+    config: Union[str, "PathLike[str]", None] = None,
 ) -> dict[str, Any]:
     """One run of ``alsm-sim run``; its record (the ``run`` object of ``--json``)."""
 
@@ -105,5 +106,6 @@ def sim_reproduce(
     threads: Optional[int] = None,
     out: Union[str, "PathLike[str]", None] = None,
     progress: bool = True,
+    config: Union[str, "PathLike[str]", None] = None,
 ) -> list[dict[str, Any]]:
     """The sweep of ``alsm-sim reproduce``; the records in grid order."""

@@ -9,9 +9,10 @@ use crate::{refused, table1_setting};
 use alsm_sim::experiments::execute;
 use alsm_sim::experiments::sweep::SweepSpec;
 use alsm_sim::output::OutDir;
-use alsm_sim::protocol::{run, NoObserver, RunResult, Setting, LEARN_SECS, TEST_SECS};
+use alsm_sim::protocol::{run_any, RunResult, RunSpec, Setting, LEARN_SECS, TEST_SECS};
 use alsm_sim::report;
 use alsm_sim::runner::Runner;
+use alsm_sim::setup::ExperimentFile;
 use alsm_sim::spec::{single_run, valid_secs, Steps, MAX_SECS};
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -32,6 +33,13 @@ fn setting(name: &str) -> PyResult<Setting> {
 // signatures show them; they are the simulator's.
 const _: () = assert!(LEARN_SECS == 180.0 && TEST_SECS == 30.0);
 
+/// The experiment file at `path` (`alsm-sim --config`), read and checked by the simulator;
+/// an unknown key or a value out of range is a ValueError that names it.
+fn experiment_file(path: Option<PathBuf>) -> PyResult<Option<ExperimentFile>> {
+    path.map(|p| ExperimentFile::read(&p).map_err(refused))
+        .transpose()
+}
+
 /// The durations, refused as `alsm-sim --learn-secs/--test-secs` refuse them.
 fn steps(learn_secs: f64, test_secs: f64) -> PyResult<Steps> {
     for (name, secs) in [("learn_secs", learn_secs), ("test_secs", test_secs)] {
@@ -51,11 +59,12 @@ fn steps(learn_secs: f64, test_secs: f64) -> PyResult<Steps> {
 /// runs at its cell and repetition `rep`). profile: "paper" or "improved". lr, cl: the
 /// Table I settings (0..6 or "R0".."R6", "L0".."L6"), default the profile's. rule: the
 /// rule options as a bit set, default the profile's. network_seed: the network's own seed
-/// instead of one derived from `seed`. learn_secs, test_secs: simulated seconds.
+/// instead of one derived from `seed`. learn_secs, test_secs: simulated seconds. config:
+/// an experiment file (TOML, as `alsm-sim run --config`) for the network and the world.
 #[pyfunction]
 #[pyo3(signature = (
     setting, seed = 1, profile = "paper", lr = None, cl = None, rule = None, rep = 0,
-    network_seed = None, learn_secs = 180.0, test_secs = 30.0
+    network_seed = None, learn_secs = 180.0, test_secs = 30.0, config = None
 ))]
 #[allow(clippy::too_many_arguments)] // the options of `alsm-sim run`, one keyword each
 pub fn sim_run<'py>(
@@ -70,6 +79,7 @@ pub fn sim_run<'py>(
     network_seed: Option<u64>,
     learn_secs: f64,
     test_secs: f64,
+    config: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let model = crate::profile(profile)?.model_with(
         lr.map(table1_setting).transpose()?,
@@ -84,8 +94,16 @@ pub fn sim_run<'py>(
         network_seed,
         steps(learn_secs, test_secs)?,
     );
+    // As `alsm-sim run --config`: the file's network and world, the same coordinates.
+    let spec = match experiment_file(config)? {
+        Some(file) => RunSpec {
+            setup: file.setup,
+            ..spec
+        },
+        None => spec,
+    };
     let result: RunResult = py
-        .detach(|| run(&spec, &mut NoObserver))
+        .detach(|| run_any(&spec))
         .map_err(|e| refused(format!("the core refused a step: {e:?}")))?;
     to_python(py, &result.record())
 }
@@ -112,11 +130,11 @@ fn settings(value: &Bound<'_, PyAny>) -> PyResult<Vec<Setting>> {
 ///
 /// profile: "paper" or "improved" (the rule options of every cell). threads: worker
 /// threads (default one per core). progress: a progress bar on stderr (drawn on a
-/// terminal only).
+/// terminal only). config: an experiment file, as `alsm-sim reproduce --config`.
 #[pyfunction]
 #[pyo3(signature = (
     settings = None, reps = 3, seed = 1, profile = "paper", learn_secs = 180.0,
-    test_secs = 30.0, threads = None, out = None, progress = true
+    test_secs = 30.0, threads = None, out = None, progress = true, config = None
 ))]
 #[allow(clippy::too_many_arguments)] // the options of `alsm-sim reproduce`, one keyword each
 pub fn sim_reproduce<'py>(
@@ -130,6 +148,7 @@ pub fn sim_reproduce<'py>(
     threads: Option<usize>,
     out: Option<PathBuf>,
     progress: bool,
+    config: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
     // The bounds of `alsm-sim reproduce --reps` and `--threads`.
     if !(1..=1000).contains(&reps) {
@@ -147,6 +166,7 @@ pub fn sim_reproduce<'py>(
         seed,
         steps: steps(learn_secs, test_secs)?,
         rule: crate::profile(profile)?.model().rule,
+        file: experiment_file(config)?,
     };
     // Checked before the sweep starts, as the command does, so that an unwritable
     // directory does not cost a sweep.

@@ -108,3 +108,22 @@ def test_reproduce_takes_a_list_of_settings_once_each_in_order():
         alsm.sim.reproduce(settings="A", reps=0)
     with pytest.raises(ValueError):
         alsm.sim.reproduce(settings="A", reps=1, threads=0)
+
+
+def test_sim_run_reads_an_experiment_file_as_alsm_sim_run_config(tmp_path):
+    path = tmp_path / "small.toml"
+    path.write_text("[network]\nneurons = 50\neta = 0.02\n")
+    record = alsm.sim.run(setting="A", seed=2, learn_secs=5, test_secs=2, config=path)
+    assert record == cli_record("--setting", "A", "--seed", "2", "--learn-secs", "5",
+                                "--test-secs", "2", "--config", str(path))
+    # The file changed the run: not the record of the defaults.
+    assert record != alsm.sim.run(setting="A", seed=2, learn_secs=5, test_secs=2)
+
+
+def test_an_experiment_file_with_an_unknown_key_is_refused_by_name(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text("[network]\nneurons = 150\nfan_in_typo = 3\n")
+    with pytest.raises(ValueError, match="fan_in_typo"):
+        alsm.sim.run(setting="A", config=path)
+    with pytest.raises(ValueError, match="fan_in_typo"):
+        alsm.sim.reproduce(settings="A", reps=1, config=path)
