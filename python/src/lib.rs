@@ -19,8 +19,8 @@ fn refused(what: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(what.to_string())
 }
 
-/// `alsm.profile` and `alsm.sim`'s `profile`: the simulator's own names ("paper",
-/// "improved"), read by its own parser.
+/// The `profile` keyword of `alsm.Network` and `alsm.sim`: the simulator's own names
+/// ("paper", "improved"), read by its own parser.
 fn profile(name: &str) -> PyResult<alsm_sim::spec::Profile> {
     <alsm_sim::spec::Profile as clap::ValueEnum>::from_str(name, true).map_err(|_| {
         refused(format!(
