@@ -36,6 +36,12 @@ if [ ${#need[@]} -gt 0 ]; then
   as_root apt-get update -q
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${need[@]}"
 fi
+# The Python package's tests (scripts/test-python.sh) make a venv: Debian's python3 needs
+# python3-venv for that.
+if ! python3 -c 'import ensurepip, venv' 2>/dev/null; then
+  as_root apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends python3-venv
+fi
 # Miri (cargo +nightly miri test --features soft-float) and cargo-fuzz (bench/fuzz.sh) need
 # the nightly toolchain; the sanitizer test (ffi/tests/sanitizers.rs) needs gcc's libasan and
 # libubsan (pulled in by gcc) and readelf (binutils), installed above.

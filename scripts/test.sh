@@ -11,9 +11,14 @@ cargo fmt --all -- --check
 cargo fmt --manifest-path capi/Cargo.toml -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo clippy --manifest-path capi/Cargo.toml -- -D warnings
+cargo fmt --manifest-path python/Cargo.toml -- --check
+cargo clippy --manifest-path python/Cargo.toml -- -D warnings
 
 echo "== tests"
 cargo test --workspace
+
+echo "== the Python package: a fresh venv, pip install ./python, pytest"
+bash scripts/test-python.sh
 
 echo "== the same bits with the widest vectors: golden tests built for this CPU (as scripts/reproduce.sh is)"
 RUSTFLAGS="-C target-cpu=native" cargo test --release --test golden --target-dir target/native
