@@ -145,9 +145,22 @@
 
 /**
  * `alsm_load`: the CRC matches, but the contents are inconsistent or a value is out of its
- * documented bounds (a crafted blob).
+ * documented bounds (a crafted blob). Any call on a state: the state itself is corrupted
+ * (a fault in RAM: a stored value out of range, a value out of its bound, or a changed
+ * slow-changing part; see `alsm_verify`); nothing was written.
  */
 #define ALSM_ERR_CORRUPT (-14)
+
+/**
+ * A pointer is not aligned for its type: `alsm_t` needs 8 bytes (ALSM_STATE_ALIGN), float,
+ * int32_t and uint32_t buffers 4, `alsm_config_t` and `alsm_stats_t` 8, `size_t` its size.
+ */
+#define ALSM_ERR_ALIGN (-16)
+
+/**
+ * The alignment `alsm_t` needs (it is an array of uint64_t).
+ */
+#define ALSM_STATE_ALIGN 8
 
 /**
  * Reward kind: the prediction was right (Cr(i) = 0.1, Cr(j) = -0.1).
@@ -284,31 +297,34 @@ typedef struct alsm_config_t {
    */
   uint64_t seed;
   /**
-   * eta of eq. 4 (paper: 0.01).
+   * eta of eq. 4 (paper: 0.01). Valid: finite, 0 to 1000.
    */
   float eta;
   /**
-   * Cu of eq. 1 (paper: 30).
+   * Cu of eq. 1 (paper: 30). Valid: finite, 0 to 10000.
    */
   float charge_unit;
   /**
-   * Inhibitory : excitatory neuron ratio (paper: 0.6).
+   * Inhibitory : excitatory neuron ratio (paper: 0.6). Valid: finite, 0 to 1000.
    */
   float inhibitory_ratio;
   /**
-   * Spectral radius the recurrent matrix is scaled to (chosen: 1.0).
+   * Spectral radius the recurrent matrix is scaled to (chosen: 1.0). Valid: finite, 0 to
+   * 1000.
    */
   float spectral_radius;
   /**
-   * Current per unit of scaled recurrent weight (chosen: 20).
+   * Current per unit of scaled recurrent weight (chosen: 20). Valid: finite, 0 to 10000.
    */
   float recurrent_gain;
   /**
    * Current per unit of input weight and of STO (chosen: 0.05, for STO in pixels/s).
+   * Valid: finite, -10000 to 10000.
    */
   float input_gain;
   /**
    * Initial readout weights are uniform in [-readout_init, readout_init] (chosen: 0.1).
+   * Valid: finite, 0 to 1000.
    */
   float readout_init;
   /**
@@ -322,6 +338,11 @@ typedef struct alsm_config_t {
    * integer arithmetic. Unknown bits are refused with ALSM_ERR_CONFIG.
    */
   uint32_t rule;
+  /**
+   * Ignored; `alsm_config_default` sets it to 0. It makes every byte of the struct a
+   * field, so that `alsm_config_default` writes them all (no padding is left as it was).
+   */
+  uint32_t reserved;
 } alsm_config_t;
 
 /**
@@ -381,11 +402,16 @@ typedef struct alsm_stats_t {
    * Omega(OUT) of the last learning step.
    */
   float omega_out;
+  /**
+   * Always 0: makes every byte of the struct a field, so that `alsm_stats` writes them
+   * all (no padding is left as it was).
+   */
+  uint32_t reserved;
 } alsm_stats_t;
 
 #ifdef __cplusplus
 extern "C" {
-#endif // __cplusplus
+#endif /* __cplusplus */
 
 /**
  * The library version, packed as `ALSM_VERSION`.
@@ -464,8 +490,14 @@ alsm_status_t alsm_step(struct alsm_t *net, const float *sto, size_t n);
  * @param[in,out] net     the state.
  * @param[in]     kind    ALSM_REWARD_POS_KNOWN, _NEG_KNOWN, _ALL_NEG or _AUTO.
  * @param[in]     object  the correct object, 0..n_objects-1 (-1 allowed for ALL_NEG).
- * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_INVALID_ARG (unknown
- *         kind), or ALSM_ERR_OBJECT_RANGE.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED,
+ *         ALSM_ERR_INVALID_ARG (unknown kind; checked before the object), or
+ *         ALSM_ERR_OBJECT_RANGE.
+ * @retval ALSM_ERR_CORRUPT  the state fails `alsm_verify`: the reward would learn onto a
+ *         corrupted state, so it is refused (the learning written so far stays as it is).
+ *
+ * A reward checks and then updates the CRC that `alsm_verify` compares: besides eq. 4 it
+ * costs one `alsm_verify` and one CRC over the readout (see docs/reliability.md).
  *
  * # Safety
  * `net` is NULL or points to an `alsm_t` that no other call uses at the same time.
@@ -548,6 +580,26 @@ alsm_status_t alsm_stats(const struct alsm_t *net, struct alsm_stats_t *stats);
 alsm_status_t alsm_checksum(const struct alsm_t *net, uint32_t *checksum);
 
 /**
+ * The full check of a live state, for an idle loop or a watchdog: the checks `alsm_load`
+ * makes of a blob (the configuration, every value inside its documented bound), and a
+ * CRC-32 over everything that only init, load and reward change (the configuration, the
+ * reservoir's scalars, the readout weights, the reward counters), compared with the CRC
+ * those calls recorded. Any single corrupted byte of that part, and any value out of its
+ * bound elsewhere, is reported. `alsm_save` and `alsm_reward` make the same check first.
+ * Its cost is in docs/reliability.md (a CRC over 5 KB of f32 or 10 KB of fixed-point
+ * state).
+ *
+ * @param[in] net  the state.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
+ *         ALSM_ERR_CORRUPT (the state is damaged: `alsm_load` a saved state, or
+ *         `alsm_init`).
+ *
+ * # Safety
+ * `net` is NULL or points to an `alsm_t` that no other call writes at the same time.
+ */
+alsm_status_t alsm_verify(const struct alsm_t *net);
+
+/**
  * Saves everything learning and stepping changed (not the fixed reservoir, which is rebuilt
  * from the seed) as a little-endian blob ending in a CRC-32. Store it in flash with the
  * two-slot pattern of docs/reliability.md: write the inactive slot, verify it, then switch.
@@ -559,9 +611,11 @@ alsm_status_t alsm_checksum(const struct alsm_t *net, uint32_t *checksum);
  * States of both arithmetics are saved, each in its own representation (the blob records
  * which); a fixed-point blob is larger (see ALSM_SAVE_MAX_SIZE).
  *
- * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_INVALID_ARG (`buf`
- *         overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED,
+ *         ALSM_ERR_INVALID_ARG (`buf` overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
  * @retval ALSM_ERR_INVALID_ARG  `written` points into `net`.
+ * @retval ALSM_ERR_CORRUPT  the state fails `alsm_verify`: its blob would not load (or
+ *         would carry a fault into flash), so nothing is written.
  *
  * # Safety
  * `net` is NULL or points to an `alsm_t` that no other call writes at the same time;
@@ -583,7 +637,8 @@ alsm_status_t alsm_save(const struct alsm_t *net, uint8_t *buf, size_t len, size
  * @param[in]  buf  the blob; bytes after its declared length are ignored, so a whole flash
  *                  slot may be passed.
  * @param[in]  len  the length of `buf`.
- * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_INVALID_ARG (`buf` overlaps `net`),
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN (`net`), ALSM_ERR_INVALID_ARG (`buf`
+ *         overlaps `net`),
  *         ALSM_ERR_BUFFER_TOO_SMALL (len < ALSM_SAVE_PREFIX_SIZE), ALSM_ERR_TRUNCATED,
  *         ALSM_ERR_BAD_MAGIC, ALSM_ERR_FORMAT_VERSION, ALSM_ERR_CRC, ALSM_ERR_INCOMPATIBLE
  *         (including a seed other than `alsm_reservoir_seed()`), or ALSM_ERR_CORRUPT.
@@ -604,7 +659,7 @@ alsm_status_t alsm_load(struct alsm_t *net, const uint8_t *buf, size_t len);
 const char *alsm_strerror(alsm_status_t status);
 
 #ifdef __cplusplus
-}  // extern "C"
-#endif  // __cplusplus
+}  /* extern "C" */
+#endif  /* __cplusplus */
 
 #endif  /* ALSM_H */

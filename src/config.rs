@@ -142,6 +142,21 @@ impl Default for Config {
     }
 }
 
+/// `x` is finite and in [lo, hi] (finite bounds), by integer compares of the bits: each f32
+/// is mapped to an integer in the order of its value (-0.0 to the key of +0.0; NaN and the
+/// infinities beyond every finite key), so that no soft-float routine is needed.
+fn finite_in(x: f32, lo: f32, hi: f32) -> bool {
+    let key = |x: f32| {
+        let magnitude = (x.to_bits() & 0x7FFF_FFFF) as i32;
+        if x.is_sign_negative() {
+            -magnitude
+        } else {
+            magnitude
+        }
+    };
+    x.is_finite() && key(lo) <= key(x) && key(x) <= key(hi)
+}
+
 impl Config {
     /// The `improved` profile for `n_objects` objects: LR = R0 (1), CL = L6 (from
     /// Omega(OUT)) and `Rule::IMPROVED`, one configuration for every setting, chosen on
@@ -156,9 +171,9 @@ impl Config {
         }
     }
 
-    /// Checks every field; `max_objects` is the capacity of the network being built.
+    /// Checks every field; `max_objects` is the capacity of the network being built. Integer
+    /// operations only (`finite_in`): the C ABI runs it on every call of a fixed-point state.
     pub fn validate(&self, max_objects: usize) -> Result<(), crate::Error> {
-        let finite_in = |x: f32, lo: f32, hi: f32| x.is_finite() && x >= lo && x <= hi;
         let ok = self.n_objects >= 1
             && self.n_objects <= max_objects
             && self.tf >= 1
@@ -183,5 +198,39 @@ impl Config {
         let share = r / (1.0 + r);
         let count = libm::roundf(share * n as f32);
         (count as usize).min(n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::finite_in;
+
+    #[test]
+    fn finite_in_by_bits_is_the_float_compare() {
+        let xs = [
+            0.0,
+            -0.0,
+            1.0e-45,
+            -1.0e-45,
+            0.01,
+            -3.5,
+            999.9,
+            1.0e3,
+            1000.0001,
+            -1.0e4,
+            -10000.001,
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            -f32::NAN,
+        ];
+        for x in xs {
+            for (lo, hi) in [(0.0, 1.0e3), (-1.0e4, 1.0e4), (0.5, 0.5)] {
+                let float = x.is_finite() && x >= lo && x <= hi;
+                assert_eq!(finite_in(x, lo, hi), float, "{x} in [{lo}, {hi}]");
+            }
+        }
     }
 }

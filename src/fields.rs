@@ -13,11 +13,16 @@ use crate::persist::{Reader, Writer};
 use core::ops::{Bound, RangeBounds};
 
 /// A value of the state: saved little-endian and hashed by its bit pattern.
-pub(crate) trait Scalar: Copy + PartialOrd {
+pub(crate) trait Scalar: Copy + PartialOrd + Default {
     fn write(self, w: &mut Writer<'_>);
     fn read(r: &mut Reader<'_>) -> Self;
     fn hash(self, h: &mut Fnv);
+    /// Feeds the little-endian bytes to a CRC.
+    fn digest(self, d: &mut Digest<'_>);
 }
+
+/// The CRC-32 of the slow-changing part of a state (`crate::persist::CRC32`).
+pub(crate) type Digest<'a> = crc::Digest<'a, u32>;
 
 macro_rules! scalar {
     ($($t:ty => $bits:ty, $hash:ident;)*) => {$(
@@ -30,6 +35,9 @@ macro_rules! scalar {
             }
             fn hash(self, h: &mut Fnv) {
                 h.$hash(self as $bits);
+            }
+            fn digest(self, d: &mut Digest<'_>) {
+                d.update(&self.to_le_bytes());
             }
         }
     )*};
@@ -53,6 +61,9 @@ impl Scalar for f32 {
     }
     fn hash(self, h: &mut Fnv) {
         h.u32(self.to_bits());
+    }
+    fn digest(self, d: &mut Digest<'_>) {
+        d.update(&self.to_bits().to_le_bytes());
     }
 }
 
@@ -177,6 +188,8 @@ pub(crate) struct Field<Net, C: Cells> {
     pub(crate) extent: Extent,
     pub(crate) check: Check<C::Item>,
     pub(crate) sum: Sum,
+    /// Changed only by init, load and reward: covered by [`slow_crc`].
+    pub(crate) slow: bool,
 }
 
 impl<Net, C: Cells> Field<Net, C> {
@@ -188,6 +201,7 @@ impl<Net, C: Cells> Field<Net, C> {
             extent: Extent::All,
             check: Check::Any,
             sum: Sum::No,
+            slow: false,
         }
     }
     /// The blob holds this much of it.
@@ -213,6 +227,10 @@ impl<Net, C: Cells> Field<Net, C> {
     pub(crate) fn sum(self, sum: Sum) -> Self {
         Field { sum, ..self }
     }
+    /// Only init, load and reward change the field: it is covered by [`slow_crc`].
+    pub(crate) fn slow(self) -> Self {
+        Field { slow: true, ..self }
+    }
 }
 
 /// `Field::at` for the field at this path of `Self` (inside a [`Fields::fields`] impl).
@@ -236,6 +254,9 @@ pub(crate) trait Fields: Sized {
     fn objects(&self) -> usize;
     /// Whether the reach sums enter the checksum (`rule::bits::REACH_AMBIGUITY`).
     fn sums_reach(&self) -> bool;
+    /// What init sets and no blob holds (the configuration, the reservoir's scalars, the
+    /// arithmetic's own scales), fed to the CRC of [`slow_crc`].
+    fn digest_built(&self, d: &mut Digest<'_>);
     /// Walks every field, in blob order.
     fn fields<V: Visit<Self>>(v: &mut V) -> Result<(), V::Stop>;
 }
@@ -308,24 +329,61 @@ impl<Net> Visit<Net> for Invariants<'_, Net> {
     }
 }
 
-/// Hashes every value of the fields of one part of the checksum.
+/// Hashes every value of the fields of one part of the checksum. The values of a
+/// one-per-object field past the `n` objects in use (OUT accumulates them, nothing reads
+/// them, no blob holds them) are hashed as 0, so that a restored state has the checksum of
+/// the state it was saved from.
 struct Hash<'a, Net> {
     net: &'a Net,
     h: Fnv,
     part: Sum,
+    n: usize,
 }
 
 impl<Net> Visit<Net> for Hash<'_, Net> {
     type Stop = core::convert::Infallible;
     fn field<C: Cells>(&mut self, f: Field<Net, C>) -> Result<(), Self::Stop> {
         if f.sum == self.part {
-            (f.get)(self.net)
-                .cells()
-                .iter()
-                .for_each(|&x| x.hash(&mut self.h));
+            let in_use = match f.extent {
+                Extent::Objects => self.n,
+                _ => C::LEN,
+            };
+            for (i, &x) in (f.get)(self.net).cells().iter().enumerate() {
+                let x = if i < in_use { x } else { C::Item::default() };
+                x.hash(&mut self.h);
+            }
         }
         Ok(())
     }
+}
+
+/// Feeds every value of the slow fields to a CRC.
+struct Slow<'a, 'd, Net> {
+    net: &'a Net,
+    d: &'a mut Digest<'d>,
+}
+
+impl<Net> Visit<Net> for Slow<'_, '_, Net> {
+    type Stop = core::convert::Infallible;
+    fn field<C: Cells>(&mut self, f: Field<Net, C>) -> Result<(), Self::Stop> {
+        if f.slow {
+            (f.get)(self.net)
+                .cells()
+                .iter()
+                .for_each(|&x| x.digest(self.d));
+        }
+        Ok(())
+    }
+}
+
+/// The CRC-32 of everything that only init, load and reward change: what init built
+/// ([`Fields::digest_built`]), then the slow fields of the list (the readout weights, all
+/// of them, and the reward counters), in list order.
+pub(crate) fn slow_crc<Net: Fields>(net: &Net) -> u32 {
+    let mut d = crate::persist::CRC32.digest();
+    net.digest_built(&mut d);
+    let Ok(()) = Net::fields(&mut Slow { net, d: &mut d });
+    d.finalize()
 }
 
 /// The checksum of a network: FNV-1a over the dynamics, then the learning state, then the
@@ -335,6 +393,7 @@ pub(crate) fn checksum<Net: Fields>(net: &Net) -> u32 {
         net,
         h: Fnv::new(),
         part: Sum::Dynamics,
+        n: net.objects(),
     };
     let parts: &[Sum] = if net.sums_reach() {
         &[Sum::Dynamics, Sum::Learning, Sum::Reach]

@@ -39,6 +39,9 @@ pub enum Violation {
     /// beyond `bounds::OUTPUT`; in fixed point beyond +-2^30 (Q23.8;
     /// `rule::accumulate_input` halves the sums before one leaves it).
     InputSum,
+    /// The stored configuration is not one init accepts (object count, setting, rule bits,
+    /// parameter or seed), or the excitatory count exceeds the neurons.
+    Config,
 }
 
 impl core::fmt::Display for Violation {
@@ -54,6 +57,7 @@ impl core::fmt::Display for Violation {
             Violation::Target => "the target is not an object in use",
             Violation::PeakCharge => "the peak charge is out of its bounds",
             Violation::InputSum => "a reach sum of the inputs is out of its bounds",
+            Violation::Config => "the stored configuration is out of range",
         };
         f.write_str(what)
     }

@@ -84,6 +84,8 @@ pub trait Learner: Sized {
     fn verify(buf: &[u8]) -> Result<(), PersistError>;
     /// Checks every documented bound of the state.
     fn check_invariants(&self) -> Result<(), Violation>;
+    /// Checks the stored configuration and the values that index memory or bound a loop.
+    fn check_shape(&self) -> Result<(), Violation>;
 
     /// The automatic end-of-reach reward for `correct` (see `auto_reward`); returns the kind
     /// that was applied.
@@ -166,6 +168,9 @@ macro_rules! forward {
         }
         fn check_invariants(&self) -> Result<(), Violation> {
             <$ty>::check_invariants(self)
+        }
+        fn check_shape(&self) -> Result<(), Violation> {
+            <$ty>::check_shape(self)
         }
     };
 }

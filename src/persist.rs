@@ -80,7 +80,7 @@ const _: () = assert!(
 );
 
 /// The CRC-32 used by the blob (the ISO-HDLC polynomial of zlib, Ethernet and PNG).
-static CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
+pub(crate) static CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
 
 /// Size in bytes of the f32 blob of a network of `neurons` neurons and `objects` objects in
 /// use.
@@ -120,7 +120,9 @@ pub enum PersistError {
     /// The blob's configuration does not fit this build (sizes, settings, model constants, or
     /// a seed other than that of the build's flash tables).
     Incompatible,
-    /// The CRC matches but the contents are inconsistent or a value is out of its bounds.
+    /// Load: the CRC matches but the contents are inconsistent or a value is out of its
+    /// bounds. Save: the state itself breaks an invariant (a fault in RAM), so that its blob
+    /// would be refused.
     Corrupt,
 }
 
@@ -404,6 +406,11 @@ pub(crate) fn save_size<S: Persisted>(net: &S) -> usize {
 /// Writes `net`'s blob (see the module docs) into the start of `buf` and returns its length.
 /// On error `buf` is untouched.
 pub(crate) fn save<S: Persisted>(net: &S, buf: &mut [u8]) -> Result<usize, PersistError> {
+    // What load would refuse is not written: a fault in RAM is reported now, not at the
+    // next boot, when the learning would be lost.
+    net.check_shape()
+        .and_then(|()| net.check_invariants())
+        .map_err(|_| PersistError::Corrupt)?;
     let (n, size) = (net.objects(), save_size(net));
     let [neurons, _, f, fi] = S::KIND.sizes;
     write_blob(buf, size, |w| {

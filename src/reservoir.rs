@@ -203,6 +203,22 @@ pub struct Reservoir<
     pub input_scale: f32,
 }
 
+impl<const N: usize, const M: usize, const F: usize, const FI: usize, T> Reservoir<N, M, F, FI, T> {
+    /// Feeds the scalars init computed to the CRC of the slow-changing state
+    /// (`fields::slow_crc`); the tables are the seed's, in flash or rebuilt by a load.
+    pub(crate) fn digest(&self, d: &mut crate::fields::Digest<'_>) {
+        use crate::fields::Scalar;
+        self.n_exc.digest(d);
+        for x in [
+            self.raw_spectral_radius,
+            self.recurrent_scale,
+            self.input_scale,
+        ] {
+            x.digest(d);
+        }
+    }
+}
+
 /// A uniform index in 0..n from one 32-bit draw (multiply-shift; bias below n / 2^32).
 pub(crate) fn uniform_index(rng: &mut Xoshiro128PlusPlus, n: usize) -> usize {
     ((rng.next_u32() as u64 * n as u64) >> 32) as usize

@@ -22,19 +22,22 @@ pub struct alsm_config_t {
     /// Must be the library's reservoir seed, `alsm_reservoir_seed()` (ALSM_RESERVOIR_SEED in
     /// a default build); `alsm_config_default` sets it.
     pub seed: u64,
-    /// eta of eq. 4 (paper: 0.01).
+    /// eta of eq. 4 (paper: 0.01). Valid: finite, 0 to 1000.
     pub eta: f32,
-    /// Cu of eq. 1 (paper: 30).
+    /// Cu of eq. 1 (paper: 30). Valid: finite, 0 to 10000.
     pub charge_unit: f32,
-    /// Inhibitory : excitatory neuron ratio (paper: 0.6).
+    /// Inhibitory : excitatory neuron ratio (paper: 0.6). Valid: finite, 0 to 1000.
     pub inhibitory_ratio: f32,
-    /// Spectral radius the recurrent matrix is scaled to (chosen: 1.0).
+    /// Spectral radius the recurrent matrix is scaled to (chosen: 1.0). Valid: finite, 0 to
+    /// 1000.
     pub spectral_radius: f32,
-    /// Current per unit of scaled recurrent weight (chosen: 20).
+    /// Current per unit of scaled recurrent weight (chosen: 20). Valid: finite, 0 to 10000.
     pub recurrent_gain: f32,
     /// Current per unit of input weight and of STO (chosen: 0.05, for STO in pixels/s).
+    /// Valid: finite, -10000 to 10000.
     pub input_gain: f32,
     /// Initial readout weights are uniform in [-readout_init, readout_init] (chosen: 0.1).
+    /// Valid: finite, 0 to 1000.
     pub readout_init: f32,
     /// ALSM_ARITHMETIC_F32 (0, the default) or ALSM_ARITHMETIC_FIXED (1).
     pub arithmetic: u32,
@@ -43,7 +46,12 @@ pub struct alsm_config_t {
     /// the Rust `alsm::Network`'s; with ALSM_ARITHMETIC_FIXED they are the same rules in
     /// integer arithmetic. Unknown bits are refused with ALSM_ERR_CONFIG.
     pub rule: u32,
+    /// Ignored; `alsm_config_default` sets it to 0. It makes every byte of the struct a
+    /// field, so that `alsm_config_default` writes them all (no padding is left as it was).
+    pub reserved: u32,
 }
+
+const _: () = assert!(core::mem::size_of::<alsm_config_t>() == 64, "no padding");
 
 impl From<&Config> for alsm_config_t {
     fn from(c: &Config) -> Self {
@@ -62,6 +70,7 @@ impl From<&Config> for alsm_config_t {
             readout_init: c.readout_init,
             arithmetic: ALSM_ARITHMETIC_F32,
             rule: c.rule.0,
+            reserved: 0,
         }
     }
 }

@@ -10,7 +10,7 @@
 
 use crate::flash::{FlashFixedNetwork, FlashNetwork};
 use alsm::readout::Reward;
-use alsm::{Config, Error, Learner};
+use alsm::{Config, Error, Learner, Violation};
 
 /// What the entry points call to build or change a network, on either arithmetic: the
 /// [`Learner`] calls, with the f32 network's costly ones out of line (see the module docs).
@@ -19,6 +19,7 @@ pub(crate) trait Entry: Learner {
     fn enter_step(&mut self, sto: &[f32]) -> Result<(), Error>;
     fn enter_auto_reward(&self, correct: usize) -> Reward;
     fn enter_reward(&mut self, kind: Reward, correct: Option<usize>) -> Result<(), Error>;
+    fn enter_check_invariants(&self) -> Result<(), Violation>;
 }
 
 impl Entry for FlashNetwork {
@@ -33,6 +34,9 @@ impl Entry for FlashNetwork {
     }
     fn enter_reward(&mut self, kind: Reward, correct: Option<usize>) -> Result<(), Error> {
         reward(self, kind, correct)
+    }
+    fn enter_check_invariants(&self) -> Result<(), Violation> {
+        check_invariants(self)
     }
 }
 
@@ -50,6 +54,9 @@ impl Entry for FlashFixedNetwork {
     }
     fn enter_reward(&mut self, kind: Reward, correct: Option<usize>) -> Result<(), Error> {
         self.reward(kind, correct)
+    }
+    fn enter_check_invariants(&self) -> Result<(), Violation> {
+        self.check_invariants()
     }
 }
 
@@ -71,4 +78,9 @@ fn auto_reward(net: &FlashNetwork, correct: usize) -> Reward {
 #[inline(never)]
 fn reward(net: &mut FlashNetwork, kind: Reward, correct: Option<usize>) -> Result<(), Error> {
     net.reward(kind, correct)
+}
+
+#[inline(never)]
+fn check_invariants(net: &FlashNetwork) -> Result<(), Violation> {
+    net.check_invariants()
 }

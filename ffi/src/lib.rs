@@ -9,8 +9,11 @@
 //! - the caller owns the state: `static alsm_t net;` of `ALSM_STATE_SIZE` bytes;
 //! - every function is `alsm_<verb>`, takes the state first and returns an `alsm_status_t`
 //!   (`int32_t`): `ALSM_OK` (0) or a negative `ALSM_ERR_*` code, which `alsm_strerror` names;
-//! - every pointer is checked for NULL and every length against the configuration, and an
-//!   argument that points into the state is refused (`ALSM_ERR_INVALID_ARG`);
+//! - every pointer is checked for NULL and alignment, every length against the
+//!   configuration, and an argument that points into the state is refused
+//!   (`ALSM_ERR_INVALID_ARG`), in one order (the header's preamble);
+//! - every call checks the state's stored values that index memory or bound a loop
+//!   (`ALSM_ERR_CORRUPT`), and `alsm_verify` checks all of it;
 //! - integers from C are never trusted as Rust enums: settings and kinds are mapped;
 //! - on any error the state is unchanged and no output argument is written.
 //!
@@ -40,11 +43,13 @@ mod tests;
 pub use config::{alsm_config_default, alsm_config_t};
 pub use network::{
     alsm_checksum, alsm_clear_outputs, alsm_init, alsm_outputs, alsm_predict, alsm_reward,
-    alsm_set_target, alsm_stats, alsm_stats_t, alsm_step,
+    alsm_set_target, alsm_stats, alsm_stats_t, alsm_step, alsm_verify,
 };
 pub use persist::{alsm_load, alsm_save};
 pub use state::{alsm_t, state_bytes_used};
-pub use status::{alsm_status_t, alsm_strerror, ALSM_LOAD_CODES, ALSM_STATUS_CODES};
+pub use status::{
+    alsm_status_t, alsm_strerror, ALSM_LOAD_CODES, ALSM_STATE_CODES, ALSM_STATUS_CODES,
+};
 
 use alsm::rule;
 
@@ -100,10 +105,18 @@ pub const ALSM_ERR_CRC: i32 = -12;
 /// constants, or a seed other than the library's reservoir seed, `alsm_reservoir_seed()`).
 pub const ALSM_ERR_INCOMPATIBLE: i32 = -13;
 /// `alsm_load`: the CRC matches, but the contents are inconsistent or a value is out of its
-/// documented bounds (a crafted blob).
+/// documented bounds (a crafted blob). Any call on a state: the state itself is corrupted
+/// (a fault in RAM: a stored value out of range, a value out of its bound, or a changed
+/// slow-changing part; see `alsm_verify`); nothing was written.
 pub const ALSM_ERR_CORRUPT: i32 = -14;
 // -15 was ALSM_ERR_UNSUPPORTED (`alsm_save` of a fixed-point state, before format version
 // 2); it is retired and not reused.
+/// A pointer is not aligned for its type: `alsm_t` needs 8 bytes (ALSM_STATE_ALIGN), float,
+/// int32_t and uint32_t buffers 4, `alsm_config_t` and `alsm_stats_t` 8, `size_t` its size.
+pub const ALSM_ERR_ALIGN: i32 = -16;
+
+/// The alignment `alsm_t` needs (it is an array of uint64_t).
+pub const ALSM_STATE_ALIGN: usize = 8;
 
 /// Reward kind: the prediction was right (Cr(i) = 0.1, Cr(j) = -0.1).
 pub const ALSM_REWARD_POS_KNOWN: i32 = 0;

@@ -4,8 +4,8 @@
 use crate::flash::{FlashFixedNetwork, FlashNetwork};
 use crate::float::Entry;
 use crate::state::{
-    apart, check_object_buffer, read_in, rebuild, slice, slice_mut, state_mut, state_ref, with_net,
-    write_out,
+    check_object_buffer, out_arg, read_in, rebuild, slice, slice_mut, state_mut, state_pointer,
+    state_ref, with_net, write_out, State,
 };
 use crate::status::{alsm_status_t, code, run};
 use crate::*;
@@ -37,6 +37,9 @@ pub struct alsm_stats_t {
     pub omega_in: f32,
     /// Omega(OUT) of the last learning step.
     pub omega_out: f32,
+    /// Always 0: makes every byte of the struct a field, so that `alsm_stats` writes them
+    /// all (no padding is left as it was).
+    pub reserved: u32,
 }
 
 impl From<alsm::Diagnostics> for alsm_stats_t {
@@ -53,9 +56,12 @@ impl From<alsm::Diagnostics> for alsm_stats_t {
             learning_rate: d.learning_rate,
             omega_in: d.omega_in,
             omega_out: d.omega_out,
+            reserved: 0,
         }
     }
 }
+
+const _: () = assert!(core::mem::size_of::<alsm_stats_t>() == 56, "no padding");
 
 /// Builds the network described by `cfg` in `net` (any previous contents are replaced).
 ///
@@ -71,9 +77,7 @@ impl From<alsm::Diagnostics> for alsm_stats_t {
 #[no_mangle]
 pub unsafe extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) -> alsm_status_t {
     run(|| {
-        if net.is_null() {
-            return Err(ALSM_ERR_NULL);
-        }
+        state_pointer(net)?;
         // SAFETY: `cfg` is NULL or an alsm_config_t (the contract), whose fields are plain
         // integers and floats, valid for any bit pattern. It is copied before the state is
         // written, so it may lie anywhere.
@@ -156,8 +160,14 @@ pub unsafe extern "C" fn alsm_step(net: *mut alsm_t, sto: *const f32, n: usize) 
 /// @param[in,out] net     the state.
 /// @param[in]     kind    ALSM_REWARD_POS_KNOWN, _NEG_KNOWN, _ALL_NEG or _AUTO.
 /// @param[in]     object  the correct object, 0..n_objects-1 (-1 allowed for ALL_NEG).
-/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_INVALID_ARG (unknown
-///         kind), or ALSM_ERR_OBJECT_RANGE.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED,
+///         ALSM_ERR_INVALID_ARG (unknown kind; checked before the object), or
+///         ALSM_ERR_OBJECT_RANGE.
+/// @retval ALSM_ERR_CORRUPT  the state fails `alsm_verify`: the reward would learn onto a
+///         corrupted state, so it is refused (the learning written so far stays as it is).
+///
+/// A reward checks and then updates the CRC that `alsm_verify` compares: besides eq. 4 it
+/// costs one `alsm_verify` and one CRC over the readout (see docs/reliability.md).
 ///
 /// # Safety
 /// `net` is NULL or points to an `alsm_t` that no other call uses at the same time.
@@ -167,6 +177,16 @@ pub unsafe extern "C" fn alsm_reward(net: *mut alsm_t, kind: i32, object: i32) -
         // SAFETY: `net` is NULL or a state no other call uses (the contract).
         let s = unsafe { state_mut(net) }?;
         let n = s.n_objects();
+        // The arguments in their order: the kind, then the object.
+        let known = [
+            ALSM_REWARD_POS_KNOWN,
+            ALSM_REWARD_NEG_KNOWN,
+            ALSM_REWARD_ALL_NEG,
+            ALSM_REWARD_AUTO,
+        ];
+        if !known.contains(&kind) {
+            return Err(ALSM_ERR_INVALID_ARG);
+        }
         let correct = match object {
             -1 if kind == ALSM_REWARD_ALL_NEG => None,
             o => match usize::try_from(o) {
@@ -174,17 +194,19 @@ pub unsafe extern "C" fn alsm_reward(net: *mut alsm_t, kind: i32, object: i32) -
                 _ => return Err(ALSM_ERR_OBJECT_RANGE),
             },
         };
+        s.verify()?;
         let kind = match kind {
             ALSM_REWARD_POS_KNOWN => Reward::PosKnown,
             ALSM_REWARD_NEG_KNOWN => Reward::NegKnown,
             ALSM_REWARD_ALL_NEG => Reward::AllNeg,
-            ALSM_REWARD_AUTO => {
+            _ => {
                 let i = correct.ok_or(ALSM_ERR_OBJECT_RANGE)?;
                 with_net!(s.net(), n => n.enter_auto_reward(i))
             }
-            _ => return Err(ALSM_ERR_INVALID_ARG),
         };
-        with_net!(s.net_mut(), n => n.enter_reward(kind, correct)).map_err(code)
+        with_net!(s.net_mut(), n => n.enter_reward(kind, correct)).map_err(code)?;
+        s.seal();
+        Ok(())
     })
 }
 
@@ -227,10 +249,18 @@ pub unsafe extern "C" fn alsm_outputs(
         // SAFETY: `net` is NULL or a state nothing writes (the contract).
         let s = unsafe { state_ref(net) }?;
         check_object_buffer(net, s, out.cast_const(), n)?;
-        // SAFETY: `out` is non-null and points to `n` writable floats by the contract; n
-        // equals the number of outputs, and the floats lie apart from the state (checked).
+        // Into a local first: a non-finite output (a corrupted state) is refused unwritten.
+        let mut values = [0.0f32; ALSM_MAX_OBJECTS as usize];
+        let values = values.get_mut(..n).ok_or(ALSM_ERR_LENGTH)?;
+        with_net!(s.net(), net => net.outputs_f32(values));
+        if !values.iter().all(|x| x.is_finite()) {
+            return Err(ALSM_ERR_CORRUPT);
+        }
+        // SAFETY: `out` is non-null, aligned, and points to `n` writable floats by the
+        // contract; n equals the number of outputs, and the floats lie apart from the state
+        // (checked).
         let out = unsafe { slice_mut(out, n) };
-        with_net!(s.net(), net => net.outputs_f32(out));
+        out.iter_mut().zip(values.iter()).for_each(|(o, &x)| *o = x);
         Ok(())
     })
 }
@@ -259,10 +289,15 @@ pub unsafe extern "C" fn alsm_predict(
         if object.is_null() || ambiguity.is_null() {
             return Err(ALSM_ERR_NULL);
         }
-        apart(net, object, 1)?;
-        apart(net, ambiguity, 1)?;
+        out_arg(net, object)?;
+        out_arg(net, ambiguity)?;
         let p = with_net!(s.net(), n => n.predict());
-        // SAFETY: both are writable (the contract) and apart from the state (checked).
+        // Never an answer a caller could index out of bounds with, or act on wrongly.
+        if p.object >= s.n_objects() || !(0.0..=100.0).contains(&p.ambiguity) {
+            return Err(ALSM_ERR_CORRUPT);
+        }
+        // SAFETY: both are writable (the contract), aligned and apart from the state
+        // (checked).
         unsafe {
             write_out(object, p.object as i32)?;
             write_out(ambiguity, p.ambiguity)
@@ -285,9 +320,19 @@ pub unsafe extern "C" fn alsm_stats(net: *const alsm_t, stats: *mut alsm_stats_t
     run(|| {
         // SAFETY: `net` is NULL or a state nothing writes (the contract).
         let s = unsafe { state_ref(net) }?;
-        apart(net, stats, 1)?;
+        out_arg(net, stats)?;
         let value = alsm_stats_t::from(with_net!(s.net(), n => n.diagnostics()));
-        // SAFETY: `stats` is NULL or writable (the contract), and apart from the state.
+        let floats = [
+            value.peak_charge,
+            value.leak,
+            value.learning_rate,
+            value.omega_in,
+            value.omega_out,
+        ];
+        if !floats.iter().all(|x| x.is_finite()) {
+            return Err(ALSM_ERR_CORRUPT);
+        }
+        // SAFETY: `stats` is writable (the contract), aligned and apart from the state.
         unsafe { write_out(stats, value) }
     })
 }
@@ -311,9 +356,31 @@ pub unsafe extern "C" fn alsm_checksum(net: *const alsm_t, checksum: *mut u32) -
     run(|| {
         // SAFETY: `net` is NULL or a state nothing writes (the contract).
         let s = unsafe { state_ref(net) }?;
-        apart(net, checksum, 1)?;
+        out_arg(net, checksum)?;
         let value = with_net!(s.net(), n => n.checksum());
-        // SAFETY: `checksum` is NULL or writable (the contract), and apart from the state.
+        // SAFETY: `checksum` is writable (the contract), aligned and apart from the state.
         unsafe { write_out(checksum, value) }
     })
+}
+
+/// The full check of a live state, for an idle loop or a watchdog: the checks `alsm_load`
+/// makes of a blob (the configuration, every value inside its documented bound), and a
+/// CRC-32 over everything that only init, load and reward change (the configuration, the
+/// reservoir's scalars, the readout weights, the reward counters), compared with the CRC
+/// those calls recorded. Any single corrupted byte of that part, and any value out of its
+/// bound elsewhere, is reported. `alsm_save` and `alsm_reward` make the same check first.
+/// Its cost is in docs/reliability.md (a CRC over 5 KB of f32 or 10 KB of fixed-point
+/// state).
+///
+/// @param[in] net  the state.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
+///         ALSM_ERR_CORRUPT (the state is damaged: `alsm_load` a saved state, or
+///         `alsm_init`).
+///
+/// # Safety
+/// `net` is NULL or points to an `alsm_t` that no other call writes at the same time.
+#[no_mangle]
+pub unsafe extern "C" fn alsm_verify(net: *const alsm_t) -> alsm_status_t {
+    // SAFETY: `net` is NULL or a state nothing writes (the contract).
+    run(|| unsafe { state_ref(net) }.and_then(State::verify))
 }

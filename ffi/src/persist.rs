@@ -2,7 +2,8 @@
 
 use crate::flash::{FlashFixedNetwork, FlashNetwork};
 use crate::state::{
-    apart, overlaps, rebuild, slice, slice_mut, state_ref, with_net, write_out, Held,
+    aligned, apart, overlaps, rebuild, slice, slice_mut, state_pointer, state_ref, with_net,
+    write_out, Held,
 };
 use crate::status::{alsm_status_t, persist_code, run};
 use crate::*;
@@ -31,9 +32,11 @@ const _: () = assert!(ALSM_SAVE_FORMAT_VERSION == persist::FORMAT_VERSION);
 /// States of both arithmetics are saved, each in its own representation (the blob records
 /// which); a fixed-point blob is larger (see ALSM_SAVE_MAX_SIZE).
 ///
-/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_INVALID_ARG (`buf`
-///         overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED,
+///         ALSM_ERR_INVALID_ARG (`buf` overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
 /// @retval ALSM_ERR_INVALID_ARG  `written` points into `net`.
+/// @retval ALSM_ERR_CORRUPT  the state fails `alsm_verify`: its blob would not load (or
+///         would carry a fault into flash), so nothing is written.
 ///
 /// # Safety
 /// `net` is NULL or points to an `alsm_t` that no other call writes at the same time;
@@ -52,6 +55,7 @@ pub unsafe extern "C" fn alsm_save(
         if buf.is_null() || written.is_null() {
             return Err(ALSM_ERR_NULL);
         }
+        aligned(written)?;
         let size = with_net!(s.net(), n => n.save_size());
         if len < size {
             return Err(ALSM_ERR_BUFFER_TOO_SMALL);
@@ -60,6 +64,7 @@ pub unsafe extern "C" fn alsm_save(
             return Err(ALSM_ERR_INVALID_ARG);
         }
         apart(net, written, 1)?;
+        s.verify()?;
         // SAFETY: `buf` is non-null and points to `len` writable bytes by the contract; the
         // slice covers only the first `size <= len` of them, and it does not overlap the
         // state read through `s` (checked above).
@@ -94,7 +99,8 @@ unsafe fn restore<L: Held>(net: *mut alsm_t, blob: &[u8]) -> Result<(), alsm_sta
 /// @param[in]  buf  the blob; bytes after its declared length are ignored, so a whole flash
 ///                  slot may be passed.
 /// @param[in]  len  the length of `buf`.
-/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_INVALID_ARG (`buf` overlaps `net`),
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN (`net`), ALSM_ERR_INVALID_ARG (`buf`
+///         overlaps `net`),
 ///         ALSM_ERR_BUFFER_TOO_SMALL (len < ALSM_SAVE_PREFIX_SIZE), ALSM_ERR_TRUNCATED,
 ///         ALSM_ERR_BAD_MAGIC, ALSM_ERR_FORMAT_VERSION, ALSM_ERR_CRC, ALSM_ERR_INCOMPATIBLE
 ///         (including a seed other than `alsm_reservoir_seed()`), or ALSM_ERR_CORRUPT.
@@ -105,7 +111,8 @@ unsafe fn restore<L: Held>(net: *mut alsm_t, blob: &[u8]) -> Result<(), alsm_sta
 #[no_mangle]
 pub unsafe extern "C" fn alsm_load(net: *mut alsm_t, buf: *const u8, len: usize) -> alsm_status_t {
     run(|| {
-        if net.is_null() || buf.is_null() {
+        state_pointer(net)?;
+        if buf.is_null() {
             return Err(ALSM_ERR_NULL);
         }
         // No real buffer is longer than isize::MAX bytes (a slice may not be).

@@ -8,6 +8,7 @@
 //! flash), valid for any bit pattern, so a state is read as a network whatever its bytes.
 
 use crate::flash::{FlashFixedNetwork, FlashNetwork};
+use crate::float::Entry;
 use crate::status::alsm_status_t;
 use crate::*;
 use core::mem::{align_of, size_of, ManuallyDrop};
@@ -29,6 +30,10 @@ pub(crate) struct State {
     magic: u32,
     arithmetic: u32,
     body: Body,
+    /// The network's `slow_crc`, as init, load and reward left it (`State::verify`).
+    crc: u32,
+    /// Keeps the size a multiple of 8 (no padding); always 0.
+    spare: u32,
 }
 
 /// The network of either arithmetic. Both are plain integers and floats, valid for any bit
@@ -126,6 +131,38 @@ impl State {
         with_net!(self.net(), n => n.n_objects())
     }
 
+    /// The checks of every call before it uses the state: a known arithmetic tag and the
+    /// network's `check_shape` (object count, target, configuration). A few dozen compares.
+    fn check(&self) -> Result<(), alsm_status_t> {
+        if self.arithmetic != ALSM_ARITHMETIC_F32 && self.arithmetic != ALSM_ARITHMETIC_FIXED {
+            return Err(ALSM_ERR_CORRUPT);
+        }
+        with_net!(self.net(), n => n.check_shape()).map_err(|_| ALSM_ERR_CORRUPT)
+    }
+
+    /// The CRC of the network's slow-changing part, computed now.
+    fn slow_crc(&self) -> u32 {
+        with_net!(self.net(), n => n.slow_crc())
+    }
+
+    /// The full check (`alsm_verify`): what `check` does, every value inside its bound
+    /// (`check_invariants`, what `alsm_load` checks in a blob), and the slow-changing part
+    /// unchanged since the last init, load or reward (its CRC).
+    pub(crate) fn verify(&self) -> Result<(), alsm_status_t> {
+        self.check()?;
+        with_net!(self.net(), n => n.enter_check_invariants()).map_err(|_| ALSM_ERR_CORRUPT)?;
+        if self.slow_crc() != self.crc {
+            return Err(ALSM_ERR_CORRUPT);
+        }
+        Ok(())
+    }
+
+    /// Records the CRC of the slow-changing part: after a change that `verify` accepts
+    /// (init, load, reward).
+    pub(crate) fn seal(&mut self) {
+        self.crc = self.slow_crc();
+    }
+
     /// Tags a zeroed state as holding an `L` and gives that network (all zero) to be built in
     /// place by `fill` (an init or a load: 12 KiB, never copied through the stack). The
     /// magic word is written only when `fill` succeeds.
@@ -135,6 +172,7 @@ impl State {
     ) -> Result<(), alsm_status_t> {
         self.arithmetic = L::ARITHMETIC;
         fill(L::in_body(&mut self.body))?;
+        self.seal();
         self.magic = MAGIC;
         Ok(())
     }
@@ -145,12 +183,11 @@ impl State {
 /// # Safety
 /// `net` is NULL or points to a live `alsm_t` that nothing writes while the reference lives.
 pub(crate) unsafe fn state_ref<'a>(net: *const alsm_t) -> Result<&'a State, alsm_status_t> {
-    if net.is_null() {
-        return Err(ALSM_ERR_NULL);
-    }
-    // SAFETY: `net` is non-null and, by the contract, points to a live, 8-byte-aligned alsm_t
-    // of ALSM_STATE_SIZE bytes. The magic word is read on its own before any reference to the
-    // whole state is made, so an uninitialised state is never read as a network.
+    state_pointer(net)?;
+    // SAFETY: `net` is non-null, 8-byte aligned (checked) and, by the contract, points to a
+    // live alsm_t of ALSM_STATE_SIZE bytes. The magic word is read on its own before any
+    // reference to the whole state is made, so an uninitialised state is never read as a
+    // network.
     let magic = unsafe { core::ptr::read(net.cast::<u32>()) };
     if magic != MAGIC {
         return Err(ALSM_ERR_NOT_INITIALISED);
@@ -158,7 +195,37 @@ pub(crate) unsafe fn state_ref<'a>(net: *const alsm_t) -> Result<&'a State, alsm
     // SAFETY: the magic word shows alsm_init wrote a complete State here; State fits in
     // alsm_t and needs no more alignment (compile-time asserts above), and every field of it
     // is a plain integer or float, valid for any bit pattern.
-    Ok(unsafe { &*net.cast::<State>() })
+    let s = unsafe { &*net.cast::<State>() };
+    s.check()?;
+    Ok(s)
+}
+
+/// The first checks of every call: `net` is not NULL and is aligned as `alsm_t` (8 bytes).
+pub(crate) fn state_pointer(net: *const alsm_t) -> Result<(), alsm_status_t> {
+    if net.is_null() {
+        return Err(ALSM_ERR_NULL);
+    }
+    aligned(net)
+}
+
+/// Refuses (ALSM_ERR_ALIGN) a pointer that is not aligned for `T`: one mask. A misaligned
+/// reference is undefined behaviour in Rust, and a debug build would stop at it.
+pub(crate) fn aligned<T>(p: *const T) -> Result<(), alsm_status_t> {
+    if (p as usize) & (align_of::<T>() - 1) != 0 {
+        Err(ALSM_ERR_ALIGN)
+    } else {
+        Ok(())
+    }
+}
+
+/// The checks of an output argument for one `T`, in the documented order: NULL, alignment,
+/// apart from the state.
+pub(crate) fn out_arg<T>(net: *const alsm_t, p: *mut T) -> Result<(), alsm_status_t> {
+    if p.is_null() {
+        return Err(ALSM_ERR_NULL);
+    }
+    aligned(p)?;
+    apart(net, p.cast_const(), 1)
 }
 
 /// The initialised state behind `net`, mutable.
@@ -212,7 +279,9 @@ pub(crate) unsafe fn write_out<T>(out: *mut T, value: T) -> Result<(), alsm_stat
     if out.is_null() {
         return Err(ALSM_ERR_NULL);
     }
-    // SAFETY: `out` is non-null and, by the contract, points to writable memory for one T.
+    aligned(out)?;
+    // SAFETY: `out` is non-null, aligned (checked) and, by the contract, points to writable
+    // memory for one T.
     unsafe { out.write(value) };
     Ok(())
 }
@@ -225,7 +294,8 @@ pub(crate) unsafe fn read_in<T: Copy>(p: *const T) -> Result<T, alsm_status_t> {
     if p.is_null() {
         return Err(ALSM_ERR_NULL);
     }
-    // SAFETY: `p` is non-null and points to a readable T (the contract).
+    aligned(p)?;
+    // SAFETY: `p` is non-null, aligned (checked) and points to a readable T (the contract).
     Ok(unsafe { p.read() })
 }
 
@@ -255,9 +325,9 @@ pub(crate) fn overlaps<T>(net: *const alsm_t, buf: *const T, len: usize) -> bool
     b < s.saturating_add(ALSM_STATE_SIZE) && s < b.saturating_add(len)
 }
 
-/// Refuses (ALSM_ERR_INVALID_ARG) `count` values of `T` at `p` that overlap the state at
-/// `net`: an argument that must be apart from the state (an input read while the state
-/// changes, an output written while it is read).
+/// Refuses (ALSM_ERR_INVALID_ARG, as the header has always said) `count` values of `T` at
+/// `p` that overlap the state at `net`: an argument that must be apart from the state (an
+/// input read while the state changes, an output written while it is read).
 pub(crate) fn apart<T>(net: *const alsm_t, p: *const T, count: usize) -> Result<(), alsm_status_t> {
     if overlaps(net, p, count.saturating_mul(size_of::<T>())) {
         Err(ALSM_ERR_INVALID_ARG)
@@ -266,8 +336,9 @@ pub(crate) fn apart<T>(net: *const alsm_t, p: *const T, count: usize) -> Result<
     }
 }
 
-/// The NULL and length checks of a caller's buffer of one value per object (the inputs of
-/// `alsm_step`, the outputs of `alsm_outputs`), and that it lies apart from the state.
+/// The checks of a caller's buffer of one value per object (the inputs of `alsm_step`, the
+/// outputs of `alsm_outputs`), in the documented order: NULL, alignment, length, apart from
+/// the state.
 pub(crate) fn check_object_buffer<T>(
     net: *const alsm_t,
     s: &State,
@@ -277,6 +348,7 @@ pub(crate) fn check_object_buffer<T>(
     if buf.is_null() {
         return Err(ALSM_ERR_NULL);
     }
+    aligned(buf)?;
     if n != s.n_objects() {
         return Err(ALSM_ERR_LENGTH);
     }

@@ -41,7 +41,7 @@ const fn then_blob_codes<const H: usize, const N: usize>(
 /// Every status code the C API returns, `ALSM_OK` first: for Rust tests and fuzzers, which
 /// check each return code against it (not part of the C header; ffi/tests/header.rs checks that
 /// it holds exactly the header's codes).
-pub const ALSM_STATUS_CODES: [alsm_status_t; 15] = then_blob_codes([
+pub const ALSM_STATUS_CODES: [alsm_status_t; 16] = then_blob_codes([
     ALSM_OK,
     ALSM_ERR_NULL,
     ALSM_ERR_INVALID_ARG,
@@ -50,14 +50,26 @@ pub const ALSM_STATUS_CODES: [alsm_status_t; 15] = then_blob_codes([
     ALSM_ERR_LENGTH,
     ALSM_ERR_OBJECT_RANGE,
     ALSM_ERR_CONFIG,
+    ALSM_ERR_ALIGN,
 ]);
+
+/// cbindgen:ignore
+///
+/// The codes every call that takes a state can return before it looks at its other
+/// arguments, in the order they are checked (Rust only, as `ALSM_STATUS_CODES`).
+pub const ALSM_STATE_CODES: [alsm_status_t; 4] = [
+    ALSM_ERR_NULL,
+    ALSM_ERR_ALIGN,
+    ALSM_ERR_NOT_INITIALISED,
+    ALSM_ERR_CORRUPT,
+];
 
 /// cbindgen:ignore
 ///
 /// The codes `alsm_load` returns, as its documentation lists them (Rust only, as
 /// `ALSM_STATUS_CODES`).
-pub const ALSM_LOAD_CODES: [alsm_status_t; 10] =
-    then_blob_codes([ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_INVALID_ARG]);
+pub const ALSM_LOAD_CODES: [alsm_status_t; 11] =
+    then_blob_codes([ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_INVALID_ARG, ALSM_ERR_ALIGN]);
 
 /// What `alsm_strerror` says of a code the library does not return.
 const UNKNOWN_STATUS: &core::ffi::CStr = c"unknown status";
@@ -86,7 +98,8 @@ pub extern "C" fn alsm_strerror(status: alsm_status_t) -> *const c_char {
         ALSM_ERR_FORMAT_VERSION => c"the saved state's format version is not this library's",
         ALSM_ERR_CRC => c"the saved state's CRC does not match",
         ALSM_ERR_INCOMPATIBLE => c"the saved state is of a configuration this library cannot take",
-        ALSM_ERR_CORRUPT => c"the saved state is inconsistent or out of bounds",
+        ALSM_ERR_CORRUPT => c"the state or saved state is inconsistent or out of bounds",
+        ALSM_ERR_ALIGN => c"a pointer is not aligned for its type",
         _ => UNKNOWN_STATUS,
     };
     text.as_ptr()
@@ -138,10 +151,11 @@ mod tests {
 
     #[test]
     fn the_status_code_lists_are_the_documented_codes() {
-        // Distinct, ALSM_OK and then every error from -1 down, without a gap.
-        for (i, &c) in ALSM_STATUS_CODES.iter().enumerate() {
-            assert_eq!(c, -(i as i32));
-        }
+        // ALSM_OK and then every error from -1 down, without a gap but the retired -15.
+        let mut sorted = ALSM_STATUS_CODES;
+        sorted.sort_unstable_by(|a, b| b.cmp(a));
+        let expected: heapless::Vec<i32, 16> = (0..=16).map(|i| -i).filter(|&c| c != -15).collect();
+        assert_eq!(sorted[..], expected[..]);
         assert!(ALSM_LOAD_CODES
             .iter()
             .all(|c| ALSM_STATUS_CODES.contains(c)));
@@ -149,13 +163,13 @@ mod tests {
 
     #[test]
     fn every_code_has_its_own_text_and_unknown_codes_one_fixed_text() {
-        let texts: heapless::Vec<&str, 15> = ALSM_STATUS_CODES.iter().map(|&c| text(c)).collect();
+        let texts: heapless::Vec<&str, 16> = ALSM_STATUS_CODES.iter().map(|&c| text(c)).collect();
         for (i, t) in texts.iter().enumerate() {
             assert!(!t.is_empty() && *t != "unknown status", "{t}");
             assert!(!texts[..i].contains(t), "{t} twice");
         }
         assert_eq!(text(ALSM_OK), "ok");
-        for c in [1, -15, -16, i32::MIN, i32::MAX] {
+        for c in [1, -15, -17, i32::MIN, i32::MAX] {
             assert_eq!(text(c), "unknown status");
             assert_eq!(
                 alsm_strerror(c),

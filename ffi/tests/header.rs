@@ -35,6 +35,27 @@ fn parenthesise_negative_defines(header: &str) -> String {
     out
 }
 
+/// A `// text` comment that cbindgen 0.29.4 puts after `#endif` and `}` (its C++ guards) as
+/// `/* text */`, so that the header is C89 (`-std=c89 -pedantic-errors` refuses `//`).
+fn c89_comments(header: &str) -> String {
+    let mut out = String::with_capacity(header.len() + 64);
+    for line in header.split_inclusive('\n') {
+        let body = line.trim_end_matches('\n');
+        let fixed = (body.starts_with('#') || body.starts_with('}'))
+            .then(|| body.split_once("// "))
+            .flatten()
+            .map(|(code, text)| format!("{code}/* {text} */"));
+        match fixed {
+            Some(f) => {
+                out.push_str(&f);
+                out.push_str(&line[body.len()..]);
+            }
+            None => out.push_str(line),
+        }
+    }
+    out
+}
+
 fn generated() -> String {
     let config = cbindgen::Config::from_file(root().join("cbindgen.toml")).expect("cbindgen.toml");
     let bindings = cbindgen::Builder::new()
@@ -44,7 +65,9 @@ fn generated() -> String {
         .expect("cbindgen generates the header");
     let mut out = Vec::new();
     bindings.write(&mut out);
-    parenthesise_negative_defines(&String::from_utf8(out).unwrap())
+    c89_comments(&parenthesise_negative_defines(
+        &String::from_utf8(out).unwrap(),
+    ))
 }
 
 #[test]
@@ -117,5 +140,45 @@ fn negative_defines_are_parenthesised() {
     assert_eq!(
         parenthesise_negative_defines(text),
         "#define ALSM_ERR_NULL (-1)\n#define ALSM_OK 0\n#define ALSM_X (1 << 2)\n-1\n"
+    );
+}
+
+/// C++ guard comments become C comments, and nothing else changes.
+#[test]
+fn guard_comments_become_c89_comments() {
+    let text = "#endif // __cplusplus\n}  // extern \"C\"\n * see https://x\nint a; // kept\n";
+    assert_eq!(
+        c89_comments(text),
+        "#endif /* __cplusplus */\n}  /* extern \"C\" */\n * see https://x\nint a; // kept\n"
+    );
+}
+
+/// The header compiles as C89 with every pedantic warning an error (a C compiler on the
+/// host is needed: `cc`).
+#[test]
+#[cfg_attr(miri, ignore)] // runs the C compiler
+fn header_is_c89() {
+    let dir = std::env::temp_dir().join(format!("alsm-c89-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = dir.join("c89.c");
+    std::fs::write(&src, "#include \"alsm.h\"\nint main(void) { return 0; }\n").unwrap();
+    let out = std::process::Command::new("cc")
+        .args([
+            "-std=c89",
+            "-pedantic-errors",
+            "-Wall",
+            "-Werror",
+            "-fsyntax-only",
+            "-I",
+        ])
+        .arg(root().join("include"))
+        .arg(&src)
+        .output()
+        .expect("cc runs");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
 }

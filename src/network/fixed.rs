@@ -21,7 +21,7 @@ use super::{FixedStats, Prediction, Shell};
 use crate::ambiguity::{first_max, omega_q16, OMEGA_MAX_Q};
 use crate::charge::update_q;
 use crate::config::{Config, FAN_OUT, INPUT_FAN_OUT};
-use crate::fields::{at, Extent, Fields, Sum, Visit};
+use crate::fields::{at, Digest, Extent, Fields, Scalar, Sum, Visit};
 use crate::invariant::{target_ok, Violation, LEAK_MAX};
 use crate::neuron::{advance_q, rest_q};
 use crate::q::{
@@ -357,6 +357,14 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         self.rule().has(bits::REACH_AMBIGUITY)
     }
 
+    fn digest_built(&self, d: &mut Digest<'_>) {
+        self.shell.config.digest(d);
+        self.reservoir.digest(d);
+        for x in [self.eta.m as u64, self.eta.shift, self.charge_unit as u64] {
+            x.digest(d);
+        }
+    }
+
     fn fields<V: Visit<Self>>(v: &mut V) -> Result<(), V::Stop> {
         use Violation::*;
         v.field(at!(shell.t).sum(Sum::Learning))?;
@@ -374,7 +382,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         )?;
         v.field(at!(shell.stats.steps).sum(Sum::Learning))?;
         v.field(at!(shell.stats.spikes).sum(Sum::Learning))?;
-        v.field(at!(shell.stats.rewards).sum(Sum::Learning))?;
+        v.field(at!(shell.stats.rewards).sum(Sum::Learning).slow())?;
         v.field(at!(shell.stats.peak_charge).within(0..=CHARGE_Q, PeakCharge))?;
         v.field(
             at!(v)
@@ -388,7 +396,8 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         v.field(
             weights
                 .within(-READOUT_Q..=READOUT_Q, Readout)
-                .sum(Sum::Dynamics),
+                .sum(Sum::Dynamics)
+                .slow(),
         )?;
         // OUT saturates at the ends of i64: every value is one it can hold.
         v.field(at!(out).extent(Extent::Objects).sum(Sum::Dynamics))?;

@@ -4,7 +4,7 @@
 use super::{Prediction, Shell, Stats};
 use crate::ambiguity::{self, OMEGA_MAX};
 use crate::config::{bounds, Config, EXCITATORY, FAN_OUT, INHIBITORY, INPUT_FAN_OUT};
-use crate::fields::{at, Extent, Fields, Sum, Visit};
+use crate::fields::{at, Digest, Extent, Fields, Sum, Visit};
 use crate::invariant::{target_ok, Violation, LEAK_MAX};
 use crate::neuron::Population;
 use crate::readout::{correction, initial_weight, Readout, Reward};
@@ -324,6 +324,11 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         self.rule().has(bits::REACH_AMBIGUITY)
     }
 
+    fn digest_built(&self, d: &mut Digest<'_>) {
+        self.shell.config.digest(d);
+        self.reservoir.digest(d);
+    }
+
     fn fields<V: Visit<Self>>(v: &mut V) -> Result<(), V::Stop> {
         use Violation::*;
         let omega = 0.0..=OMEGA_MAX;
@@ -340,7 +345,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         v.field(at!(omega_out).within(omega, Ambiguity).sum(Sum::Learning))?;
         v.field(at!(shell.stats.steps).sum(Sum::Learning))?;
         v.field(at!(shell.stats.spikes).sum(Sum::Learning))?;
-        v.field(at!(shell.stats.rewards).sum(Sum::Learning))?;
+        v.field(at!(shell.stats.rewards).sum(Sum::Learning).slow())?;
         v.field(at!(shell.stats.peak_charge).within(charge.clone(), PeakCharge))?;
         let potential = bounds::V_FLOOR..crate::config::V_PEAK;
         v.field(
@@ -354,7 +359,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         v.field(at!(charges).within(charge, Charge).sum(Sum::Dynamics))?;
         let readout = -bounds::READOUT..=bounds::READOUT;
         let weights = at!(readout.weights).extent(Extent::Rows(M));
-        v.field(weights.within(readout, Readout).sum(Sum::Dynamics))?;
+        v.field(weights.within(readout, Readout).sum(Sum::Dynamics).slow())?;
         let out = at!(readout.out).extent(Extent::Objects);
         v.field(out.within(output.clone(), Output).sum(Sum::Dynamics))?;
         let sums = at!(input_sum).extent(Extent::Objects);

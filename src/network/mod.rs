@@ -87,13 +87,41 @@ macro_rules! shared_calls {
             $crate::fields::check(self)
         }
 
+        /// The checks the C ABI makes before every call that uses the state: the stored
+        /// values that index memory or bound a loop (the object count, the target, the
+        /// excitatory count) and the rest of the stored configuration (settings, rule bits,
+        /// parameters, a seed the tables accept) are in range. A few dozen compares, cheap
+        /// enough for every call; the bounds of every value are `check_invariants`.
+        pub fn check_shape(&self) -> Result<(), $crate::Violation> {
+            let stored = &self.shell.config;
+            if !stored.is_valid(M)
+                || !T::accepts_seed(stored.seed)
+                || self.reservoir.n_exc as usize > N
+            {
+                return Err($crate::Violation::Config);
+            }
+            if !$crate::invariant::target_ok(self.shell.target, self.n_objects()) {
+                return Err($crate::Violation::Target);
+            }
+            Ok(())
+        }
+
+        /// The CRC-32 of what only init, load and reward change: the configuration, the
+        /// reservoir's scalars (and the fixed-point scales), the readout weights and the
+        /// reward counters. The C ABI keeps it beside the state and `alsm_verify` compares.
+        pub fn slow_crc(&self) -> u32 {
+            $crate::fields::slow_crc(self)
+        }
+
         /// Size of the blob this network saves now.
         pub fn save_size(&self) -> usize {
             $crate::persist::save_size(self)
         }
 
         /// Writes the blob (see `persist`: this arithmetic's) into the start of `buf` and
-        /// returns its length. On error `buf` is untouched.
+        /// returns its length. A state that `load` would refuse (`check_shape` or
+        /// `check_invariants` fails) is not written: `PersistError::Corrupt`. On error `buf`
+        /// is untouched.
         pub fn save(&self, buf: &mut [u8]) -> Result<usize, $crate::PersistError> {
             $crate::persist::save(self, buf)
         }
@@ -232,6 +260,34 @@ impl Stored {
 
     pub(crate) fn lr_setting(&self) -> LrSetting {
         LrSetting::from_index(self.lr).unwrap_or(LrSetting::R0)
+    }
+
+    /// Feeds every field to the CRC of the slow-changing state (`fields::slow_crc`).
+    pub(crate) fn digest(&self, d: &mut crate::fields::Digest<'_>) {
+        use crate::fields::Scalar;
+        self.seed.digest(d);
+        for x in [self.n_objects, self.lr, self.cl, self.tf, self.rule] {
+            x.digest(d);
+        }
+        for x in [
+            self.eta,
+            self.charge_unit,
+            self.inhibitory_ratio,
+            self.spectral_radius,
+            self.recurrent_gain,
+            self.input_gain,
+            self.readout_init,
+        ] {
+            x.digest(d);
+        }
+    }
+
+    /// Whether this is a configuration `init` accepts for a network of `m` objects (the
+    /// settings are stored as indices: an unknown one is refused here, not mapped).
+    pub(crate) fn is_valid(&self, m: usize) -> bool {
+        LrSetting::from_index(self.lr).is_some()
+            && ClSetting::from_index(self.cl).is_some()
+            && self.to_config().validate(m).is_ok()
     }
 
     pub(crate) fn cl_setting(&self) -> ClSetting {
