@@ -35,6 +35,18 @@ pub const RECURRENT_GAIN: f32 = 20.0;
 /// weights of 0.5 on average a reach drives its connected neurons with roughly 5-15
 /// units, above the ~4 an RS neuron needs to fire.
 pub const INPUT_GAIN: f32 = 0.05;
+/// Chosen: the valid range of STO, +-STO_MAX px/s; the step saturates every STO value to it
+/// (NaN and the infinities are refused). The simulated hand's reach peaks at a few hundred
+/// px/s and never covers more than 2 px in a 1 ms step (2,000 px/s); the fastest human hand,
+/// about 10 m/s, is some 10,000 px/s at a camera's usual 1,000 px/m, so a value past this is
+/// a sensor glitch. Saturating it keeps one glitch, or a short burst, from driving the
+/// reservoir into a state the learning does not recover from: one step of 1e5 px/s (finite,
+/// so accepted) left a trained two-object f32 network at 10 of 20 correct even after 40 more
+/// rewarded reaches, while one step at +-STO_MAX leaves it at 20 of 20
+/// (ffi/tests/integrity.rs). Inside the range nothing changes: the golden and pinned runs
+/// are bit for bit those of before.
+pub const STO_MAX: f32 = 1.0e4;
+
 /// Chosen: initial readout weights are uniform in [-READOUT_INIT, +READOUT_INIT].
 /// Small and of both signs, so that the outputs start mixed and AllNeg has something to
 /// correct (see docs/paper-notes.md).
@@ -90,7 +102,8 @@ pub mod bounds {
     pub const CHARGE: f32 = 1.6e7;
     /// Readout weights saturate at +-READOUT (3-minute runs were seen near 1e3).
     pub const READOUT: f32 = 1.0e6;
-    /// STO inputs are clamped to +-INPUT before they become current.
+    /// No STO value past +-INPUT reaches the reservoir (a bound recorded in every blob; the
+    /// step saturates STO at the tighter `STO_MAX`).
     pub const INPUT: f32 = 1.0e6;
     /// Outputs saturate at +-OUTPUT, to stay finite between rewards.
     pub const OUTPUT: f32 = 1.0e30;

@@ -7,7 +7,7 @@
 //! | quantity | format | range | resolution |
 //! |---|---|---|---|
 //! | v, u (mV), input current I | i32 Q16.16 | +-32768 | 1.5e-5 |
-//! | STO input (px/s) | i32 Q23.8 | +-`bounds::INPUT` (1e6) | 3.9e-3 |
+//! | STO input (px/s) | i32 Q23.8 | +-`config::STO_MAX` (1e4; `bounds::INPUT` 1e6 in the blob) | 3.9e-3 |
 //! | activation charge, Cu, CL | u32 Q24.8 | 0..`bounds::CHARGE` (1.6e7) | 3.9e-3 |
 //! | W_o, OUT | i64 Q31.32 | W: +-`bounds::READOUT` (1e6); OUT: +-2^31 | 2.3e-10 |
 //! | Omega | u32 Q16.16 | 0..100 | 1.5e-5 |
@@ -42,6 +42,9 @@ pub(crate) const V_FLOOR_Q: i32 = (bounds::V_FLOOR as i32) << V_FRAC;
 pub(crate) const U_Q: i32 = (bounds::U as i32) << V_FRAC;
 pub(crate) const CURRENT_Q: i32 = (bounds::CURRENT as i32) << V_FRAC;
 pub(crate) const INPUT_Q: i32 = (bounds::INPUT as i32) << STO_FRAC;
+/// `config::STO_MAX` in Q23.8: the step saturates STO here.
+pub(crate) const STO_MAX_Q: i64 = (crate::config::STO_MAX as i64) << STO_FRAC;
+const _: () = assert!(STO_MAX_Q <= INPUT_Q as i64);
 pub(crate) const CHARGE_Q: u32 = (bounds::CHARGE as u32) << CHARGE_FRAC;
 pub(crate) const READOUT_Q: i64 = (bounds::READOUT as i64) << W_FRAC;
 

@@ -25,7 +25,7 @@ use crate::fields::{at, Digest, Extent, Fields, Scalar, Sum, Visit};
 use crate::invariant::{target_ok, Violation, LEAK_MAX};
 use crate::neuron::{advance_q, rest_q};
 use crate::q::{
-    to_fixed, Mag, Scale, CHARGE_FRAC, CHARGE_Q, INPUT_Q, READOUT_Q, STO_FRAC, U_Q, V_FLOOR_Q,
+    to_fixed, Mag, Scale, CHARGE_FRAC, CHARGE_Q, READOUT_Q, STO_FRAC, STO_MAX_Q, U_Q, V_FLOOR_Q,
     V_PEAK_Q, W_FRAC,
 };
 use crate::readout::{add_q, initial_weight, learn_q, Reward};
@@ -144,7 +144,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         let target = self.shell.begin_step(sto.len(), n)?;
         let mut input = [0i64; M];
         for (i, &s) in input.iter_mut().zip(sto) {
-            *i = to_fixed(s, STO_FRAC, INPUT_Q as i64).ok_or(Error::NonFinite)?;
+            *i = to_fixed(s, STO_FRAC, STO_MAX_Q).ok_or(Error::NonFinite)?;
         }
         let input = &input[..n];
 

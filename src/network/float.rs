@@ -3,7 +3,7 @@
 
 use super::{Prediction, Shell, Stats};
 use crate::ambiguity::{self, OMEGA_MAX};
-use crate::config::{bounds, Config, EXCITATORY, FAN_OUT, INHIBITORY, INPUT_FAN_OUT};
+use crate::config::{bounds, Config, EXCITATORY, FAN_OUT, INHIBITORY, INPUT_FAN_OUT, STO_MAX};
 use crate::fields::{at, Digest, Extent, Fields, Sum, Visit};
 use crate::invariant::{target_ok, Violation, LEAK_MAX};
 use crate::neuron::Population;
@@ -105,7 +105,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         }
         let mut input = [0.0f32; M];
         for (i, &s) in input.iter_mut().zip(sto) {
-            *i = s.clamp(-bounds::INPUT, bounds::INPUT);
+            *i = s.clamp(-STO_MAX, STO_MAX);
         }
         let input = &input[..n];
 
