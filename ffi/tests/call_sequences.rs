@@ -49,3 +49,24 @@ fn random_call_sequences_keep_every_invariant() {
         assert!(total.fixed_loads_ok > 0, "{total:?}");
     }
 }
+
+/// The same driver from trained states with stray bytes written over them
+/// (`calls::run_from_corrupted`): the answers with ALSM_OK stay in range, saved blobs load,
+/// refusals change nothing.
+#[test]
+fn random_calls_on_corrupted_states_keep_every_promise() {
+    let mut total = calls::Outcome::default();
+    for seed in 0..SEQUENCES / 4 {
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(1000 + seed);
+        let mut data = vec![0u8; BYTES];
+        rng.fill_bytes(&mut data);
+        // A few hundred training steps, then 1 to 16 stray bytes.
+        data[3] = 1 + (data[3] % 16);
+        let o = calls::run_from_corrupted(&data);
+        total.calls += o.calls;
+        total.ok += o.ok;
+        total.refused += o.refused;
+    }
+    println!("{total:?}");
+    assert!(total.ok > 0 && total.refused > 0, "{total:?}");
+}

@@ -9,7 +9,14 @@
 //! - an initialised state keeps every invariant of `Network::check_invariants` (finite and
 //!   inside `config::bounds`), or of `FixedNetwork::check_invariants` for a fixed-point
 //!   state, and every output, prediction and statistic read is finite;
-//! - a state that was never initialised answers ALSM_ERR_NOT_INITIALISED.
+//! - a state that was never initialised answers ALSM_ERR_NOT_INITIALISED;
+//! - no call leaves a sound state failing `alsm_verify`, and a blob that `alsm_save` wrote
+//!   is one that `alsm_load` accepts.
+//!
+//! `run_from_corrupted` starts instead from a trained state with bytes the fuzzer chose
+//! written over it (a fault in RAM): then a call may also answer ALSM_ERR_CORRUPT (and
+//! only then may the state fail `alsm_verify`), but every answer given with ALSM_OK is in
+//! range, every saved blob loads, and a refused call still changes nothing.
 //!
 //! Pointers are NULL or valid (the C contract leaves nothing else defined: it is the
 //! `# Safety` contract of every call below), lengths are random but never beyond the real
@@ -93,6 +100,8 @@ impl Bytes<'_> {
 /// What the driver knows of each state.
 struct Harness {
     states: [Box<alsm_t>; 2],
+    /// Whether each state may hold bytes that no call wrote (until an init or load).
+    corrupt: [bool; 2],
     /// The last blob saved, to be loaded back (perhaps damaged).
     blob: Vec<u8>,
     calls: usize,
@@ -111,7 +120,18 @@ pub struct Outcome {
     pub fixed_loads_ok: usize,
 }
 
-fn check_network(s: &alsm_t) {
+fn check_network(s: &alsm_t, corrupt: bool) {
+    // SAFETY: a live state.
+    let verified = unsafe { alsm_verify(s) };
+    if s.is_initialised() && !corrupt {
+        assert_eq!(
+            verified, ALSM_OK,
+            "a call left the state failing alsm_verify"
+        );
+    }
+    if verified != ALSM_OK {
+        return;
+    }
     if let Some(net) = s.network() {
         if let Err(v) = net.check_invariants() {
             panic!("invariant broken: {v:?}");
@@ -126,13 +146,64 @@ fn check_network(s: &alsm_t) {
 
 /// Runs the calls that `data` describes; panics on any broken invariant.
 pub fn run(data: &[u8]) -> Outcome {
-    let mut h = Harness {
+    let h = Harness {
         states: [Box::new(alsm_t::zeroed()), Box::new(alsm_t::zeroed())],
+        corrupt: [false; 2],
         blob: Vec::new(),
         calls: 0,
     };
-    let mut out = Outcome::default();
+    drive(h, Bytes { data, pos: 0 })
+}
+
+/// State 0 is trained (either arithmetic, 1 to 8 objects, a few hundred steps and rewards,
+/// as `data` says), then up to 64 of its bytes are overwritten with bytes of `data`; then
+/// the calls the rest of `data` describes run on it, as in `run`.
+pub fn run_from_corrupted(data: &[u8]) -> Outcome {
     let mut b = Bytes { data, pos: 0 };
+    let mut state = Box::new(alsm_t::zeroed());
+    let mut c = alsm_config_t::from(&alsm::Config::default());
+    c.seed = alsm_reservoir_seed();
+    c.n_objects = 1 + (b.u8() % 8) as u32;
+    c.arithmetic = (b.u8() % 2) as u32;
+    c.rule = b.u8() as u32 & alsm::rule::bits::ALL;
+    // SAFETY: a live state and a local config.
+    assert_eq!(unsafe { alsm_init(&mut *state, &c) }, ALSM_OK);
+    let n = c.n_objects as usize;
+    let steps = 50 * (1 + b.u8() as usize % 8);
+    for k in 0..steps {
+        let sto: Vec<f32> = (0..n)
+            .map(|i| if i == k / 50 % n { 300.0 } else { -60.0 })
+            .collect();
+        // SAFETY: a live state and n floats.
+        assert_eq!(unsafe { alsm_step(&mut *state, sto.as_ptr(), n) }, ALSM_OK);
+        if k % 50 == 49 {
+            let object = (k / 50 % n) as i32;
+            // SAFETY: a live state.
+            assert_eq!(
+                unsafe { alsm_reward(&mut *state, ALSM_REWARD_AUTO, object) },
+                ALSM_OK
+            );
+        }
+    }
+    let patches = b.u8() % 65;
+    let raw = (&mut *state as *mut alsm_t).cast::<u8>();
+    for _ in 0..patches {
+        let at = (b.u8() as usize | (b.u8() as usize) << 8) % ALSM_STATE_SIZE;
+        // SAFETY: `at` is inside the state, which is plain bytes.
+        unsafe { *raw.add(at) = b.u8() };
+    }
+    let h = Harness {
+        states: [state, Box::new(alsm_t::zeroed())],
+        corrupt: [true, false],
+        blob: Vec::new(),
+        calls: 0,
+    };
+    drive(h, b)
+}
+
+/// Runs the calls that `b` describes on the states of `h`.
+fn drive(mut h: Harness, mut b: Bytes<'_>) -> Outcome {
+    let mut out = Outcome::default();
     while !b.done() && h.calls < 400 {
         h.calls += 1;
         // Weighted: init and load rebuild the reservoir, the costly part; steps are cheap.
@@ -369,6 +440,11 @@ pub fn run(data: &[u8]) -> Outcome {
                         "wrote past the blob"
                     );
                     h.blob = buf[..written].to_vec();
+                    // Save writes only what load accepts.
+                    let mut back = Box::new(alsm_t::zeroed());
+                    // SAFETY: a live state and the blob's bytes.
+                    let loaded = unsafe { alsm_load(&mut *back, h.blob.as_ptr(), written) };
+                    assert_eq!(loaded, ALSM_OK, "a saved blob does not load");
                     out.saves += 1;
                     out.fixed_saves += h.states[which].fixed_network().is_some() as usize;
                 } else {
@@ -420,13 +496,22 @@ pub fn run(data: &[u8]) -> Outcome {
                 (code, &ALSM_LOAD_CODES)
             }
         };
+        // A state that holds stray bytes may be refused as corrupted by any call.
+        let corrupt = h.corrupt[which] && !null_state;
         assert!(
-            allowed.contains(&code) && ALSM_STATUS_CODES.contains(&code),
+            (allowed.contains(&code) || (corrupt && code == ALSM_ERR_CORRUPT))
+                && ALSM_STATUS_CODES.contains(&code),
             "op {op}: undocumented return code {code}"
         );
         // Every function but init and load needs an initialised state.
         if !initialised && !null_state && op != 0 && op != 10 {
-            assert_eq!(code, ALSM_ERR_NOT_INITIALISED, "op {op} on a fresh state");
+            assert!(
+                code == ALSM_ERR_NOT_INITIALISED || (corrupt && code == ALSM_ERR_CORRUPT),
+                "op {op} on a fresh state: {code}"
+            );
+        }
+        if code == ALSM_OK && !null_state && (op == 0 || op == 10) {
+            h.corrupt[which] = false;
         }
         if null_state {
             assert_eq!(code, ALSM_ERR_NULL, "op {op} with a NULL state");
@@ -438,8 +523,8 @@ pub fn run(data: &[u8]) -> Outcome {
             let after = [*h.states[0].as_bytes(), *h.states[1].as_bytes()];
             assert!(before == after, "op {op}: code {code} changed a state");
         }
-        check_network(&h.states[0]);
-        check_network(&h.states[1]);
+        check_network(&h.states[0], h.corrupt[0]);
+        check_network(&h.states[1], h.corrupt[1]);
     }
     out.calls = h.calls;
     out
