@@ -23,10 +23,30 @@
  *
  * Every function that can fail returns an alsm_status_t: ALSM_OK (0) or a negative
  * ALSM_ERR_* code (alsm_strerror names it). On any error the state is unchanged and no
- * output argument is written. Every pointer must be NULL (refused with ALSM_ERR_NULL) or
- * valid for what the function reads or writes; a pointer argument other than the state
- * that points into the state (ALSM_STATE_SIZE bytes from `net`) is refused with
- * ALSM_ERR_INVALID_ARG. A state must not be used by two calls at the same time.
+ * output argument is written. A state must not be used by two calls at the same time.
+ *
+ * Pointers. Every pointer must be NULL (refused with ALSM_ERR_NULL) or valid for what the
+ * function reads or writes, and aligned for its type: 8 bytes for alsm_t
+ * (ALSM_STATE_ALIGN), alsm_config_t and alsm_stats_t, 4 for float, int32_t and uint32_t
+ * buffers, that of size_t for `written`; a misaligned one is refused with ALSM_ERR_ALIGN
+ * (one mask). No pointer argument other than the state may point into the state
+ * (ALSM_STATE_SIZE bytes from `net`): no output is written into `*net`, and such an argument
+ * is refused with ALSM_ERR_INVALID_ARG (two compares).
+ *
+ * The order of the checks, the same in every function: (1) `net` NULL, misaligned;
+ * (2) except for alsm_init and alsm_load, `net` not initialised (ALSM_ERR_NOT_INITIALISED)
+ * or its stored sizes, target or configuration out of range (ALSM_ERR_CORRUPT, see
+ * alsm_verify); (3) each other pointer, in argument order: NULL, misaligned; (4) lengths
+ * (ALSM_ERR_LENGTH, ALSM_ERR_BUFFER_TOO_SMALL); (5) arguments that point into the state;
+ * (6) the values, in argument order (kind before object, ALSM_ERR_NON_FINITE,
+ * ALSM_ERR_CONFIG); (7) the state itself where a call needs it whole (alsm_reward,
+ * alsm_save: alsm_verify) or an answer out of range (ALSM_ERR_CORRUPT). The first check
+ * that fails gives the status.
+ *
+ * A state corrupted in RAM (a stray write, a brown-out) is refused with ALSM_ERR_CORRUPT
+ * rather than answered: no call answers ALSM_OK with an object outside 0..n_objects-1, an
+ * ambiguity outside [0, 100] or a non-finite output, and alsm_save never writes a blob that
+ * alsm_load refuses. Recover by alsm_load of the last saved state, or alsm_init.
  */
 
 /**
@@ -260,6 +280,12 @@
 #define ALSM_RULE_LEAKY_OUTPUT (1 << 6)
 
 /**
+ * The valid range of STO, -ALSM_STO_MAX to ALSM_STO_MAX px/s: `alsm_step` saturates a
+ * finite value past it to the bound.
+ */
+#define ALSM_STO_MAX 10000.0
+
+/**
  * `alsm_set_target` object meaning "unknown" (testing).
  */
 #define ALSM_TARGET_UNKNOWN (-1)
@@ -445,7 +471,8 @@ alsm_status_t alsm_config_default(struct alsm_config_t *cfg);
  *
  * @param[out] net  the state to initialise, ALSM_STATE_SIZE bytes.
  * @param[in]  cfg  the configuration.
- * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_CONFIG (a value out of range, an unknown
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_CONFIG (a value out of
+ *         range (the bounds are in alsm_config_t), an unknown
  *         arithmetic or rule bit, or a seed other than the library's reservoir seed,
  *         `alsm_reservoir_seed()`; `net` unchanged).
  *
@@ -461,7 +488,8 @@ alsm_status_t alsm_init(struct alsm_t *net, const struct alsm_config_t *cfg);
  *
  * @param[in,out] net     the state.
  * @param[in]     object  0..n_objects-1, or -1.
- * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, or ALSM_ERR_OBJECT_RANGE.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED,
+ *         ALSM_ERR_CORRUPT, or ALSM_ERR_OBJECT_RANGE.
  *
  * # Safety
  * `net` is NULL or points to an `alsm_t` that no other call uses at the same time.
@@ -471,11 +499,17 @@ alsm_status_t alsm_set_target(struct alsm_t *net, int32_t object);
 /**
  * Advances the network by one step (1 ms) with one STO value per object.
  *
+ * The valid range of STO is -ALSM_STO_MAX to ALSM_STO_MAX px/s (10,000: past the fastest
+ * hand). A finite value outside it is taken as that bound (saturated, not refused), so that
+ * one sensor glitch, or a short burst, cannot erase what the network learned; NaN and the
+ * infinities are refused.
+ *
  * @param[in,out] net  the state.
  * @param[in]     sto  n values: the closing speed of the hand toward each object.
  * @param[in]     n    the length of `sto`; must equal the configured number of objects.
- * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_LENGTH, or
- *         ALSM_ERR_NON_FINITE (a NaN or infinite value; the state is unchanged).
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED,
+ *         ALSM_ERR_CORRUPT, ALSM_ERR_LENGTH, or ALSM_ERR_NON_FINITE (a NaN or infinite
+ *         value; the state is unchanged).
  * @retval ALSM_ERR_INVALID_ARG  `sto` points into `net`.
  *
  * # Safety
@@ -509,7 +543,8 @@ alsm_status_t alsm_reward(struct alsm_t *net, int32_t kind, int32_t object);
  * call this at the start of each reach you want judged on its own.
  *
  * @param[in,out] net  the state.
- * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
+ *         ALSM_ERR_CORRUPT.
  *
  * # Safety
  * `net` is NULL or points to an `alsm_t` that no other call uses at the same time.
@@ -522,7 +557,9 @@ alsm_status_t alsm_clear_outputs(struct alsm_t *net);
  * @param[in]  net  the state.
  * @param[out] out  n floats.
  * @param[in]  n    the length of `out`; must equal the configured number of objects.
- * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, or ALSM_ERR_LENGTH.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
+ *         ALSM_ERR_LENGTH.
+ * @retval ALSM_ERR_CORRUPT  the state is corrupted, or an output is not finite.
  * @retval ALSM_ERR_INVALID_ARG  `out` points into `net`.
  *
  * # Safety
@@ -538,7 +575,8 @@ alsm_status_t alsm_outputs(const struct alsm_t *net, float *out, size_t n);
  * @param[in]  net        the state.
  * @param[out] object     the predicted object (the first on ties).
  * @param[out] ambiguity  Omega(OUT) for that object.
- * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_NOT_INITIALISED.
+ * @retval ALSM_ERR_CORRUPT  the state is corrupted, or the answer would be out of range.
  * @retval ALSM_ERR_INVALID_ARG  `object` or `ambiguity` points into `net`.
  *
  * # Safety
@@ -552,7 +590,8 @@ alsm_status_t alsm_predict(const struct alsm_t *net, int32_t *object, float *amb
  *
  * @param[in]  net    the state.
  * @param[out] stats  filled on success.
- * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_NOT_INITIALISED.
+ * @retval ALSM_ERR_CORRUPT  the state is corrupted, or a value is not finite.
  * @retval ALSM_ERR_INVALID_ARG  `stats` points into `net`.
  *
  * # Safety
@@ -566,11 +605,14 @@ alsm_status_t alsm_stats(const struct alsm_t *net, struct alsm_stats_t *stats);
  * potentials, recovery variables, recurrent drive, charges, readout weights, outputs,
  * learning clock, leak, ambiguities and counters, by bit pattern in a fixed order. Two
  * states of the same arithmetic have the same checksum on every target exactly when those
- * values are equal (up to hash collisions): use it to check a port against a host run.
+ * values are equal (up to hash collisions): use it to check a port against a host run. The
+ * outputs of objects past n_objects (never read, not saved) count as 0, so a state restored
+ * by `alsm_load` has the checksum of the state `alsm_save` saved.
  *
  * @param[in]  net       the state.
  * @param[out] checksum  the checksum.
- * @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
+ *         ALSM_ERR_CORRUPT.
  * @retval ALSM_ERR_INVALID_ARG  `checksum` points into `net`.
  *
  * # Safety

@@ -33,6 +33,7 @@ void entry(void) {
         sink = alsm_predict(&net, &object, &ambiguity);
         sink = alsm_stats(&net, &stats);
         sink = alsm_clear_outputs(&net);
+        sink = alsm_verify(&net);
         sink = (int32_t)alsm_version();
     }
     for (;;) {

@@ -181,6 +181,11 @@ const _: () = assert!(
         && ALSM_RULE_LEAKY_OUTPUT == rule::bits::LEAKY_OUTPUT
 );
 
+/// The valid range of STO, -ALSM_STO_MAX to ALSM_STO_MAX px/s: `alsm_step` saturates a
+/// finite value past it to the bound.
+pub const ALSM_STO_MAX: f32 = 10000.0;
+const _: () = assert!(ALSM_STO_MAX == alsm::config::STO_MAX);
+
 /// `alsm_set_target` object meaning "unknown" (testing).
 pub const ALSM_TARGET_UNKNOWN: i32 = -1;
 

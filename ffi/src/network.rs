@@ -67,7 +67,8 @@ const _: () = assert!(core::mem::size_of::<alsm_stats_t>() == 56, "no padding");
 ///
 /// @param[out] net  the state to initialise, ALSM_STATE_SIZE bytes.
 /// @param[in]  cfg  the configuration.
-/// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_CONFIG (a value out of range, an unknown
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_CONFIG (a value out of
+///         range (the bounds are in alsm_config_t), an unknown
 ///         arithmetic or rule bit, or a seed other than the library's reservoir seed,
 ///         `alsm_reservoir_seed()`; `net` unchanged).
 ///
@@ -112,7 +113,8 @@ pub unsafe extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) 
 ///
 /// @param[in,out] net     the state.
 /// @param[in]     object  0..n_objects-1, or -1.
-/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, or ALSM_ERR_OBJECT_RANGE.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED,
+///         ALSM_ERR_CORRUPT, or ALSM_ERR_OBJECT_RANGE.
 ///
 /// # Safety
 /// `net` is NULL or points to an `alsm_t` that no other call uses at the same time.
@@ -131,11 +133,17 @@ pub unsafe extern "C" fn alsm_set_target(net: *mut alsm_t, object: i32) -> alsm_
 
 /// Advances the network by one step (1 ms) with one STO value per object.
 ///
+/// The valid range of STO is -ALSM_STO_MAX to ALSM_STO_MAX px/s (10,000: past the fastest
+/// hand). A finite value outside it is taken as that bound (saturated, not refused), so that
+/// one sensor glitch, or a short burst, cannot erase what the network learned; NaN and the
+/// infinities are refused.
+///
 /// @param[in,out] net  the state.
 /// @param[in]     sto  n values: the closing speed of the hand toward each object.
 /// @param[in]     n    the length of `sto`; must equal the configured number of objects.
-/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, ALSM_ERR_LENGTH, or
-///         ALSM_ERR_NON_FINITE (a NaN or infinite value; the state is unchanged).
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED,
+///         ALSM_ERR_CORRUPT, ALSM_ERR_LENGTH, or ALSM_ERR_NON_FINITE (a NaN or infinite
+///         value; the state is unchanged).
 /// @retval ALSM_ERR_INVALID_ARG  `sto` points into `net`.
 ///
 /// # Safety
@@ -214,7 +222,8 @@ pub unsafe extern "C" fn alsm_reward(net: *mut alsm_t, kind: i32, object: i32) -
 /// call this at the start of each reach you want judged on its own.
 ///
 /// @param[in,out] net  the state.
-/// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
+///         ALSM_ERR_CORRUPT.
 ///
 /// # Safety
 /// `net` is NULL or points to an `alsm_t` that no other call uses at the same time.
@@ -233,7 +242,9 @@ pub unsafe extern "C" fn alsm_clear_outputs(net: *mut alsm_t) -> alsm_status_t {
 /// @param[in]  net  the state.
 /// @param[out] out  n floats.
 /// @param[in]  n    the length of `out`; must equal the configured number of objects.
-/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_NOT_INITIALISED, or ALSM_ERR_LENGTH.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
+///         ALSM_ERR_LENGTH.
+/// @retval ALSM_ERR_CORRUPT  the state is corrupted, or an output is not finite.
 /// @retval ALSM_ERR_INVALID_ARG  `out` points into `net`.
 ///
 /// # Safety
@@ -271,7 +282,8 @@ pub unsafe extern "C" fn alsm_outputs(
 /// @param[in]  net        the state.
 /// @param[out] object     the predicted object (the first on ties).
 /// @param[out] ambiguity  Omega(OUT) for that object.
-/// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_NOT_INITIALISED.
+/// @retval ALSM_ERR_CORRUPT  the state is corrupted, or the answer would be out of range.
 /// @retval ALSM_ERR_INVALID_ARG  `object` or `ambiguity` points into `net`.
 ///
 /// # Safety
@@ -309,7 +321,8 @@ pub unsafe extern "C" fn alsm_predict(
 ///
 /// @param[in]  net    the state.
 /// @param[out] stats  filled on success.
-/// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_NOT_INITIALISED.
+/// @retval ALSM_ERR_CORRUPT  the state is corrupted, or a value is not finite.
 /// @retval ALSM_ERR_INVALID_ARG  `stats` points into `net`.
 ///
 /// # Safety
@@ -341,11 +354,14 @@ pub unsafe extern "C" fn alsm_stats(net: *const alsm_t, stats: *mut alsm_stats_t
 /// potentials, recovery variables, recurrent drive, charges, readout weights, outputs,
 /// learning clock, leak, ambiguities and counters, by bit pattern in a fixed order. Two
 /// states of the same arithmetic have the same checksum on every target exactly when those
-/// values are equal (up to hash collisions): use it to check a port against a host run.
+/// values are equal (up to hash collisions): use it to check a port against a host run. The
+/// outputs of objects past n_objects (never read, not saved) count as 0, so a state restored
+/// by `alsm_load` has the checksum of the state `alsm_save` saved.
 ///
 /// @param[in]  net       the state.
 /// @param[out] checksum  the checksum.
-/// @return ALSM_OK, ALSM_ERR_NULL, or ALSM_ERR_NOT_INITIALISED.
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
+///         ALSM_ERR_CORRUPT.
 /// @retval ALSM_ERR_INVALID_ARG  `checksum` points into `net`.
 ///
 /// # Safety
