@@ -72,7 +72,9 @@ pub(crate) const fn q32(x: f32) -> i64 {
     }
 }
 
-/// Shifts a signed value right by `s`, rounding to nearest (ties away from zero); any `s`.
+/// Shifts a signed value right by `s`, rounding to nearest (ties away from zero); any `s`
+/// and any `x`: the rounding term saturates at the ends of i64 (reached only from a
+/// saturated product, e.g. of a state corrupted in RAM), where the exact sum would overflow.
 #[inline]
 pub(crate) fn shr_round(x: i64, s: u32) -> i64 {
     if s == 0 {
@@ -83,9 +85,9 @@ pub(crate) fn shr_round(x: i64, s: u32) -> i64 {
     }
     let half = 1i64 << (s - 1);
     if x >= 0 {
-        (x + half) >> s
+        x.saturating_add(half) >> s
     } else {
-        -((half - x) >> s)
+        -(half.saturating_sub(x) >> s)
     }
 }
 
@@ -200,6 +202,15 @@ impl Mag {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shr_round_at_the_ends_of_i64_saturates_instead_of_overflowing() {
+        assert_eq!(shr_round(5, 1), 3);
+        assert_eq!(shr_round(-5, 1), -3);
+        assert_eq!(shr_round(i64::MAX, 4), i64::MAX >> 4);
+        assert_eq!(shr_round(i64::MIN, 4), -(i64::MAX >> 4));
+        assert_eq!(shr_round(i64::MIN, 0), i64::MIN);
+    }
 
     #[test]
     fn conversions_are_exact_or_rounded() {
