@@ -17,26 +17,29 @@ pub fn root() -> PathBuf {
 /// in a target directory of its own, and returns the library's path. `target/debug/lib*.a`
 /// is not what `cargo test` just built, so the tests never link that (TOOLCHAIN pitfall 4).
 pub fn build_staticlib(target: Option<&str>) -> PathBuf {
+    build_staticlib_profile(target, true)
+}
+
+/// As `build_staticlib`, in the release profile or (`release` false) the debug one.
+pub fn build_staticlib_profile(target: Option<&str>, release: bool) -> PathBuf {
     let target_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("capi");
     let mut cmd = Command::new(env!("CARGO"));
     cmd.current_dir(root())
-        .args([
-            "build",
-            "--quiet",
-            "--release",
-            "--manifest-path",
-            "capi/Cargo.toml",
-        ])
+        .args(["build", "--quiet", "--manifest-path", "capi/Cargo.toml"])
         .arg("--target-dir")
         .arg(&target_dir);
+    if release {
+        cmd.arg("--release");
+    }
     if let Some(t) = target {
         cmd.args(["--target", t]);
     }
     let status = cmd.status().expect("run cargo build for capi/");
     assert!(status.success(), "building libalsm.a failed");
+    let profile = if release { "release" } else { "debug" };
     let dir = match target {
-        Some(t) => target_dir.join(t).join("release"),
-        None => target_dir.join("release"),
+        Some(t) => target_dir.join(t).join(profile),
+        None => target_dir.join(profile),
     };
     let lib = dir.join("libalsm.a");
     assert!(lib.exists(), "{} missing", lib.display());
@@ -79,8 +82,8 @@ pub fn compile_c(sources: &[&Path], lib: &Path, out: &Path, extra: &[&str]) {
         .args(extra)
         .args(sources)
         .arg(lib)
-        // --gc-sections drops the unused unwinding glue a no_std staticlib carries
-        // (TOOLCHAIN pitfall 3); libm serves the C examples' own maths.
+        // --gc-sections drops what the programs do not call (tests/plain_link.rs links
+        // without it); libm serves the C examples' own maths.
         .args(["-Wl,--gc-sections", "-lm", "-o"])
         .arg(out);
     let output = cmd.output().expect("run the C compiler");

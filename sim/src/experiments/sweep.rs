@@ -7,9 +7,11 @@
 
 use super::Experiment;
 use crate::metrics::{EnvReading, Estimate};
-use crate::protocol::{run, NoObserver, RunResult, RunSpec, Setting};
+use crate::protocol::{run_any, RunResult, RunSpec, Setting};
+use crate::setup::{ExperimentFile, Setup};
 use crate::spec::{Coords, Model, Steps};
 use alsm::{ClSetting, LrSetting, Rule};
+use serde::Serialize;
 
 /// What to sweep.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,11 +22,21 @@ pub struct SweepSpec {
     pub steps: Steps,
     /// The learning-rule options of every run (`Rule::PAPER` for the paper's sweep).
     pub rule: Rule,
+    /// The experiment file whose network and world every run uses; None for the defaults.
+    pub file: Option<ExperimentFile>,
+}
+
+impl SweepSpec {
+    /// The network and world of every run.
+    pub fn setup(&self) -> Setup {
+        self.file.as_ref().map_or(Setup::DEFAULT, |f| f.setup)
+    }
 }
 
 /// The runs of the grid, in order: setting, LR, CL, repetition.
 pub fn grid(spec: &SweepSpec) -> Vec<RunSpec> {
     let mut runs = Vec::with_capacity(spec.settings.len() * 49 * spec.reps);
+    let setup = spec.setup();
     for &setting in &spec.settings {
         for lr in LrSetting::all() {
             for cl in ClSetting::all() {
@@ -35,7 +47,10 @@ pub fn grid(spec: &SweepSpec) -> Vec<RunSpec> {
                 };
                 for rep in 0..spec.reps {
                     let at = Coords::of_model(spec.seed, setting, &model, rep);
-                    runs.push(at.spec(&model, spec.steps));
+                    runs.push(RunSpec {
+                        setup,
+                        ..at.spec(&model, spec.steps)
+                    });
                 }
             }
         }
@@ -52,12 +67,12 @@ impl Experiment for SweepSpec {
     }
 
     fn run(&self, job: &RunSpec) -> Result<RunResult, alsm::Error> {
-        run(job, &mut NoObserver)
+        run_any(job)
     }
 }
 
 /// One setting, aggregated.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct SettingSummary {
     pub setting: Setting,
     /// Success in percent, over every run of the setting.
@@ -96,17 +111,19 @@ pub fn lowest(xs: &[f64]) -> Vec<usize> {
 }
 
 /// One LR x CL cell of one setting.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct Cell {
     pub setting: Setting,
+    #[serde(serialize_with = "crate::table1::serialize")]
     pub lr: LrSetting,
+    #[serde(serialize_with = "crate::table1::serialize")]
     pub cl: ClSetting,
     pub success: Estimate,
     pub constant_share: f64,
 }
 
 /// Env vs !Env for one setting and one reading.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct EnvRow {
     pub setting: Setting,
     pub reading: EnvReading,
@@ -121,7 +138,7 @@ impl EnvRow {
 }
 
 /// Everything derived from the runs.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize)]
 pub struct Analysis {
     pub settings: Vec<SettingSummary>,
     pub cells: Vec<Cell>,
