@@ -1,7 +1,8 @@
 //! The calls of the entry points that build or change a network ([`Entry`]), and the f32
 //! network's, out of line.
 //!
-//! The f32 network's init, step and reward are never inlined into the C entry points: the
+//! The f32 network's init, step, reward and invariant check (of `alsm_verify`, which
+//! `alsm_reward` runs) are never inlined into the C entry points: the
 //! f32 code then stays out of the entry points' own code, so that their fixed-point paths
 //! call no soft-float routine on a core without an FPU (tests/firmware.rs checks the call
 //! graph of the Cortex-M0 image, which enters the f32 network only through this module's

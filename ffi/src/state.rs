@@ -364,7 +364,8 @@ impl alsm_t {
         }
     }
 
-    /// The state, if it was initialised.
+    /// The state, if it was initialised and its stored tag, sizes, target and configuration
+    /// are in range (the checks of every call).
     fn state(&self) -> Option<&State> {
         // SAFETY: a reference is a live, aligned alsm_t that nothing writes while it lives.
         unsafe { state_ref(self) }.ok()
@@ -390,7 +391,9 @@ impl alsm_t {
         }
     }
 
-    /// Whether the state was initialised (by `alsm_init` or `alsm_load`), in either arithmetic.
+    /// Whether the state was initialised (by `alsm_init` or `alsm_load`), in either arithmetic,
+    /// and the checks of every call accept it (a state corrupted there answers
+    /// ALSM_ERR_CORRUPT, and this is false).
     pub fn is_initialised(&self) -> bool {
         self.state().is_some()
     }
