@@ -60,8 +60,8 @@ fn random_calls_on_corrupted_states_keep_every_promise() {
         let mut rng = Xoshiro128PlusPlus::seed_from_u64(1000 + seed);
         let mut data = vec![0u8; BYTES];
         rng.fill_bytes(&mut data);
-        // A few hundred training steps, then 1 to 16 stray bytes.
-        data[3] = 1 + (data[3] % 16);
+        // One of the trained states, with 1 to 16 stray bytes.
+        data[1] = 1 + (data[1] % 16);
         let o = calls::run_from_corrupted(&data);
         total.calls += o.calls;
         total.ok += o.ok;

@@ -155,36 +155,53 @@ pub fn run(data: &[u8]) -> Outcome {
     drive(h, Bytes { data, pos: 0 })
 }
 
-/// State 0 is trained (either arithmetic, 1 to 8 objects, a few hundred steps and rewards,
-/// as `data` says), then up to 64 of its bytes are overwritten with bytes of `data`; then
-/// the calls the rest of `data` describes run on it, as in `run`.
+/// A trained state of each arithmetic and object count (1 to 8; the rule options vary with
+/// the count): 200 steps toward a target that changes every 50, each reach rewarded. Built
+/// once, so that a run starts from a copy.
+fn trained_states() -> &'static [Box<alsm_t>] {
+    static STATES: std::sync::OnceLock<Vec<Box<alsm_t>>> = std::sync::OnceLock::new();
+    STATES.get_or_init(|| {
+        let mut all = Vec::new();
+        for arithmetic in [ALSM_ARITHMETIC_F32, ALSM_ARITHMETIC_FIXED] {
+            for n in 1..=8usize {
+                let mut state = Box::new(alsm_t::zeroed());
+                let mut c = alsm_config_t::from(&alsm::Config::default());
+                c.seed = alsm_reservoir_seed();
+                (c.n_objects, c.arithmetic) = (n as u32, arithmetic);
+                c.rule = (n as u32 * 37) & alsm::rule::bits::ALL;
+                // SAFETY: a live state and a local config.
+                assert_eq!(unsafe { alsm_init(&mut *state, &c) }, ALSM_OK);
+                for k in 0..200 {
+                    let sto: Vec<f32> = (0..n)
+                        .map(|i| if i == k / 50 % n { 300.0 } else { -60.0 })
+                        .collect();
+                    // SAFETY: a live state and n floats.
+                    assert_eq!(unsafe { alsm_step(&mut *state, sto.as_ptr(), n) }, ALSM_OK);
+                    if k % 50 == 49 {
+                        let object = (k / 50 % n) as i32;
+                        // SAFETY: a live state.
+                        let code = unsafe { alsm_reward(&mut *state, ALSM_REWARD_AUTO, object) };
+                        assert_eq!(code, ALSM_OK);
+                    }
+                }
+                all.push(state);
+            }
+        }
+        all
+    })
+}
+
+/// State 0 is a copy of one of `trained_states` (as `data` says), then up to 64 of its bytes
+/// are overwritten with bytes of `data`; then the calls the rest of `data` describes run on
+/// it, as in `run`.
 pub fn run_from_corrupted(data: &[u8]) -> Outcome {
     let mut b = Bytes { data, pos: 0 };
+    let states = trained_states();
     let mut state = Box::new(alsm_t::zeroed());
-    let mut c = alsm_config_t::from(&alsm::Config::default());
-    c.seed = alsm_reservoir_seed();
-    c.n_objects = 1 + (b.u8() % 8) as u32;
-    c.arithmetic = (b.u8() % 2) as u32;
-    c.rule = b.u8() as u32 & alsm::rule::bits::ALL;
-    // SAFETY: a live state and a local config.
-    assert_eq!(unsafe { alsm_init(&mut *state, &c) }, ALSM_OK);
-    let n = c.n_objects as usize;
-    let steps = 50 * (1 + b.u8() as usize % 8);
-    for k in 0..steps {
-        let sto: Vec<f32> = (0..n)
-            .map(|i| if i == k / 50 % n { 300.0 } else { -60.0 })
-            .collect();
-        // SAFETY: a live state and n floats.
-        assert_eq!(unsafe { alsm_step(&mut *state, sto.as_ptr(), n) }, ALSM_OK);
-        if k % 50 == 49 {
-            let object = (k / 50 % n) as i32;
-            // SAFETY: a live state.
-            assert_eq!(
-                unsafe { alsm_reward(&mut *state, ALSM_REWARD_AUTO, object) },
-                ALSM_OK
-            );
-        }
-    }
+    // SAFETY: two distinct live states.
+    unsafe {
+        core::ptr::copy_nonoverlapping(&*states[b.u8() as usize % states.len()], &mut *state, 1)
+    };
     let patches = b.u8() % 65;
     let raw = (&mut *state as *mut alsm_t).cast::<u8>();
     for _ in 0..patches {
