@@ -459,7 +459,7 @@ fn run(s: &alsm_t, n: usize, f: &mut Figures) -> Trace {
     let mut t = Trace::default();
     let sto_n =
         |target: usize, k: usize| -> Vec<f32> { (0..n).map(|i| sto(target, i, k)).collect() };
-    let mut answer = |s: &alsm_t, t: &mut Trace, f: &mut Figures| {
+    let answer = |s: &alsm_t, t: &mut Trace, f: &mut Figures| {
         let (code, object, ambiguity) = c::predict(s);
         t.codes.push(code);
         if code == ALSM_OK {
