@@ -318,15 +318,18 @@ pub(crate) struct Invariants<'a, Net> {
 impl<Net> Visit<Net> for Invariants<'_, Net> {
     type Stop = Violation;
     fn field<C: Cells>(&mut self, f: Field<Net, C>) -> Result<(), Violation> {
-        match (f.get)(self.net)
-            .cells()
-            .iter()
-            .find_map(|&x| f.check.broken(x, self.n))
-        {
+        match first_broken((f.get)(self.net).cells(), &f.check, self.n) {
             Some(v) => Err(v),
             None => Ok(()),
         }
     }
+}
+
+/// The bound the first of `cells` breaks, if any. Out of line, so that a firmware image (which
+/// links `alsm_verify`) holds one loop per scalar type rather than one per field.
+#[inline(never)]
+fn first_broken<X: Scalar>(cells: &[X], check: &Check<X>, n: usize) -> Option<Violation> {
+    cells.iter().find_map(|&x| check.broken(x, n))
 }
 
 /// Hashes every value of the fields of one part of the checksum. The values of a
