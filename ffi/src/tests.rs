@@ -150,16 +150,9 @@ const RULES: [u32; 6] = [
     ALSM_RULE_LEAKY_OUTPUT,
 ];
 
-/// The closing speed toward object k when the hand reaches for `target`, at step s.
-fn sto(target: usize, k: usize, s: usize) -> f32 {
-    let x = s as f32 / 300.0;
-    let bell = 300.0 * 16.0 * x * x * (1.0 - x) * (1.0 - x);
-    if k == target {
-        bell
-    } else {
-        -0.2 * bell + 10.0 * k as f32
-    }
-}
+#[path = "../tests/support/reach.rs"]
+mod reach;
+use reach::sto;
 
 /// Four learning reaches of 300 steps over 3 objects (R0/L5) through the C ABI, the first
 /// three rewarded; the checksum at the end (OUT included).

@@ -11,20 +11,12 @@ fn root() -> PathBuf {
         .to_path_buf()
 }
 
-/// `#define NAME -N` as `#define NAME (-N)`: a negative value in parentheses, so that the
-/// macro expands safely anywhere (`x-ALSM_ERR_NULL` is not `x--1`). cbindgen 0.29.4 prints a
-/// negative constant bare and drops parentheses written in Rust.
-fn parenthesise_negative_defines(header: &str) -> String {
+/// `header` with each line (without its newline) that `fix` rewrites replaced.
+fn rewrite_lines(header: &str, fix: impl Fn(&str) -> Option<String>) -> String {
     let mut out = String::with_capacity(header.len() + 64);
     for line in header.split_inclusive('\n') {
         let body = line.trim_end_matches('\n');
-        let fixed = body.strip_prefix("#define ").and_then(|rest| {
-            let (name, value) = rest.split_once(' ')?;
-            let digits = value.strip_prefix('-')?;
-            (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
-                .then(|| format!("#define {name} ({value})"))
-        });
-        match fixed {
+        match fix(body) {
             Some(f) => {
                 out.push_str(&f);
                 out.push_str(&line[body.len()..]);
@@ -35,25 +27,25 @@ fn parenthesise_negative_defines(header: &str) -> String {
     out
 }
 
+/// `#define NAME -N` as `#define NAME (-N)`: a negative value in parentheses, so that the
+/// macro expands safely anywhere (`x-ALSM_ERR_NULL` is not `x--1`). cbindgen 0.29.4 prints a
+/// negative constant bare and drops parentheses written in Rust.
+fn parenthesise_negative_defines(header: &str) -> String {
+    rewrite_lines(header, |body| {
+        let (name, value) = body.strip_prefix("#define ")?.split_once(' ')?;
+        let digits = value.strip_prefix('-')?;
+        (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
+            .then(|| format!("#define {name} ({value})"))
+    })
+}
+
 /// A `// text` comment that cbindgen 0.29.4 puts after `#endif` and `}` (its C++ guards) as
 /// `/* text */`, so that the header is C89 (`-std=c89 -pedantic-errors` refuses `//`).
 fn c89_comments(header: &str) -> String {
-    let mut out = String::with_capacity(header.len() + 64);
-    for line in header.split_inclusive('\n') {
-        let body = line.trim_end_matches('\n');
-        let fixed = (body.starts_with('#') || body.starts_with('}'))
-            .then(|| body.split_once("// "))
-            .flatten()
-            .map(|(code, text)| format!("{code}/* {text} */"));
-        match fixed {
-            Some(f) => {
-                out.push_str(&f);
-                out.push_str(&line[body.len()..]);
-            }
-            None => out.push_str(line),
-        }
-    }
-    out
+    rewrite_lines(header, |body| {
+        let (code, text) = body.split_once("// ")?;
+        (body.starts_with('#') || body.starts_with('}')).then(|| format!("{code}/* {text} */"))
+    })
 }
 
 fn generated() -> String {

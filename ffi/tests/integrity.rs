@@ -91,17 +91,9 @@ mod c {
     }
 }
 
-/// The closing speed toward object k while the hand reaches for `target`, at step s of a
-/// 300-step reach.
-fn sto(target: usize, k: usize, s: usize) -> f32 {
-    let x = s as f32 / 300.0;
-    let bell = 300.0 * 16.0 * x * x * (1.0 - x) * (1.0 - x);
-    if k == target {
-        bell
-    } else {
-        -0.2 * bell + 10.0 * k as f32
-    }
-}
+#[path = "support/reach.rs"]
+mod reach;
+use reach::sto;
 
 /// One reach of 300 steps toward `target`, learning (and rewarded) or testing; at step 150
 /// the STO of every object is `glitch` for `burst` steps, with alternating signs. Whether
