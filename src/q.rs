@@ -7,7 +7,7 @@
 //! | quantity | format | range | resolution |
 //! |---|---|---|---|
 //! | v, u (mV), input current I | i32 Q16.16 | +-32768 | 1.5e-5 |
-//! | STO input (px/s) | i32 Q23.8 | +-`bounds::INPUT` (1e6) | 3.9e-3 |
+//! | STO input (px/s) | i32 Q23.8 | +-`config::STO_MAX` (1e4; `bounds::INPUT` 1e6 in the blob) | 3.9e-3 |
 //! | activation charge, Cu, CL | u32 Q24.8 | 0..`bounds::CHARGE` (1.6e7) | 3.9e-3 |
 //! | W_o, OUT | i64 Q31.32 | W: +-`bounds::READOUT` (1e6); OUT: +-2^31 | 2.3e-10 |
 //! | Omega | u32 Q16.16 | 0..100 | 1.5e-5 |
@@ -42,6 +42,9 @@ pub(crate) const V_FLOOR_Q: i32 = (bounds::V_FLOOR as i32) << V_FRAC;
 pub(crate) const U_Q: i32 = (bounds::U as i32) << V_FRAC;
 pub(crate) const CURRENT_Q: i32 = (bounds::CURRENT as i32) << V_FRAC;
 pub(crate) const INPUT_Q: i32 = (bounds::INPUT as i32) << STO_FRAC;
+/// `config::STO_MAX` in Q23.8: the step saturates STO here.
+pub(crate) const STO_MAX_Q: i64 = (crate::config::STO_MAX as i64) << STO_FRAC;
+const _: () = assert!(STO_MAX_Q <= INPUT_Q as i64);
 pub(crate) const CHARGE_Q: u32 = (bounds::CHARGE as u32) << CHARGE_FRAC;
 pub(crate) const READOUT_Q: i64 = (bounds::READOUT as i64) << W_FRAC;
 
@@ -69,7 +72,9 @@ pub(crate) const fn q32(x: f32) -> i64 {
     }
 }
 
-/// Shifts a signed value right by `s`, rounding to nearest (ties away from zero); any `s`.
+/// Shifts a signed value right by `s`, rounding to nearest (ties away from zero); any `s`
+/// and any `x`: the rounding term saturates at the ends of i64 (reached only from a
+/// saturated product, e.g. of a state corrupted in RAM), where the exact sum would overflow.
 #[inline]
 pub(crate) fn shr_round(x: i64, s: u32) -> i64 {
     if s == 0 {
@@ -80,9 +85,9 @@ pub(crate) fn shr_round(x: i64, s: u32) -> i64 {
     }
     let half = 1i64 << (s - 1);
     if x >= 0 {
-        (x + half) >> s
+        x.saturating_add(half) >> s
     } else {
-        -((half - x) >> s)
+        -(half.saturating_sub(x) >> s)
     }
 }
 
@@ -197,6 +202,15 @@ impl Mag {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shr_round_at_the_ends_of_i64_saturates_instead_of_overflowing() {
+        assert_eq!(shr_round(5, 1), 3);
+        assert_eq!(shr_round(-5, 1), -3);
+        assert_eq!(shr_round(i64::MAX, 4), i64::MAX >> 4);
+        assert_eq!(shr_round(i64::MIN, 4), -(i64::MAX >> 4));
+        assert_eq!(shr_round(i64::MIN, 0), i64::MIN);
+    }
 
     #[test]
     fn conversions_are_exact_or_rounded() {

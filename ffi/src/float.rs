@@ -1,7 +1,8 @@
 //! The calls of the entry points that build or change a network ([`Entry`]), and the f32
 //! network's, out of line.
 //!
-//! The f32 network's init, step and reward are never inlined into the C entry points: the
+//! The f32 network's init, step, reward and invariant check (of `alsm_verify`, which
+//! `alsm_reward` runs) are never inlined into the C entry points: the
 //! f32 code then stays out of the entry points' own code, so that their fixed-point paths
 //! call no soft-float routine on a core without an FPU (tests/firmware.rs checks the call
 //! graph of the Cortex-M0 image, which enters the f32 network only through this module's
@@ -10,7 +11,7 @@
 
 use crate::flash::{FlashFixedNetwork, FlashNetwork};
 use alsm::readout::Reward;
-use alsm::{Config, Error, Learner};
+use alsm::{Config, Error, Learner, Violation};
 
 /// What the entry points call to build or change a network, on either arithmetic: the
 /// [`Learner`] calls, with the f32 network's costly ones out of line (see the module docs).
@@ -19,6 +20,7 @@ pub(crate) trait Entry: Learner {
     fn enter_step(&mut self, sto: &[f32]) -> Result<(), Error>;
     fn enter_auto_reward(&self, correct: usize) -> Reward;
     fn enter_reward(&mut self, kind: Reward, correct: Option<usize>) -> Result<(), Error>;
+    fn enter_check_invariants(&self) -> Result<(), Violation>;
 }
 
 impl Entry for FlashNetwork {
@@ -33,6 +35,9 @@ impl Entry for FlashNetwork {
     }
     fn enter_reward(&mut self, kind: Reward, correct: Option<usize>) -> Result<(), Error> {
         reward(self, kind, correct)
+    }
+    fn enter_check_invariants(&self) -> Result<(), Violation> {
+        check_invariants(self)
     }
 }
 
@@ -50,6 +55,9 @@ impl Entry for FlashFixedNetwork {
     }
     fn enter_reward(&mut self, kind: Reward, correct: Option<usize>) -> Result<(), Error> {
         self.reward(kind, correct)
+    }
+    fn enter_check_invariants(&self) -> Result<(), Violation> {
+        self.check_invariants()
     }
 }
 
@@ -71,4 +79,9 @@ fn auto_reward(net: &FlashNetwork, correct: usize) -> Reward {
 #[inline(never)]
 fn reward(net: &mut FlashNetwork, kind: Reward, correct: Option<usize>) -> Result<(), Error> {
     net.reward(kind, correct)
+}
+
+#[inline(never)]
+fn check_invariants(net: &FlashNetwork) -> Result<(), Violation> {
+    net.check_invariants()
 }

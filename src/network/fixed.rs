@@ -21,11 +21,11 @@ use super::{FixedStats, Prediction, Shell};
 use crate::ambiguity::{first_max, omega_q16, OMEGA_MAX_Q};
 use crate::charge::update_q;
 use crate::config::{Config, FAN_OUT, INPUT_FAN_OUT};
-use crate::fields::{at, Extent, Fields, Sum, Visit};
+use crate::fields::{at, Digest, Extent, Fields, Scalar, Sum, Visit};
 use crate::invariant::{target_ok, Violation, LEAK_MAX};
 use crate::neuron::{advance_q, rest_q};
 use crate::q::{
-    to_fixed, Mag, Scale, CHARGE_FRAC, CHARGE_Q, INPUT_Q, READOUT_Q, STO_FRAC, U_Q, V_FLOOR_Q,
+    to_fixed, Mag, Scale, CHARGE_FRAC, CHARGE_Q, READOUT_Q, STO_FRAC, STO_MAX_Q, U_Q, V_FLOOR_Q,
     V_PEAK_Q, W_FRAC,
 };
 use crate::readout::{add_q, initial_weight, learn_q, Reward};
@@ -144,7 +144,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         let target = self.shell.begin_step(sto.len(), n)?;
         let mut input = [0i64; M];
         for (i, &s) in input.iter_mut().zip(sto) {
-            *i = to_fixed(s, STO_FRAC, INPUT_Q as i64).ok_or(Error::NonFinite)?;
+            *i = to_fixed(s, STO_FRAC, STO_MAX_Q).ok_or(Error::NonFinite)?;
         }
         let input = &input[..n];
 
@@ -357,6 +357,14 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         self.rule().has(bits::REACH_AMBIGUITY)
     }
 
+    fn digest_built(&self, d: &mut Digest<'_>) {
+        self.shell.config.digest(d);
+        self.reservoir.digest(d);
+        for x in [self.eta.m as u64, self.eta.shift, self.charge_unit as u64] {
+            x.digest(d);
+        }
+    }
+
     fn fields<V: Visit<Self>>(v: &mut V) -> Result<(), V::Stop> {
         use Violation::*;
         v.field(at!(shell.t).sum(Sum::Learning))?;
@@ -374,7 +382,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         )?;
         v.field(at!(shell.stats.steps).sum(Sum::Learning))?;
         v.field(at!(shell.stats.spikes).sum(Sum::Learning))?;
-        v.field(at!(shell.stats.rewards).sum(Sum::Learning))?;
+        v.field(at!(shell.stats.rewards).sum(Sum::Learning).slow())?;
         v.field(at!(shell.stats.peak_charge).within(0..=CHARGE_Q, PeakCharge))?;
         v.field(
             at!(v)
@@ -388,7 +396,8 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         v.field(
             weights
                 .within(-READOUT_Q..=READOUT_Q, Readout)
-                .sum(Sum::Dynamics),
+                .sum(Sum::Dynamics)
+                .slow(),
         )?;
         // OUT saturates at the ends of i64: every value is one it can hold.
         v.field(at!(out).extent(Extent::Objects).sum(Sum::Dynamics))?;
