@@ -17,6 +17,8 @@ cargo clippy --manifest-path python/Cargo.toml -- -D warnings
 echo "== tests"
 cargo test --workspace
 
+bash scripts/integrity.sh
+
 echo "== the Python package: a fresh venv, pip install ./python, pytest"
 bash scripts/test-python.sh
 
