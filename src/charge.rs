@@ -15,10 +15,45 @@ use crate::q::CHARGE_Q;
 // The bound must sit far above the ~1e5 seen in 3-minute paper-faithful runs.
 const _: () = assert!(bounds::CHARGE >= 100.0 * 1e5);
 
-/// One neuron's charge update (eq. 1). `spiked` is 0 or 1.
-#[inline]
+/// One neuron's charge update (eq. 1). `spiked` is 0 or 1. (The reference: the step runs
+/// [`Update::apply`].)
+#[cfg(test)]
 pub(crate) fn update(charge: f32, spiked: f32, charge_unit: f32, leak: f32) -> f32 {
     (charge + charge_unit * spiked - leak).clamp(0.0, bounds::CHARGE)
+}
+
+/// The charge update of a step, under either rule: eq. 1's subtractive leak ([`update`]) or
+/// the multiplicative decay of `rule::bits::DECAY_LEAK` (`rule::decay_update`), as one
+/// formula, (ACh keep + Cu spike - lose) floored at 0 and saturated, with (keep, lose) =
+/// (1, CL) or (1 - DECAY_PER_UNIT_LEAK CL, 0). So the neuron pass is one loop for both.
+/// Each gives its rule's value bit for bit: ACh * 1 is ACh, and x - (+0) is x (-0 included).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Update {
+    keep: f32,
+    lose: f32,
+    charge_unit: f32,
+}
+
+impl Update {
+    /// The update with charge unit Cu and leak CL, multiplicative when `decay`.
+    pub(crate) fn new(charge_unit: f32, leak: f32, decay: bool) -> Self {
+        let (keep, lose) = if decay {
+            (1.0 - crate::rule::DECAY_PER_UNIT_LEAK * leak, 0.0)
+        } else {
+            (1.0, leak)
+        };
+        Update {
+            keep,
+            lose,
+            charge_unit,
+        }
+    }
+
+    /// One neuron's new charge; `spiked` is 0 or 1.
+    #[inline(always)]
+    pub(crate) fn apply(self, charge: f32, spiked: f32) -> f32 {
+        (charge * self.keep + self.charge_unit * spiked - self.lose).clamp(0.0, bounds::CHARGE)
+    }
 }
 
 /// [`update`] in Q24.8: the charge, Cu and CL as integers, the same floor and saturation.
@@ -75,6 +110,37 @@ mod tests {
         assert_eq!(update(0.0, 1.0, 30.0, 3.0), 27.0);
         // L0: no leak, charge only grows.
         assert_eq!(update(1e5, 1.0, 30.0, 0.0), 1e5 + 30.0);
+    }
+
+    #[test]
+    fn one_update_is_either_rule_bit_for_bit() {
+        let values = [
+            0.0,
+            -0.0,
+            1e-30,
+            0.5,
+            1.0,
+            3.0,
+            29.0,
+            30.0,
+            999.5,
+            1e5,
+            3e4,
+            1.6e7,
+            2e7,
+            f32::MAX,
+        ];
+        for &c in &values {
+            for &leak in &[0.0, 1e-9, 0.001, 1.0, 2.5, 3.0] {
+                for spiked in [0.0, 1.0] {
+                    let paper = Update::new(30.0, leak, false).apply(c, spiked);
+                    assert_eq!(paper.to_bits(), update(c, spiked, 30.0, leak).to_bits());
+                    let decay = Update::new(30.0, leak, true).apply(c, spiked);
+                    let expect = crate::rule::decay_update(c, spiked, 30.0, leak);
+                    assert_eq!(decay.to_bits(), expect.to_bits(), "{c} {leak} {spiked}");
+                }
+            }
+        }
     }
 
     #[test]

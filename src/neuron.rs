@@ -47,50 +47,129 @@ impl<const N: usize> Population<N> {
         p
     }
 
-    /// Advances every neuron by one step with input currents `current`: writes 1.0 into
-    /// `spiked[i]` for each neuron that fired (0.0 otherwise), and updates each neuron's
-    /// activation charge by `charge(charge, spiked)` in the same pass as its spike. It runs in two
-    /// passes of plain loops over the arrays, each of which the compiler vectorises for
-    /// whatever width the target has:
-    /// 1. [`integrate`] for every neuron: v over the step's two half-steps, in place;
-    /// 2. [`settle`] for the excitatory range 0..n_exc with `exc`, then the inhibitory range
-    ///    with `inh`: u, the spike and its reset, the bounds; `spiked` gets 1.0 or 0.0, and
-    ///    `charges` the update for that value.
+    /// Advances every neuron by one step with the input currents in `buf`, updates each
+    /// neuron's activation charge by `charge(charge, spiked)` (`spiked` 1.0 or 0.0), calls
+    /// `on_spike(i)` for each neuron i that fired, in index order, and returns the highest
+    /// charge (as [`crate::charge::peak`]). `buf` is scratch: it ends holding the spike
+    /// flags (host) or the currents (scalar), so the step needs no array of its own for them.
     ///
-    /// Each lane does exactly the scalar arithmetic of [`izhikevich`], in the same order
-    /// (IEEE-754 add, multiply, compare and select are exact per lane), so the results are
-    /// bit-identical to a scalar loop on every target. Integration runs on its own because
-    /// it is a long chain of dependent operations: in a short loop the processor keeps many
-    /// neurons' chains in flight at once, where a loop that also settles and updates the
-    /// charge fills its scheduler with instructions waiting for the chain's end (measured:
-    /// the fused pass was slower). The charge joins the settle pass, which is short and has
-    /// the spike at hand, instead of a pass of its own that reloads it.
+    /// Each neuron does exactly the scalar arithmetic of [`izhikevich`] and `charge`, in the
+    /// same order (IEEE-754 add, multiply, compare and select are exact per lane), so the
+    /// results are bit-identical between the two ways the pass runs, chosen by `SCALAR`
+    /// ([`SCALAR`] for the target):
+    /// - vector (`false`, hosts): plain loops over the arrays, which the compiler vectorises
+    ///   for whatever width the target has: [`integrate`] for every neuron, in place; then
+    ///   [`settle`] and the charge for the excitatory range 0..n_exc with `exc` and the
+    ///   inhibitory range with `inh`, the spike flags into `buf`; then the spike scan
+    ///   ([`for_each_spike`]) and the peak. Integration runs on its own because it is a long
+    ///   chain of dependent operations: in a short loop the processor keeps many neurons'
+    ///   chains in flight at once, where a loop that also settles fills its scheduler with
+    ///   instructions waiting for the chain's end (measured: the fused pass was slower).
+    /// - scalar (`true`, cores without a vector unit): one pass, neuron by neuron, that
+    ///   integrates, settles, updates the charge and the peak, and calls `on_spike` at once:
+    ///   no spike flags to store and scan, no second load of v. The rare cases (a spike, a
+    ///   bound) are taken by a branch ([`settle_scalar`], [`clamp_current`]) instead of the selects
+    ///   that every neuron pays for in the vector pass.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub(crate) fn advance(
+    pub(crate) fn advance<const SCALAR: bool>(
         &mut self,
-        current: &[f32; N],
+        buf: &mut [f32; N],
         n_exc: usize,
         exc: &NeuronParams,
         inh: &NeuronParams,
-        spiked: &mut [f32; N],
         charges: &mut [f32; N],
         charge: impl Fn(f32, f32) -> f32 + Copy,
-    ) {
-        for ((v, &u), &i) in self.v.iter_mut().zip(&self.u).zip(current) {
-            *v = integrate(*v, u, i);
-        }
+        mut on_spike: impl FnMut(usize),
+    ) -> f32 {
         let n_exc = n_exc.min(N);
+        if !SCALAR {
+            for ((v, &u), &i) in self.v.iter_mut().zip(&self.u).zip(buf.iter()) {
+                *v = integrate::<false>(*v, u, i);
+            }
+        }
         let (v_exc, v_inh) = self.v.split_at_mut(n_exc);
         let (u_exc, u_inh) = self.u.split_at_mut(n_exc);
-        let (s_exc, s_inh) = spiked.split_at_mut(n_exc);
+        let (b_exc, b_inh) = buf.split_at_mut(n_exc);
         let (c_exc, c_inh) = charges.split_at_mut(n_exc);
-        settle_all(v_exc, u_exc, s_exc, c_exc, exc, charge);
-        settle_all(v_inh, u_inh, s_inh, c_inh, inh, charge);
+        if SCALAR {
+            let mut peak = 0.0;
+            let mut exc = Range {
+                v: v_exc,
+                u: u_exc,
+                current: b_exc,
+                charges: c_exc,
+                p: exc,
+            };
+            exc.step_scalar(0, &mut peak, charge, &mut on_spike);
+            let mut inh = Range {
+                v: v_inh,
+                u: u_inh,
+                current: b_inh,
+                charges: c_inh,
+                p: inh,
+            };
+            inh.step_scalar(n_exc, &mut peak, charge, &mut on_spike);
+            peak
+        } else {
+            settle_all(v_exc, u_exc, b_exc, c_exc, exc, charge);
+            settle_all(v_inh, u_inh, b_inh, c_inh, inh, charge);
+            for_each_spike(buf, on_spike);
+            crate::charge::peak(charges)
+        }
     }
 }
 
-/// [`settle`] over a range of neurons of one type, and their charges.
+/// Whether the neuron pass runs neuron by neuron with branches for the rare cases (see
+/// [`Population::advance`]): on the bare-metal 32-bit cores, which have a single-precision
+/// FPU at most and no vector unit, so that a select costs four instructions and a branch not
+/// taken one.
+pub(crate) const SCALAR: bool = cfg!(any(
+    all(target_arch = "arm", target_os = "none"),
+    target_arch = "riscv32"
+));
+
+/// The neurons of one type (parameters `p`) with their currents and charges, for the scalar pass.
+struct Range<'a> {
+    v: &'a mut [f32],
+    u: &'a mut [f32],
+    current: &'a mut [f32],
+    charges: &'a mut [f32],
+    p: &'a NeuronParams,
+}
+
+impl Range<'_> {
+    /// The scalar pass of [`Population::advance`] over this range, whose first neuron has the
+    /// index `base`: the running maximum of the charges is kept in `peak`.
+    #[inline(always)]
+    fn step_scalar(
+        &mut self,
+        base: usize,
+        peak: &mut f32,
+        charge: impl Fn(f32, f32) -> f32,
+        on_spike: &mut impl FnMut(usize),
+    ) {
+        for (k, (((v, u), &i), c)) in self
+            .v
+            .iter_mut()
+            .zip(self.u.iter_mut())
+            .zip(self.current.iter())
+            .zip(self.charges.iter_mut())
+            .enumerate()
+        {
+            let (fired, nv, nu) = settle_scalar(integrate::<true>(*v, *u, i), *u, self.p);
+            *v = nv;
+            *u = nu;
+            *c = charge(*c, if fired { 1.0 } else { 0.0 });
+            *peak = crate::charge::greater(*c, *peak);
+            if fired {
+                on_spike(base + k);
+            }
+        }
+    }
+}
+
+/// [`settle`] over a range of neurons of one type, and their charges: `spiked` gets 1.0 or 0.0.
 #[inline(always)]
 fn settle_all(
     v: &mut [f32],
@@ -164,17 +243,45 @@ fn any_set(x: &[f32]) -> bool {
 #[cfg(test)]
 #[inline(always)]
 pub(crate) fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (bool, f32, f32) {
-    settle(integrate(v, u, current), u, p)
+    settle(integrate::<false>(v, u, current), u, p)
 }
 
-/// The first part of [`izhikevich`]: v after the two half-steps with the clamped current.
+/// The first part of [`izhikevich`]: v after the two half-steps with the clamped current
+/// (clamped by [`clamp_current`], with a branch when `SCALAR`).
 #[inline(always)]
-pub(crate) fn integrate(v: f32, u: f32, current: f32) -> f32 {
-    let i = current.clamp(-bounds::CURRENT, bounds::CURRENT);
+pub(crate) fn integrate<const SCALAR: bool>(v: f32, u: f32, current: f32) -> f32 {
+    let i = clamp_current::<SCALAR>(current);
     let mut v = v;
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
     v
+}
+
+/// `current.clamp(-CURRENT, CURRENT)`. When `SCALAR`, a test of |current| that passes the
+/// current through, and the clamp out of line: the same value for every current (|x| <=
+/// CURRENT leaves x, -0.0 included, as the clamp does; a NaN fails the test and the clamp
+/// passes it on), for about half the instructions of the clamp's two selects.
+#[inline(always)]
+fn clamp_current<const SCALAR: bool>(current: f32) -> f32 {
+    if SCALAR && current.abs() <= bounds::CURRENT {
+        current
+    } else if SCALAR {
+        clamp_current_rare(current)
+    } else {
+        current.clamp(-bounds::CURRENT, bounds::CURRENT)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn clamp_current_rare(current: f32) -> f32 {
+    current.clamp(-bounds::CURRENT, bounds::CURRENT)
+}
+
+/// u's update of [`settle`]: u + a (b v - u).
+#[inline(always)]
+fn recover(v: f32, u: f32, p: &NeuronParams) -> f32 {
+    u + p.a * (p.b * v - u)
 }
 
 /// The rest of [`izhikevich`] from the integrated `v` and the `u` of the step's start:
@@ -182,7 +289,7 @@ pub(crate) fn integrate(v: f32, u: f32, current: f32) -> f32 {
 #[inline(always)]
 pub(crate) fn settle(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
     let mut v = v;
-    let mut u = u + p.a * (p.b * v - u);
+    let mut u = recover(v, u, p);
     let fired = v >= V_PEAK;
     if fired {
         v = p.c;
@@ -197,6 +304,26 @@ pub(crate) fn settle(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
         bounds::V_FLOOR
     };
     (fired, v, u.clamp(-bounds::U, bounds::U))
+}
+
+/// [`settle`] with a branch: a neuron that does not fire (v < 30), is above the floor and
+/// whose new u is within its bound, almost every neuron of almost every step, keeps v and
+/// takes the new u, which is what `settle` gives it; every other neuron (a NaN included,
+/// which fails the tests) takes `settle` itself, out of line.
+#[inline(always)]
+fn settle_scalar(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
+    let nu = recover(v, u, p);
+    if v < V_PEAK && v >= bounds::V_FLOOR && nu.abs() <= bounds::U {
+        (false, v, nu)
+    } else {
+        settle_rare(v, u, p)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn settle_rare(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
+    settle(v, u, p)
 }
 
 // ---- The integer twin: Q16.16 ----
@@ -295,6 +422,7 @@ pub(crate) fn advance_q<const N: usize>(
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
 
     #[test]
@@ -325,22 +453,78 @@ mod tests {
     /// gets the constant `current` for 1000 steps of 1 ms.
     fn spikes_in_a_second<const N: usize>(current: &[f32; N]) -> usize {
         let mut p = Population::<N>::at_rest(&EXCITATORY, &INHIBITORY, 1);
-        (0..1000).map(|_| step_counting(&mut p, current)).sum()
+        let mut charges = [0.0; N];
+        (0..1000)
+            .map(|_| step_counting(&mut p, current, &mut charges))
+            .sum()
     }
 
-    /// One step of `p` (neuron 0 excitatory, the rest inhibitory): how many neurons fired.
-    fn step_counting<const N: usize>(p: &mut Population<N>, current: &[f32; N]) -> usize {
-        let (mut spiked, mut charges) = ([0.0; N], [0.0; N]);
-        p.advance(
-            current,
-            1,
-            &EXCITATORY,
-            &INHIBITORY,
-            &mut spiked,
-            &mut charges,
-            |c, _| c,
-        );
-        spiked.iter().filter(|&&s| s == 1.0).count()
+    /// One step of `p` (neuron 0 excitatory, the rest inhibitory) with charges `charges`,
+    /// by both ways of `advance`, which must agree bit for bit (v, u, charges, the spikes
+    /// in order, the peak): how many neurons fired.
+    fn step_counting<const N: usize>(
+        p: &mut Population<N>,
+        current: &[f32; N],
+        charges: &mut [f32; N],
+    ) -> usize {
+        let charge = |c: f32, s: f32| (c * 0.999 + 30.0 * s).clamp(0.0, bounds::CHARGE);
+        let run = |p: &mut Population<N>, charges: &mut [f32; N], scalar: bool| {
+            let (mut buf, mut fired, mut n) = (*current, [0usize; N], 0);
+            let on_spike = |i| {
+                fired[n] = i;
+                n += 1;
+            };
+            let (exc, inh) = (&EXCITATORY, &INHIBITORY);
+            let peak = if scalar {
+                p.advance::<true>(&mut buf, 1, exc, inh, charges, charge, on_spike)
+            } else {
+                p.advance::<false>(&mut buf, 1, exc, inh, charges, charge, on_spike)
+            };
+            (peak.to_bits(), fired, n)
+        };
+        let (mut q, mut q_charges) = (p.clone(), *charges);
+        let vector = run(p, charges, false);
+        let scalar = run(&mut q, &mut q_charges, true);
+        let bits = |x: &[f32]| x.iter().map(|v| v.to_bits()).collect::<std::vec::Vec<_>>();
+        assert_eq!(vector, scalar);
+        assert_eq!(bits(&p.v), bits(&q.v));
+        assert_eq!(bits(&p.u), bits(&q.u));
+        assert_eq!(bits(charges), bits(&q_charges));
+        vector.2
+    }
+
+    #[test]
+    fn both_passes_agree_far_outside_normal_dynamics() {
+        // States and currents at and across every bound, NaN and signed zeros included.
+        let edges = [
+            0.0,
+            -0.0,
+            29.999998,
+            30.0,
+            -1000.0,
+            -1000.0001,
+            9999.0,
+            1e4,
+            -1e4,
+            10000.001,
+            1e6,
+            -1e9,
+            f32::MAX,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            -65.0,
+        ];
+        const K: usize = 16;
+        for (s, &x) in edges.iter().enumerate() {
+            let mut p = Population::<K>::at_rest(&EXCITATORY, &INHIBITORY, 1);
+            let current: [f32; K] = core::array::from_fn(|k| edges[(k + s) % K]);
+            p.v = core::array::from_fn(|k| edges[(3 * k + s) % K]);
+            p.u = core::array::from_fn(|k| if k % 2 == 0 { x } else { edges[(5 * k) % K] });
+            let mut charges: [f32; K] = core::array::from_fn(|k| edges[(7 * k + s) % K].abs());
+            for _ in 0..3 {
+                step_counting(&mut p, &current, &mut charges);
+            }
+        }
     }
 
     #[test]
@@ -361,7 +545,7 @@ mod tests {
         let mut p = Population::<2>::at_rest(&EXCITATORY, &INHIBITORY, 1);
         for k in 0..2000 {
             let i = if k % 3 == 0 { f32::MAX } else { -f32::MAX };
-            step_counting(&mut p, &[i, -i]);
+            step_counting(&mut p, &[i, -i], &mut [0.0; 2]);
             assert!(p.v.iter().chain(&p.u).all(|x| x.is_finite()));
         }
     }

@@ -423,12 +423,16 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// never -0 (w + 140 is never -0, so neither is (w + 140) - u), so X + (+0) and X + (-0)
     /// are the same value, bit for bit, whatever X is. During rest and for objects out of
     /// sight STO is exactly zero, so most channels are skipped most of the time.
-    pub(crate) fn take_currents(&self, acc: &mut [i32; N], sto: &[f32], current: &mut [f32; N]) {
-        for (c, &a) in current.iter_mut().zip(acc.iter()) {
-            *c = a as f32 * self.recurrent_scale;
-        }
-        acc.fill(0);
-        self.add_inputs(sto, current, true);
+    ///
+    /// The currents are returned as a new array, written once (no clear before), and `acc`
+    /// is cleared in the same pass that reads it.
+    pub(crate) fn take_currents(&self, acc: &mut [i32; N], sto: &[f32]) -> [f32; N] {
+        let mut current = core::array::from_fn(|j| {
+            let a = core::mem::take(&mut acc[j]);
+            a as f32 * self.recurrent_scale
+        });
+        self.add_inputs(sto, &mut current, true);
+        current
     }
 
     /// Adds each input channel's synaptic currents to `current`, in channel and synapse
@@ -594,10 +598,10 @@ mod tests {
         let mut acc = [0i32; 150];
         r.propagate(&[0, 3, 149], &mut acc);
         let sto = [120.0, 0.0, -35.5, 0.0, 0.0, 0.0, 0.0, 0.0];
-        let (mut reference, mut step) = ([0.0f32; 150], [0.0f32; 150]);
+        let mut reference = [0.0f32; 150];
         r.currents(&acc, &sto, &mut reference);
         let mut taken = acc;
-        r.take_currents(&mut taken, &sto, &mut step);
+        let step = r.take_currents(&mut taken, &sto);
         assert_eq!(taken, [0; 150], "the step clears the drive");
         // Equal as values: a skipped silent channel may leave a zero current's sign.
         assert!(reference.iter().zip(&step).all(|(x, y)| x == y));

@@ -89,8 +89,9 @@ impl Rule {
 }
 
 /// One neuron's charge update under `bits::DECAY_LEAK` (the multiplicative counterpart of
-/// `charge::update`), with the same floor and saturation.
-#[inline]
+/// `charge::update`), with the same floor and saturation. (The reference: the step runs
+/// `charge::Update::apply`.)
+#[cfg(test)]
 pub(crate) fn decay_update(charge: f32, spiked: f32, charge_unit: f32, leak: f32) -> f32 {
     let keep = 1.0 - DECAY_PER_UNIT_LEAK * leak;
     (charge * keep + charge_unit * spiked).clamp(0.0, crate::config::bounds::CHARGE)

@@ -3,6 +3,7 @@
 
 use super::{Prediction, Shell, Stats};
 use crate::ambiguity::{self, OMEGA_MAX};
+use crate::charge::Update;
 use crate::config::{bounds, Config, EXCITATORY, FAN_OUT, INHIBITORY, INPUT_FAN_OUT};
 use crate::fields::{at, Extent, Fields, Sum, Visit};
 use crate::invariant::{target_ok, Violation, LEAK_MAX};
@@ -131,62 +132,40 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         }
 
         // Input currents; the integer drive is cleared for this step's spikes.
-        let mut current = [0.0f32; N];
-        self.reservoir
-            .take_currents(&mut self.recurrent, input, &mut current);
+        let mut current = self.reservoir.take_currents(&mut self.recurrent, input);
 
-        let mut spiked = [0.0f32; N];
-        let (unit, leak) = (self.shell.config.charge_unit, self.leak);
-        if self.rule().has(bits::DECAY_LEAK) {
-            self.advance_neurons(&current, &mut spiked, move |c, sp| {
-                rule::decay_update(c, sp, unit, leak)
-            });
-        } else {
-            self.advance_neurons(&current, &mut spiked, move |c, sp| {
-                crate::charge::update(c, sp, unit, leak)
-            });
-        }
-        let peak = crate::charge::peak(&self.charges);
+        // OUT's leak comes before this step's spikes are added (it does not depend on them).
         if self.rule().has(bits::LEAKY_OUTPUT) {
             self.readout.decay(1.0 - rule::OUTPUT_DECAY);
         }
+        let charge = Update::new(
+            self.shell.config.charge_unit,
+            self.leak,
+            self.rule().has(bits::DECAY_LEAK),
+        );
         // Eq. 8 and the push, spike by spike in index order (as `Readout::accumulate` and
         // `Reservoir::propagate` would over the list of the neurons that fired).
         let mut spikes = 0u64;
         let (readout, reservoir, recurrent) =
             (&mut self.readout, &self.reservoir, &mut self.recurrent);
-        crate::neuron::for_each_spike(&spiked, |j| {
-            readout.add(j);
-            reservoir.push(j, recurrent);
-            spikes += 1;
-        });
+        let peak = self.neurons.advance::<{ crate::neuron::SCALAR }>(
+            &mut current,
+            reservoir.n_exc as usize,
+            &EXCITATORY,
+            &INHIBITORY,
+            &mut self.charges,
+            move |c, s| charge.apply(c, s),
+            |j| {
+                readout.add(j);
+                reservoir.push(j, recurrent);
+                spikes += 1;
+            },
+        );
         self.readout.saturate();
 
         self.shell.count_step(spikes);
         self.shell.stats.peak_charge = self.shell.stats.peak_charge.max(peak);
         Ok(())
-    }
-
-    /// The neurons' step and their charges' (`Population::advance`), with the charge rule
-    /// `charge(charge, spiked)` in force; one call per rule, so that each is inlined into the
-    /// vectorised pass.
-    #[inline(always)]
-    fn advance_neurons(
-        &mut self,
-        current: &[f32; N],
-        spiked: &mut [f32; N],
-        charge: impl Fn(f32, f32) -> f32 + Copy,
-    ) {
-        let n_exc = self.reservoir.n_exc as usize;
-        self.neurons.advance(
-            current,
-            n_exc,
-            &EXCITATORY,
-            &INHIBITORY,
-            spiked,
-            &mut self.charges,
-            charge,
-        );
     }
 
     /// The reward kind the automatic end-of-reach reward would apply for `correct`: AllNeg if
