@@ -49,10 +49,32 @@ impl Update {
         }
     }
 
-    /// One neuron's new charge; `spiked` is 0 or 1.
+    /// One neuron's new charge; `spiked` is 0 or 1. It is `x.clamp(0, CHARGE)`, written as
+    /// that clamp's two steps so that the scalar neuron pass can skip the second.
     #[inline(always)]
     pub(crate) fn apply(self, charge: f32, spiked: f32) -> f32 {
-        (charge * self.keep + self.charge_unit * spiked - self.lose).clamp(0.0, bounds::CHARGE)
+        saturate(self.floored(charge, spiked))
+    }
+
+    /// [`Self::apply`] before the saturation: the new charge floored at 0 only.
+    #[inline(always)]
+    pub(crate) fn floored(self, charge: f32, spiked: f32) -> f32 {
+        let x = charge * self.keep + self.charge_unit * spiked - self.lose;
+        if x < 0.0 {
+            0.0
+        } else {
+            x
+        }
+    }
+}
+
+/// The upper half of a charge's clamp: `x` saturated at `bounds::CHARGE`.
+#[inline(always)]
+pub(crate) fn saturate(x: f32) -> f32 {
+    if x > bounds::CHARGE {
+        bounds::CHARGE
+    } else {
+        x
     }
 }
 

@@ -22,6 +22,7 @@
 //! clamped to +-2048 mV ([`V_QUAD_MAX`]), where f32 can reach ~1e6 under absurd currents
 //! before the spike reset; the u update then differs. Normal v is -80..+40 mV.
 
+use crate::charge::{greater, saturate, Update};
 use crate::config::{bounds, NeuronParams, EXCITATORY, INHIBITORY, V_PEAK, V_REST};
 use crate::q::{q32, sat_i32, to_fixed, CURRENT_Q, U_Q, V_FLOOR_Q, V_FRAC, V_PEAK_Q};
 
@@ -48,7 +49,7 @@ impl<const N: usize> Population<N> {
     }
 
     /// Advances every neuron by one step with the input currents in `buf`, updates each
-    /// neuron's activation charge by `charge(charge, spiked)` (`spiked` 1.0 or 0.0), calls
+    /// neuron's activation charge by `charge` (`Update::apply`), calls
     /// `on_spike(i)` for each neuron i that fired, in index order, and returns the highest
     /// charge (as [`crate::charge::peak`]). `buf` is scratch: it ends holding the spike
     /// flags (host) or the currents (scalar), so the step needs no array of its own for them.
@@ -68,8 +69,8 @@ impl<const N: usize> Population<N> {
     /// - scalar (`true`, cores without a vector unit): one pass, neuron by neuron, that
     ///   integrates, settles, updates the charge and the peak, and calls `on_spike` at once:
     ///   no spike flags to store and scan, no second load of v. The rare cases (a spike, a
-    ///   bound) are taken by a branch ([`settle_scalar`], [`clamp_current`]) instead of the selects
-    ///   that every neuron pays for in the vector pass.
+    ///   bound, a new peak) are taken by a branch to code out of line ([`rare_neuron`],
+    ///   [`raise_peak`]) instead of the selects that every neuron pays for in the vector pass.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(crate) fn advance<const SCALAR: bool>(
@@ -79,13 +80,13 @@ impl<const N: usize> Population<N> {
         exc: &NeuronParams,
         inh: &NeuronParams,
         charges: &mut [f32; N],
-        charge: impl Fn(f32, f32) -> f32 + Copy,
+        charge: Update,
         mut on_spike: impl FnMut(usize),
     ) -> f32 {
         let n_exc = n_exc.min(N);
         if !SCALAR {
             for ((v, &u), &i) in self.v.iter_mut().zip(&self.u).zip(buf.iter()) {
-                *v = integrate::<false>(*v, u, i);
+                *v = integrate(*v, u, i);
             }
         }
         let (v_exc, v_inh) = self.v.split_at_mut(n_exc);
@@ -146,7 +147,7 @@ impl Range<'_> {
         &mut self,
         base: usize,
         peak: &mut f32,
-        charge: impl Fn(f32, f32) -> f32,
+        charge: Update,
         on_spike: &mut impl FnMut(usize),
     ) {
         for (k, (((v, u), &i), c)) in self
@@ -157,16 +158,65 @@ impl Range<'_> {
             .zip(self.charges.iter_mut())
             .enumerate()
         {
-            let (fired, nv, nu) = settle_scalar(integrate::<true>(*v, *u, i), *u, self.p);
-            *v = nv;
-            *u = nu;
-            *c = charge(*c, if fired { 1.0 } else { 0.0 });
-            *peak = crate::charge::greater(*c, *peak);
-            if fired {
-                on_spike(base + k);
+            // A neuron whose current needs no clamp and that neither fires nor meets a bound,
+            // almost every neuron of almost every step, gets from `izhikevich` the v of its
+            // half-steps and the new u; the tests say so (a NaN fails them), and every other
+            // neuron takes the whole step out of line.
+            let v1 = half_steps(*v, *u, i);
+            let u1 = recover(v1, *u, self.p);
+            let quiet = i.abs() <= bounds::CURRENT
+                && v1 < V_PEAK
+                && v1 >= bounds::V_FLOOR
+                && u1.abs() <= bounds::U;
+            if quiet {
+                *v = v1;
+                *u = u1;
+                let x = charge.floored(*c, 0.0);
+                // The running peak is a saturated charge, at most CHARGE: a charge that does
+                // not exceed it needs no saturation and leaves it.
+                *c = if x > *peak {
+                    let (x, raised) = raise_peak(x, *peak);
+                    *peak = raised;
+                    x
+                } else {
+                    x
+                };
+            } else {
+                *peak = rare_neuron([v, u, c], i, self.p, charge, *peak, || on_spike(base + k));
             }
         }
     }
+}
+
+/// One neuron's whole step in the scalar pass, out of line: [`izhikevich`], the charge, the
+/// peak (returned) and the spike.
+#[cold]
+#[inline(never)]
+fn rare_neuron(
+    [v, u, c]: [&mut f32; 3],
+    i: f32,
+    p: &NeuronParams,
+    charge: Update,
+    peak: f32,
+    on_spike: impl FnOnce(),
+) -> f32 {
+    let (fired, nv, nu) = settle(integrate(*v, *u, i), *u, p);
+    *v = nv;
+    *u = nu;
+    *c = charge.apply(*c, if fired { 1.0 } else { 0.0 });
+    if fired {
+        on_spike();
+    }
+    greater(*c, peak)
+}
+
+/// A floored charge `x` above the running peak `peak`: `x` saturated, and the new peak. Out
+/// of line (a branch, not selects): a few charges a step set a new peak.
+#[cold]
+#[inline(never)]
+fn raise_peak(x: f32, peak: f32) -> (f32, f32) {
+    let x = saturate(x);
+    (x, greater(x, peak))
 }
 
 /// [`settle`] over a range of neurons of one type, and their charges: `spiked` gets 1.0 or 0.0.
@@ -177,7 +227,7 @@ fn settle_all(
     spiked: &mut [f32],
     charges: &mut [f32],
     p: &NeuronParams,
-    charge: impl Fn(f32, f32) -> f32,
+    charge: Update,
 ) {
     for (((v, u), s), c) in v
         .iter_mut()
@@ -189,7 +239,7 @@ fn settle_all(
         *v = nv;
         *u = nu;
         *s = if fired { 1.0 } else { 0.0 };
-        *c = charge(*c, *s);
+        *c = charge.apply(*c, *s);
     }
 }
 
@@ -243,39 +293,22 @@ fn any_set(x: &[f32]) -> bool {
 #[cfg(test)]
 #[inline(always)]
 pub(crate) fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (bool, f32, f32) {
-    settle(integrate::<false>(v, u, current), u, p)
+    settle(integrate(v, u, current), u, p)
 }
 
-/// The first part of [`izhikevich`]: v after the two half-steps with the clamped current
-/// (clamped by [`clamp_current`], with a branch when `SCALAR`).
+/// The first part of [`izhikevich`]: v after the two half-steps with the clamped current.
 #[inline(always)]
-pub(crate) fn integrate<const SCALAR: bool>(v: f32, u: f32, current: f32) -> f32 {
-    let i = clamp_current::<SCALAR>(current);
+pub(crate) fn integrate(v: f32, u: f32, current: f32) -> f32 {
+    half_steps(v, u, current.clamp(-bounds::CURRENT, bounds::CURRENT))
+}
+
+/// v after the step's two half-steps with the current `i`.
+#[inline(always)]
+fn half_steps(v: f32, u: f32, i: f32) -> f32 {
     let mut v = v;
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
     v
-}
-
-/// `current.clamp(-CURRENT, CURRENT)`. When `SCALAR`, a test of |current| that passes the
-/// current through, and the clamp out of line: the same value for every current (|x| <=
-/// CURRENT leaves x, -0.0 included, as the clamp does; a NaN fails the test and the clamp
-/// passes it on), for about half the instructions of the clamp's two selects.
-#[inline(always)]
-fn clamp_current<const SCALAR: bool>(current: f32) -> f32 {
-    if SCALAR && current.abs() <= bounds::CURRENT {
-        current
-    } else if SCALAR {
-        clamp_current_rare(current)
-    } else {
-        current.clamp(-bounds::CURRENT, bounds::CURRENT)
-    }
-}
-
-#[cold]
-#[inline(never)]
-fn clamp_current_rare(current: f32) -> f32 {
-    current.clamp(-bounds::CURRENT, bounds::CURRENT)
 }
 
 /// u's update of [`settle`]: u + a (b v - u).
@@ -304,26 +337,6 @@ pub(crate) fn settle(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
         bounds::V_FLOOR
     };
     (fired, v, u.clamp(-bounds::U, bounds::U))
-}
-
-/// [`settle`] with a branch: a neuron that does not fire (v < 30), is above the floor and
-/// whose new u is within its bound, almost every neuron of almost every step, keeps v and
-/// takes the new u, which is what `settle` gives it; every other neuron (a NaN included,
-/// which fails the tests) takes `settle` itself, out of line.
-#[inline(always)]
-fn settle_scalar(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
-    let nu = recover(v, u, p);
-    if v < V_PEAK && v >= bounds::V_FLOOR && nu.abs() <= bounds::U {
-        (false, v, nu)
-    } else {
-        settle_rare(v, u, p)
-    }
-}
-
-#[cold]
-#[inline(never)]
-fn settle_rare(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
-    settle(v, u, p)
 }
 
 // ---- The integer twin: Q16.16 ----
@@ -467,7 +480,7 @@ mod tests {
         current: &[f32; N],
         charges: &mut [f32; N],
     ) -> usize {
-        let charge = |c: f32, s: f32| (c * 0.999 + 30.0 * s).clamp(0.0, bounds::CHARGE);
+        let charge = Update::new(30.0, 1.0, true);
         let run = |p: &mut Population<N>, charges: &mut [f32; N], scalar: bool| {
             let (mut buf, mut fired, mut n) = (*current, [0usize; N], 0);
             let on_spike = |i| {

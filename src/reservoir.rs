@@ -472,6 +472,16 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
                     continue;
                 }
             }
+            if crate::neuron::SCALAR {
+                // Without a vector unit, each product where it is added: the same products
+                // and additions, in the same order, without the array between them.
+                for (&t, &q) in targets.iter().zip(weights) {
+                    if let Some(c) = current.get_mut(t as usize) {
+                        *c += q as f32 * per_level;
+                    }
+                }
+                continue;
+            }
             // The products first, all together (a vector conversion and multiply), then
             // the additions, one by one in synapse order.
             let mut add = [0.0f32; FI];

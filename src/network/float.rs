@@ -154,7 +154,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
             &EXCITATORY,
             &INHIBITORY,
             &mut self.charges,
-            move |c, s| charge.apply(c, s),
+            charge,
             |j| {
                 readout.add(j);
                 reservoir.push(j, recurrent);
