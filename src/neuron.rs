@@ -182,32 +182,32 @@ impl Range<'_> {
                     x
                 };
             } else {
-                *peak = rare_neuron([v, u, c], i, self.p, charge, *peak, || on_spike(base + k));
+                [*v, *u, *c, *peak] =
+                    rare_neuron([*v, *u, i, *c], self.p, charge, *peak, base + k, on_spike);
             }
         }
     }
 }
 
-/// One neuron's whole step in the scalar pass, out of line: [`izhikevich`], the charge, the
-/// peak (returned) and the spike.
+/// One neuron's whole step in the scalar pass, out of line: from its v, u, current and
+/// charge, [`izhikevich`], the charge and the spike of neuron `index`; returns the new v, u,
+/// charge and running peak.
 #[cold]
 #[inline(never)]
 fn rare_neuron(
-    [v, u, c]: [&mut f32; 3],
-    i: f32,
+    [v, u, i, c]: [f32; 4],
     p: &NeuronParams,
     charge: Update,
     peak: f32,
-    on_spike: impl FnOnce(),
-) -> f32 {
-    let (fired, nv, nu) = settle(integrate(*v, *u, i), *u, p);
-    *v = nv;
-    *u = nu;
-    *c = charge.apply(*c, if fired { 1.0 } else { 0.0 });
+    index: usize,
+    on_spike: &mut impl FnMut(usize),
+) -> [f32; 4] {
+    let (fired, v, u) = settle(integrate(v, u, i), u, p);
+    let c = charge.apply(c, if fired { 1.0 } else { 0.0 });
     if fired {
-        on_spike();
+        on_spike(index);
     }
-    greater(*c, peak)
+    [v, u, c, greater(c, peak)]
 }
 
 /// A floored charge `x` above the running peak `peak`: `x` saturated, and the new peak. Out
