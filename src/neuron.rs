@@ -165,8 +165,7 @@ impl Range<'_> {
             let v1 = half_steps(*v, *u, i);
             let u1 = recover(v1, *u, self.p);
             let quiet = i.abs() <= bounds::CURRENT
-                && v1 < V_PEAK
-                && v1 >= bounds::V_FLOOR
+                && (bounds::V_FLOOR..V_PEAK).contains(&v1)
                 && u1.abs() <= bounds::U;
             if quiet {
                 *v = v1;
