@@ -592,8 +592,7 @@ fn replot(a: &PlotArgs) -> Result<(), Failure> {
         read.join(" and "),
         dir.display()
     );
-    a.print
-        .show(&text, serde_json::json!({ "read": read, "files": files }))
+    a.print.show(&text, serde_json::json!({ "read": read, "files": files }))
 }
 
 fn main_inner(cli: Cli) -> Result<(), Failure> {
