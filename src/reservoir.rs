@@ -424,13 +424,18 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// are the same value, bit for bit, whatever X is. During rest and for objects out of
     /// sight STO is exactly zero, so most channels are skipped most of the time.
     ///
-    /// The currents are returned as a new array, written once (no clear before), and `acc`
-    /// is cleared in the same pass that reads it.
+    /// The currents are returned as a new array, written once (no clear before).
     pub(crate) fn take_currents(&self, acc: &mut [i32; N], sto: &[f32]) -> [f32; N] {
-        let mut current = core::array::from_fn(|j| {
-            let a = core::mem::take(&mut acc[j]);
-            a as f32 * self.recurrent_scale
-        });
+        let scale = self.recurrent_scale;
+        // Without a vector unit `acc` is cleared as it is read (a store more per neuron, not a
+        // second pass); on hosts by a pass of its own, a few vector stores.
+        let mut current = if crate::neuron::SCALAR {
+            core::array::from_fn(|j| core::mem::take(&mut acc[j]) as f32 * scale)
+        } else {
+            let current = core::array::from_fn(|j| acc[j] as f32 * scale);
+            acc.fill(0);
+            current
+        };
         self.add_inputs(sto, &mut current, true);
         current
     }
