@@ -22,6 +22,7 @@
 //! clamped to +-2048 mV ([`V_QUAD_MAX`]), where f32 can reach ~1e6 under absurd currents
 //! before the spike reset; the u update then differs. Normal v is -80..+40 mV.
 
+use crate::charge::{greater, saturate, Update};
 use crate::config::{bounds, NeuronParams, EXCITATORY, INHIBITORY, V_PEAK, V_REST};
 use crate::q::{q32, sat_i32, to_fixed, CURRENT_Q, U_Q, V_FLOOR_Q, V_FRAC, V_PEAK_Q};
 
@@ -47,50 +48,177 @@ impl<const N: usize> Population<N> {
         p
     }
 
-    /// Advances every neuron by one step with input currents `current`: writes 1.0 into
-    /// `spiked[i]` for each neuron that fired (0.0 otherwise), and updates each neuron's
-    /// activation charge by `charge(charge, spiked)` in the same pass as its spike. It runs in two
-    /// passes of plain loops over the arrays, each of which the compiler vectorises for
-    /// whatever width the target has:
-    /// 1. [`integrate`] for every neuron: v over the step's two half-steps, in place;
-    /// 2. [`settle`] for the excitatory range 0..n_exc with `exc`, then the inhibitory range
-    ///    with `inh`: u, the spike and its reset, the bounds; `spiked` gets 1.0 or 0.0, and
-    ///    `charges` the update for that value.
+    /// Advances every neuron by one step with the input currents in `buf`, updates each
+    /// neuron's activation charge by `charge` (`Update::apply`), calls
+    /// `on_spike(i)` for each neuron i that fired, in index order, and returns the highest
+    /// charge (as [`crate::charge::peak`]). `buf` is scratch: it ends holding the spike
+    /// flags (host) or the currents (scalar), so the step needs no array of its own for them.
     ///
-    /// Each lane does exactly the scalar arithmetic of [`izhikevich`], in the same order
-    /// (IEEE-754 add, multiply, compare and select are exact per lane), so the results are
-    /// bit-identical to a scalar loop on every target. Integration runs on its own because
-    /// it is a long chain of dependent operations: in a short loop the processor keeps many
-    /// neurons' chains in flight at once, where a loop that also settles and updates the
-    /// charge fills its scheduler with instructions waiting for the chain's end (measured:
-    /// the fused pass was slower). The charge joins the settle pass, which is short and has
-    /// the spike at hand, instead of a pass of its own that reloads it.
+    /// Each neuron does exactly the scalar arithmetic of [`izhikevich`] and `charge`, in the
+    /// same order (IEEE-754 add, multiply, compare and select are exact per lane), so the
+    /// results are bit-identical between the two ways the pass runs, chosen by `SCALAR`
+    /// ([`SCALAR`] for the target):
+    /// - vector (`false`, hosts): plain loops over the arrays, which the compiler vectorises
+    ///   for whatever width the target has: [`integrate`] for every neuron, in place; then
+    ///   [`settle`] and the charge for the excitatory range 0..n_exc with `exc` and the
+    ///   inhibitory range with `inh`, the spike flags into `buf`; then the spike scan
+    ///   ([`for_each_spike`]) and the peak. Integration runs on its own because it is a long
+    ///   chain of dependent operations: in a short loop the processor keeps many neurons'
+    ///   chains in flight at once, where a loop that also settles fills its scheduler with
+    ///   instructions waiting for the chain's end (measured: the fused pass was slower).
+    /// - scalar (`true`, cores without a vector unit): one pass, neuron by neuron, that
+    ///   integrates, settles, updates the charge and the peak, and calls `on_spike` at once:
+    ///   no spike flags to store and scan, no second load of v. The rare cases (a spike, a
+    ///   bound, a new peak) are taken by a branch to code out of line ([`rare_neuron`],
+    ///   [`raise_peak`]) instead of the selects that every neuron pays for in the vector pass.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub(crate) fn advance(
+    pub(crate) fn advance<const SCALAR: bool>(
         &mut self,
-        current: &[f32; N],
+        buf: &mut [f32; N],
         n_exc: usize,
         exc: &NeuronParams,
         inh: &NeuronParams,
-        spiked: &mut [f32; N],
         charges: &mut [f32; N],
-        charge: impl Fn(f32, f32) -> f32 + Copy,
-    ) {
-        for ((v, &u), &i) in self.v.iter_mut().zip(&self.u).zip(current) {
-            *v = integrate(*v, u, i);
-        }
+        charge: Update,
+        mut on_spike: impl FnMut(usize),
+    ) -> f32 {
         let n_exc = n_exc.min(N);
+        if !SCALAR {
+            for ((v, &u), &i) in self.v.iter_mut().zip(&self.u).zip(buf.iter()) {
+                *v = integrate(*v, u, i);
+            }
+        }
         let (v_exc, v_inh) = self.v.split_at_mut(n_exc);
         let (u_exc, u_inh) = self.u.split_at_mut(n_exc);
-        let (s_exc, s_inh) = spiked.split_at_mut(n_exc);
+        let (b_exc, b_inh) = buf.split_at_mut(n_exc);
         let (c_exc, c_inh) = charges.split_at_mut(n_exc);
-        settle_all(v_exc, u_exc, s_exc, c_exc, exc, charge);
-        settle_all(v_inh, u_inh, s_inh, c_inh, inh, charge);
+        if SCALAR {
+            let mut peak = 0.0;
+            let mut exc = Range {
+                v: v_exc,
+                u: u_exc,
+                current: b_exc,
+                charges: c_exc,
+                p: exc,
+            };
+            exc.step_scalar(0, &mut peak, charge, &mut on_spike);
+            let mut inh = Range {
+                v: v_inh,
+                u: u_inh,
+                current: b_inh,
+                charges: c_inh,
+                p: inh,
+            };
+            inh.step_scalar(n_exc, &mut peak, charge, &mut on_spike);
+            peak
+        } else {
+            settle_all(v_exc, u_exc, b_exc, c_exc, exc, charge);
+            settle_all(v_inh, u_inh, b_inh, c_inh, inh, charge);
+            for_each_spike(buf, on_spike);
+            crate::charge::peak(charges)
+        }
     }
 }
 
-/// [`settle`] over a range of neurons of one type, and their charges.
+/// Whether the neuron pass runs neuron by neuron with branches for the rare cases (see
+/// [`Population::advance`]): on the bare-metal 32-bit cores, which have a single-precision
+/// FPU at most and no vector unit, so that a select costs four instructions and a branch not
+/// taken one.
+pub(crate) const SCALAR: bool = cfg!(any(
+    all(target_arch = "arm", target_os = "none"),
+    target_arch = "riscv32"
+));
+
+/// The neurons of one type (parameters `p`) with their currents and charges, for the scalar pass.
+struct Range<'a> {
+    v: &'a mut [f32],
+    u: &'a mut [f32],
+    current: &'a mut [f32],
+    charges: &'a mut [f32],
+    p: &'a NeuronParams,
+}
+
+impl Range<'_> {
+    /// The scalar pass of [`Population::advance`] over this range, whose first neuron has the
+    /// index `base`: the running maximum of the charges is kept in `peak`.
+    #[inline(always)]
+    fn step_scalar(
+        &mut self,
+        base: usize,
+        peak: &mut f32,
+        charge: Update,
+        on_spike: &mut impl FnMut(usize),
+    ) {
+        for (k, (((v, u), &i), c)) in self
+            .v
+            .iter_mut()
+            .zip(self.u.iter_mut())
+            .zip(self.current.iter())
+            .zip(self.charges.iter_mut())
+            .enumerate()
+        {
+            // A neuron whose current needs no clamp and that neither fires nor meets a bound,
+            // almost every neuron of almost every step, gets from `izhikevich` the v of its
+            // half-steps and the new u; the tests say so (a NaN fails them), and every other
+            // neuron takes the whole step out of line.
+            let v1 = half_steps(*v, *u, i);
+            let u1 = recover(v1, *u, self.p);
+            let quiet = i.abs() <= bounds::CURRENT
+                && (bounds::V_FLOOR..V_PEAK).contains(&v1)
+                && u1.abs() <= bounds::U;
+            if quiet {
+                *v = v1;
+                *u = u1;
+                let x = charge.floored(*c, 0.0);
+                // The running peak is a saturated charge, at most CHARGE: a charge that does
+                // not exceed it needs no saturation and leaves it.
+                *c = if x > *peak {
+                    let (x, raised) = raise_peak(x, *peak);
+                    *peak = raised;
+                    x
+                } else {
+                    x
+                };
+            } else {
+                [*v, *u, *c, *peak] =
+                    rare_neuron([*v, *u, i, *c], self.p, charge, *peak, base + k, on_spike);
+            }
+        }
+    }
+}
+
+/// One neuron's whole step in the scalar pass, out of line: from its v, u, current and
+/// charge, [`izhikevich`], the charge and the spike of neuron `index`; returns the new v, u,
+/// charge and running peak.
+#[cold]
+#[inline(never)]
+fn rare_neuron(
+    [v, u, i, c]: [f32; 4],
+    p: &NeuronParams,
+    charge: Update,
+    peak: f32,
+    index: usize,
+    on_spike: &mut impl FnMut(usize),
+) -> [f32; 4] {
+    let (fired, v, u) = settle(integrate(v, u, i), u, p);
+    let c = charge.apply(c, if fired { 1.0 } else { 0.0 });
+    if fired {
+        on_spike(index);
+    }
+    [v, u, c, greater(c, peak)]
+}
+
+/// A floored charge `x` above the running peak `peak`: `x` saturated, and the new peak. Out
+/// of line (a branch, not selects): a few charges a step set a new peak.
+#[cold]
+#[inline(never)]
+fn raise_peak(x: f32, peak: f32) -> (f32, f32) {
+    let x = saturate(x);
+    (x, greater(x, peak))
+}
+
+/// [`settle`] over a range of neurons of one type, and their charges: `spiked` gets 1.0 or 0.0.
 #[inline(always)]
 fn settle_all(
     v: &mut [f32],
@@ -98,7 +226,7 @@ fn settle_all(
     spiked: &mut [f32],
     charges: &mut [f32],
     p: &NeuronParams,
-    charge: impl Fn(f32, f32) -> f32,
+    charge: Update,
 ) {
     for (((v, u), s), c) in v
         .iter_mut()
@@ -110,7 +238,7 @@ fn settle_all(
         *v = nv;
         *u = nu;
         *s = if fired { 1.0 } else { 0.0 };
-        *c = charge(*c, *s);
+        *c = charge.apply(*c, *s);
     }
 }
 
@@ -170,11 +298,22 @@ pub(crate) fn izhikevich(v: f32, u: f32, current: f32, p: &NeuronParams) -> (boo
 /// The first part of [`izhikevich`]: v after the two half-steps with the clamped current.
 #[inline(always)]
 pub(crate) fn integrate(v: f32, u: f32, current: f32) -> f32 {
-    let i = current.clamp(-bounds::CURRENT, bounds::CURRENT);
+    half_steps(v, u, current.clamp(-bounds::CURRENT, bounds::CURRENT))
+}
+
+/// v after the step's two half-steps with the current `i`.
+#[inline(always)]
+fn half_steps(v: f32, u: f32, i: f32) -> f32 {
     let mut v = v;
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
     v += 0.5 * ((0.04 * v + 5.0) * v + 140.0 - u + i);
     v
+}
+
+/// u's update of [`settle`]: u + a (b v - u).
+#[inline(always)]
+fn recover(v: f32, u: f32, p: &NeuronParams) -> f32 {
+    u + p.a * (p.b * v - u)
 }
 
 /// The rest of [`izhikevich`] from the integrated `v` and the `u` of the step's start:
@@ -182,7 +321,7 @@ pub(crate) fn integrate(v: f32, u: f32, current: f32) -> f32 {
 #[inline(always)]
 pub(crate) fn settle(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
     let mut v = v;
-    let mut u = u + p.a * (p.b * v - u);
+    let mut u = recover(v, u, p);
     let fired = v >= V_PEAK;
     if fired {
         v = p.c;
@@ -295,6 +434,7 @@ pub(crate) fn advance_q<const N: usize>(
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
 
     #[test]
@@ -325,22 +465,78 @@ mod tests {
     /// gets the constant `current` for 1000 steps of 1 ms.
     fn spikes_in_a_second<const N: usize>(current: &[f32; N]) -> usize {
         let mut p = Population::<N>::at_rest(&EXCITATORY, &INHIBITORY, 1);
-        (0..1000).map(|_| step_counting(&mut p, current)).sum()
+        let mut charges = [0.0; N];
+        (0..1000)
+            .map(|_| step_counting(&mut p, current, &mut charges))
+            .sum()
     }
 
-    /// One step of `p` (neuron 0 excitatory, the rest inhibitory): how many neurons fired.
-    fn step_counting<const N: usize>(p: &mut Population<N>, current: &[f32; N]) -> usize {
-        let (mut spiked, mut charges) = ([0.0; N], [0.0; N]);
-        p.advance(
-            current,
-            1,
-            &EXCITATORY,
-            &INHIBITORY,
-            &mut spiked,
-            &mut charges,
-            |c, _| c,
-        );
-        spiked.iter().filter(|&&s| s == 1.0).count()
+    /// One step of `p` (neuron 0 excitatory, the rest inhibitory) with charges `charges`,
+    /// by both ways of `advance`, which must agree bit for bit (v, u, charges, the spikes
+    /// in order, the peak): how many neurons fired.
+    fn step_counting<const N: usize>(
+        p: &mut Population<N>,
+        current: &[f32; N],
+        charges: &mut [f32; N],
+    ) -> usize {
+        let charge = Update::new(30.0, 1.0, true);
+        let run = |p: &mut Population<N>, charges: &mut [f32; N], scalar: bool| {
+            let (mut buf, mut fired, mut n) = (*current, [0usize; N], 0);
+            let on_spike = |i| {
+                fired[n] = i;
+                n += 1;
+            };
+            let (exc, inh) = (&EXCITATORY, &INHIBITORY);
+            let peak = if scalar {
+                p.advance::<true>(&mut buf, 1, exc, inh, charges, charge, on_spike)
+            } else {
+                p.advance::<false>(&mut buf, 1, exc, inh, charges, charge, on_spike)
+            };
+            (peak.to_bits(), fired, n)
+        };
+        let (mut q, mut q_charges) = (p.clone(), *charges);
+        let vector = run(p, charges, false);
+        let scalar = run(&mut q, &mut q_charges, true);
+        let bits = |x: &[f32]| x.iter().map(|v| v.to_bits()).collect::<std::vec::Vec<_>>();
+        assert_eq!(vector, scalar);
+        assert_eq!(bits(&p.v), bits(&q.v));
+        assert_eq!(bits(&p.u), bits(&q.u));
+        assert_eq!(bits(charges), bits(&q_charges));
+        vector.2
+    }
+
+    #[test]
+    fn both_passes_agree_far_outside_normal_dynamics() {
+        // States and currents at and across every bound, NaN and signed zeros included.
+        let edges = [
+            0.0,
+            -0.0,
+            29.999998,
+            30.0,
+            -1000.0,
+            -1000.0001,
+            9999.0,
+            1e4,
+            -1e4,
+            10000.001,
+            1e6,
+            -1e9,
+            f32::MAX,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            -65.0,
+        ];
+        const K: usize = 16;
+        for (s, &x) in edges.iter().enumerate() {
+            let mut p = Population::<K>::at_rest(&EXCITATORY, &INHIBITORY, 1);
+            let current: [f32; K] = core::array::from_fn(|k| edges[(k + s) % K]);
+            p.v = core::array::from_fn(|k| edges[(3 * k + s) % K]);
+            p.u = core::array::from_fn(|k| if k % 2 == 0 { x } else { edges[(5 * k) % K] });
+            let mut charges: [f32; K] = core::array::from_fn(|k| edges[(7 * k + s) % K].abs());
+            for _ in 0..3 {
+                step_counting(&mut p, &current, &mut charges);
+            }
+        }
     }
 
     #[test]
@@ -361,7 +557,7 @@ mod tests {
         let mut p = Population::<2>::at_rest(&EXCITATORY, &INHIBITORY, 1);
         for k in 0..2000 {
             let i = if k % 3 == 0 { f32::MAX } else { -f32::MAX };
-            step_counting(&mut p, &[i, -i]);
+            step_counting(&mut p, &[i, -i], &mut [0.0; 2]);
             assert!(p.v.iter().chain(&p.u).all(|x| x.is_finite()));
         }
     }
