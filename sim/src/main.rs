@@ -7,7 +7,9 @@ use alsm_sim::experiments::baselines::{Baselines, Tuning};
 use alsm_sim::experiments::compare::CompareSpec;
 use alsm_sim::experiments::execute;
 use alsm_sim::experiments::fixed::FixedSpec;
-use alsm_sim::experiments::sweep::SweepSpec;
+use alsm_sim::experiments::shard::{self, Shard, ShardInfo};
+use alsm_sim::experiments::sweep::{grid, SweepSpec};
+use alsm_sim::experiments::Experiment as _;
 use alsm_sim::output::OutDir;
 use alsm_sim::protocol::{run_any, RunResult, RunSpec, Setting, LEARN_SECS, TEST_SECS};
 use alsm_sim::report::{self, markdown, terminal};
@@ -56,6 +58,21 @@ enum Cmd {
     Fixed(FixedArgs),
     /// Draw the pictures again from the CSVs of a `reproduce` or `compare` output directory.
     Plot(PlotArgs),
+    /// Combine the outputs of `reproduce --shard I/N` (every part, once) into the files of
+    /// the unsharded sweep.
+    Merge(MergeArgs),
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Output directory for the merged sweep.
+    #[arg(long)]
+    out: PathBuf,
+    /// The shards' output directories, in any order.
+    #[arg(required = true, value_name = "SHARD_DIR")]
+    shards: Vec<PathBuf>,
+    #[command(flatten)]
+    print: Print,
 }
 
 #[derive(Args)]
@@ -128,6 +145,10 @@ struct ReproduceArgs {
     durations: Durations,
     #[command(flatten)]
     experiment: Experiment,
+    /// Run only part I of N of the sweep's grid (0 <= I < N) and write its runs.csv and
+    /// shard.json into --out, for `merge`.
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+    shard: Option<Shard>,
     #[command(flatten)]
     print: Print,
 }
@@ -446,22 +467,77 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     };
     let runner = a.workers.runner()?;
     let start = Instant::now();
+    if let Some(part) = a.shard {
+        let info = ShardInfo::new(&spec, part);
+        let jobs = grid(&spec);
+        let range = part.range(jobs.len());
+        let results = runner.map(&jobs[range.clone()], |j| spec.run(j))?;
+        report::write_shard(&mut out, &info, &results)?;
+        let files = out.commit()?;
+        check_tested(&results);
+        let text = format!(
+            "shard {}/{}: runs {}..{} of {} in {:.1} s on {} thread(s), written to {}\n",
+            part.index,
+            part.count,
+            range.start,
+            range.end,
+            jobs.len(),
+            start.elapsed().as_secs_f64(),
+            runner.threads(),
+            a.out.display()
+        );
+        let value = serde_json::json!({ "shard": &info, "runs": &results, "files": &files });
+        return a.print.show(&text, value);
+    }
     let results = execute(&spec, &runner)?;
-    let wall = start.elapsed().as_secs_f64();
-    let analysis = report::write_sweep(&mut out, &spec, &results)?;
-    let files = out.commit()?;
-    check_tested(&results);
-    let text = format!(
-        "{}{}{} runs in {wall:.1} s on {} thread(s); {} files in {}\n",
-        terminal::sweep_table(&analysis),
-        a.experiment.line(),
+    let how = format!(
+        "{} runs in {:.1} s on {} thread(s)",
         results.len(),
-        runner.threads(),
-        files.len(),
-        a.out.display()
+        start.elapsed().as_secs_f64(),
+        runner.threads()
     );
-    let value = serde_json::json!({ "analysis": &analysis, "runs": &results, "files": &files });
-    a.print.show(&text, a.experiment.record(value))
+    let (text, value) = finish_sweep(out, &a.out, &spec, &results, &how)?;
+    a.print
+        .show(&(a.experiment.line() + &text), a.experiment.record(value))
+}
+
+/// A whole sweep's files, from `reproduce` or `merge`: writes and commits them; returns
+/// the text to print (the per-setting table, then `how` the runs were made) and the JSON.
+fn finish_sweep(
+    mut out: OutDir,
+    dir: &std::path::Path,
+    spec: &SweepSpec,
+    results: &[RunResult],
+    how: &str,
+) -> Result<(String, serde_json::Value), Failure> {
+    let analysis = report::write_sweep(&mut out, spec, results)?;
+    let files = out.commit()?;
+    check_tested(results);
+    let text = format!(
+        "{}{how}; {} files in {}\n",
+        terminal::sweep_table(&analysis),
+        files.len(),
+        dir.display()
+    );
+    let value = serde_json::json!({ "analysis": &analysis, "runs": results, "files": &files });
+    Ok((text, value))
+}
+
+fn merge(a: &MergeArgs) -> Result<(), Failure> {
+    let out = OutDir::prepare(&a.out)?;
+    let mut parts = Vec::new();
+    for dir in &a.shards {
+        let (info, runs) = report::read_shard(dir)?;
+        parts.push((dir.display().to_string(), info, runs));
+    }
+    let (spec, results) = shard::merge(parts)?;
+    let how = format!(
+        "{} runs merged from {} shards",
+        results.len(),
+        a.shards.len()
+    );
+    let (text, value) = finish_sweep(out, &a.out, &spec, &results, &how)?;
+    a.print.show(&text, value)
 }
 
 fn run_one(a: &RunArgs) -> Result<(), Failure> {
@@ -592,7 +668,8 @@ fn replot(a: &PlotArgs) -> Result<(), Failure> {
         read.join(" and "),
         dir.display()
     );
-    a.print.show(&text, serde_json::json!({ "read": read, "files": files }))
+    a.print
+        .show(&text, serde_json::json!({ "read": read, "files": files }))
 }
 
 fn main_inner(cli: Cli) -> Result<(), Failure> {
@@ -605,6 +682,7 @@ fn main_inner(cli: Cli) -> Result<(), Failure> {
         Cmd::Baselines(a) => baselines(&a),
         Cmd::Fixed(a) => fixed(&a),
         Cmd::Plot(a) => replot(&a),
+        Cmd::Merge(a) => merge(&a),
     }
 }
 

@@ -285,6 +285,7 @@ pub struct RunResult {
     )]
     pub cl: ClSetting,
     pub rep: usize,
+    #[serde(with = "crate::spec::seed_text")]
     pub seed: u64,
     /// Share of test reaches whose final argmax is the reached object (0..1).
     pub success: f64,
@@ -314,6 +315,21 @@ pub struct RunResult {
     /// LR and CL frozen at the end of learning.
     pub final_lr: f32,
     pub final_cl: f32,
+    /// Wilson's 95% interval of `success` over the run's test reaches (0..1).
+    pub success_low: f64,
+    pub success_high: f64,
+    // What produced the run, so that a row describes itself: the rule's profile and its
+    // option bits (`alsm::rule::bits`), the durations in 1 ms steps, the reservoir's size
+    // and seed, and the simulator's version and git commit.
+    pub profile: String,
+    pub rule: u32,
+    pub learn_steps: u32,
+    pub test_steps: u32,
+    pub neurons: usize,
+    #[serde(with = "crate::spec::seed_text")]
+    pub network_seed: u64,
+    pub version: String,
+    pub commit: String,
     #[serde(skip)]
     pub reaches: Vec<TestReach>,
 }
@@ -647,6 +663,8 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
 
     // ---- Metrics.
     let stats = *sim.net.stats();
+    let right = reaches.iter().filter(|r| r.success).count() as u64;
+    let (wilson_lo, wilson_hi) = crate::metrics::wilson(right, reaches.len() as u64);
     let tests = reaches.len().max(1) as f64;
     let share =
         |f: &dyn Fn(&TestReach) -> bool| reaches.iter().filter(|r| f(r)).count() as f64 / tests;
@@ -695,6 +713,16 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
         rate_reach_hz: rate(sim.reach_spikes, sim.reach_steps),
         final_lr,
         final_cl,
+        success_low: wilson_lo,
+        success_high: wilson_hi,
+        profile: crate::spec::profile_name(spec.rule).to_string(),
+        rule: spec.rule.0,
+        learn_steps: spec.learn_steps,
+        test_steps: spec.test_steps,
+        neurons: spec.setup.network.neurons,
+        network_seed: spec.config().seed,
+        version: crate::spec::VERSION.to_string(),
+        commit: crate::spec::COMMIT.to_string(),
         reaches,
     })
 }

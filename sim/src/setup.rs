@@ -92,6 +92,14 @@ impl Setup {
     };
 }
 
+/// FNV-1a (64-bit) of `bytes`, in hex: a short name for exact contents.
+pub fn fnv1a64(bytes: &[u8]) -> String {
+    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    });
+    format!("{h:016x}")
+}
+
 /// An experiment file as read: its name, its text (for the outputs' provenance) and the
 /// setup it gives.
 #[derive(Clone, Debug, PartialEq)]
@@ -122,10 +130,7 @@ impl ExperimentFile {
 
     /// FNV-1a (64-bit) of the file's bytes, in hex: a short name for its exact contents.
     pub fn hash(&self) -> String {
-        let h = self.text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-        });
-        format!("{h:016x}")
+        fnv1a64(self.text.as_bytes())
     }
 
     /// What the outputs record of the file: its name, hash and text, and the values in force.

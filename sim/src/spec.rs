@@ -17,6 +17,53 @@ use crate::rng::run_seed;
 use crate::setup::Setup;
 use alsm::{ClSetting, LrSetting, Rule};
 
+/// The crate's version, and the git commit it was built from ("unknown" when built outside
+/// a git checkout, see build.rs): every output records both.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+pub const COMMIT: &str = match option_env!("ALSM_GIT_COMMIT") {
+    Some(c) => c,
+    None => "unknown",
+};
+
+/// The name of a rule's profile, as the outputs record it: "paper", "improved", or
+/// "custom" for any other set of options (the bits themselves are recorded beside it).
+pub fn profile_name(rule: Rule) -> &'static str {
+    if rule == Model::PAPER.rule {
+        "paper"
+    } else if rule == Model::IMPROVED.rule {
+        "improved"
+    } else {
+        "custom"
+    }
+}
+
+/// Seeds as decimal text: JSON readers keep numbers as doubles, which round seeds above
+/// 2^53. CSV cells are text anyway, so the files read the same; both forms read back.
+pub mod seed_text {
+    use serde::{de, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(seed)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
+        struct Seed;
+        impl de::Visitor<'_> for Seed {
+            type Value = u64;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a seed (an unsigned 64-bit integer, or its decimal text)")
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<u64, E> {
+                Ok(v)
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<u64, E> {
+                v.parse().map_err(E::custom)
+            }
+        }
+        d.deserialize_any(Seed)
+    }
+}
+
 /// How long a run learns and tests, in 1 ms steps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Steps {

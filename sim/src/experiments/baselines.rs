@@ -272,6 +272,7 @@ pub fn majority(rec: &Recording) -> f64 {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Score {
     pub setting: Setting,
+    #[serde(with = "crate::spec::seed_text")]
     pub seed: u64,
     pub baseline: String,
     pub success: f64,
@@ -322,6 +323,7 @@ pub fn evaluate(c: &Coords, steps: Steps) -> Result<Vec<Score>, alsm::Error> {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TuneRow {
     pub setting: Setting,
+    #[serde(with = "crate::spec::seed_text")]
     pub seed: u64,
     pub baseline: String,
     pub params: String,

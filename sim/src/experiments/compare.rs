@@ -66,6 +66,7 @@ pub const CONTENDERS: [Contender; 7] = [
 pub struct Row {
     pub contender: &'static str,
     pub setting: Setting,
+    #[serde(with = "crate::spec::seed_text")]
     pub seed: u64,
     pub result: RunResult,
 }
@@ -102,14 +103,14 @@ impl Experiment for CompareSpec {
     }
 }
 
-/// Contender `name`'s percentages of `f` over the seeds of setting `s`.
+/// Contender `name`'s mean percentage of `f` (a share of the test reaches) over the seeds
+/// of setting `s`: a bootstrap over seeds, held to the pooled reaches' Wilson interval.
 pub fn estimate(rows: &[Row], name: &str, s: Setting, f: impl Fn(&RunResult) -> f64) -> Estimate {
-    let xs: Vec<f64> = rows
-        .iter()
-        .filter(|r| r.contender == name && r.setting == s)
-        .map(|r| 100.0 * f(&r.result))
-        .collect();
-    Estimate::of(&xs)
+    Estimate::of_rates(
+        rows.iter()
+            .filter(|r| r.contender == name && r.setting == s)
+            .map(|r| (f(&r.result), r.result.test_reaches)),
+    )
 }
 
 #[cfg(test)]

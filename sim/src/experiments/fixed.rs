@@ -71,6 +71,7 @@ impl Observer for Shadow {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Pair {
     pub setting: Setting,
+    #[serde(with = "crate::spec::seed_text")]
     pub seed: u64,
     pub f32_success: f64,
     pub fixed_success: f64,

@@ -7,6 +7,7 @@
 //!   paper-faithful rule.
 //! - [`baselines`]: ridge on the reservoir's charges, an echo-state network and chance.
 //! - [`fixed`]: the fixed-point step shadowing the f32 step.
+//! - [`shard`]: a sweep cut into parts that run apart, and merged back.
 //!
 //! The last three run on the streams of `alsm-sim run --seed S` ([`setting_seeds`]), so
 //! their figures for one seed are about the same reaches.
@@ -14,6 +15,7 @@
 pub mod baselines;
 pub mod compare;
 pub mod fixed;
+pub mod shard;
 pub mod sweep;
 
 use crate::protocol::Setting;

@@ -6,7 +6,7 @@
 //! results in the order of the grid, so the output is the same for any number of threads.
 
 use super::Experiment;
-use crate::metrics::{EnvReading, Estimate};
+use crate::metrics::{Difference, EnvReading, Estimate};
 use crate::protocol::{run_any, RunResult, RunSpec, Setting};
 use crate::setup::{ExperimentFile, Setup};
 use crate::spec::{Coords, Model, Steps};
@@ -129,11 +129,13 @@ pub struct EnvRow {
     pub reading: EnvReading,
     pub env: Estimate,
     pub not_env: Estimate,
+    /// Env - !Env in points, with its interval and permutation test over runs.
+    pub diff: Difference,
 }
 
 impl EnvRow {
     pub fn gain(&self) -> f64 {
-        self.env.mean - self.not_env.mean
+        self.diff.mean
     }
 }
 
@@ -158,6 +160,12 @@ fn mean(xs: impl Iterator<Item = f64>) -> f64 {
     }
 }
 
+/// Mean success (%) of `runs` with its interval (bootstrap over runs, held to the pooled
+/// test reaches' Wilson interval).
+fn rates(runs: &[&RunResult]) -> Estimate {
+    Estimate::of_rates(runs.iter().map(|r| (r.success, r.test_reaches)))
+}
+
 /// Aggregates the runs per setting, per cell and per Env group.
 pub fn analyse(results: &[RunResult]) -> Analysis {
     let mut settings = Vec::new();
@@ -168,7 +176,6 @@ pub fn analyse(results: &[RunResult]) -> Analysis {
         if runs.is_empty() {
             continue;
         }
-        let pct: Vec<f64> = runs.iter().map(|r| 100.0 * r.success).collect();
         let mut peaks: Vec<f64> = runs.iter().map(|r| r.peak_charge as f64).collect();
         peaks.sort_by(|a, b| a.total_cmp(b));
         let mut by_lr = [0.0; 7];
@@ -191,7 +198,7 @@ pub fn analyse(results: &[RunResult]) -> Analysis {
         }
         settings.push(SettingSummary {
             setting: s,
-            success: Estimate::of(&pct),
+            success: rates(&runs),
             success_at_half: mean(runs.iter().map(|r| 100.0 * r.success_at_half)),
             early_fraction: mean(runs.iter().filter_map(|r| r.early_fraction)),
             mean_ambiguity: mean(runs.iter().map(|r| r.mean_ambiguity)),
@@ -216,17 +223,19 @@ pub fn analyse(results: &[RunResult]) -> Analysis {
         });
         for lr in LrSetting::all() {
             for cl in ClSetting::all() {
-                let c: Vec<&&RunResult> =
-                    runs.iter().filter(|r| (r.lr, r.cl) == (lr, cl)).collect();
+                let c: Vec<&RunResult> = runs
+                    .iter()
+                    .filter(|r| (r.lr, r.cl) == (lr, cl))
+                    .copied()
+                    .collect();
                 if c.is_empty() {
                     continue;
                 }
-                let pct: Vec<f64> = c.iter().map(|r| 100.0 * r.success).collect();
                 cells.push(Cell {
                     setting: s,
                     lr,
                     cl,
-                    success: Estimate::of(&pct),
+                    success: rates(&c),
                     constant_share: mean(
                         c.iter()
                             .map(|r| if r.constant_answer { 100.0 } else { 0.0 }),
@@ -235,17 +244,20 @@ pub fn analyse(results: &[RunResult]) -> Analysis {
             }
         }
         for reading in EnvReading::ALL {
-            let group = |g: bool| -> Vec<f64> {
+            let group = |g: bool| -> Vec<&RunResult> {
                 runs.iter()
                     .filter(|r| reading.group(r.lr, r.cl) == Some(g))
-                    .map(|r| 100.0 * r.success)
+                    .copied()
                     .collect()
             };
+            let (yes, no) = (group(true), group(false));
+            let pct = |rs: &[&RunResult]| rs.iter().map(|r| 100.0 * r.success).collect::<Vec<_>>();
             env.push(EnvRow {
                 setting: s,
                 reading,
-                env: Estimate::of(&group(true)),
-                not_env: Estimate::of(&group(false)),
+                env: rates(&yes),
+                not_env: rates(&no),
+                diff: Difference::of(&pct(&yes), &pct(&no)),
             });
         }
     }

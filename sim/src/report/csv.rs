@@ -5,8 +5,9 @@
 use super::plot::Success;
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::Row;
-use crate::experiments::sweep::Analysis;
+use crate::experiments::sweep::{Analysis, SweepSpec};
 use crate::protocol::{RunResult, Setting};
+use crate::spec::{profile_name, COMMIT, VERSION};
 use crate::table1;
 use crate::trace::{Trace, OP_CLEAR, OP_REWARD, OP_STEPS, OP_TARGET};
 use serde::Serialize;
@@ -67,6 +68,7 @@ pub fn read_compare(bytes: &[u8]) -> Result<Vec<Success>, String> {
         contender: String,
         setting: Setting,
         success: f64,
+        test_reaches: u32,
     }
     let mut r = csv::Reader::from_reader(bytes);
     r.deserialize()
@@ -77,13 +79,66 @@ pub fn read_compare(bytes: &[u8]) -> Result<Vec<Success>, String> {
                 contender: l.contender,
                 setting: l.setting,
                 success: l.success,
+                test_reaches: l.test_reaches,
             })
         })
         .collect()
 }
 
+/// The columns every row of summary.csv and env.csv ends with: what produced the sweep.
+const SWEEP_COLUMNS: [&str; 10] = [
+    "profile",
+    "rule",
+    "learn_steps",
+    "test_steps",
+    "reps",
+    "sweep_seed",
+    "neurons",
+    "experiment_fnv1a64",
+    "version",
+    "commit",
+];
+
+/// The values of [`SWEEP_COLUMNS`] for `spec`.
+fn sweep_values(spec: &SweepSpec) -> Vec<String> {
+    vec![
+        profile_name(spec.rule).to_string(),
+        spec.rule.0.to_string(),
+        spec.steps.learn.to_string(),
+        spec.steps.test.to_string(),
+        spec.reps.to_string(),
+        spec.seed.to_string(),
+        spec.setup().network.neurons.to_string(),
+        spec.file.as_ref().map_or(String::new(), |f| f.hash()),
+        VERSION.to_string(),
+        COMMIT.to_string(),
+    ]
+}
+
+/// `header` followed by [`SWEEP_COLUMNS`], and each row followed by `spec`'s values.
+fn with_sweep<R, C>(
+    spec: &SweepSpec,
+    file: &str,
+    header: &[&str],
+    rows: R,
+) -> Result<Vec<u8>, String>
+where
+    R: IntoIterator<Item = C>,
+    C: IntoIterator<Item = String>,
+{
+    let mut h = header.to_vec();
+    h.extend(SWEEP_COLUMNS);
+    let tail = sweep_values(spec);
+    let rows = rows.into_iter().map(|r| {
+        r.into_iter()
+            .chain(tail.iter().cloned())
+            .collect::<Vec<_>>()
+    });
+    table(file, &h, rows)
+}
+
 /// summary.csv: one row per setting, then one per LR x CL cell.
-pub fn summary(a: &Analysis) -> Result<Vec<u8>, String> {
+pub fn summary(spec: &SweepSpec, a: &Analysis) -> Result<Vec<u8>, String> {
     let settings = a.settings.iter().map(|s| {
         [
             "setting".to_string(),
@@ -92,8 +147,8 @@ pub fn summary(a: &Analysis) -> Result<Vec<u8>, String> {
             String::new(),
             s.success.n.to_string(),
             num(s.success.mean),
-            num(s.success.low()),
-            num(s.success.high()),
+            num(s.success.low),
+            num(s.success.high),
             num(s.setting.paper_success()),
             num(s.constant_share),
         ]
@@ -106,13 +161,14 @@ pub fn summary(a: &Analysis) -> Result<Vec<u8>, String> {
             table1::name(c.cl).to_string(),
             c.success.n.to_string(),
             num(c.success.mean),
-            num(c.success.low()),
-            num(c.success.high()),
+            num(c.success.low),
+            num(c.success.high),
             String::new(),
             num(c.constant_share),
         ]
     });
-    table(
+    with_sweep(
+        spec,
         "summary.csv",
         &[
             "scope",
@@ -130,20 +186,27 @@ pub fn summary(a: &Analysis) -> Result<Vec<u8>, String> {
     )
 }
 
-/// env.csv: Env against !Env per setting, under both readings of Env.
-pub fn env(a: &Analysis) -> Result<Vec<u8>, String> {
-    table(
+/// env.csv: Env against !Env per setting, under both readings of Env, with the gain's
+/// bootstrap interval and permutation p-value.
+pub fn env(spec: &SweepSpec, a: &Analysis) -> Result<Vec<u8>, String> {
+    with_sweep(
+        spec,
         "env.csv",
         &[
             "setting",
             "reading",
             "env_runs",
             "env_mean_pct",
-            "env_ci95",
+            "env_ci95_low",
+            "env_ci95_high",
             "not_env_runs",
             "not_env_mean_pct",
-            "not_env_ci95",
+            "not_env_ci95_low",
+            "not_env_ci95_high",
             "gain_points",
+            "gain_ci95_low",
+            "gain_ci95_high",
+            "gain_permutation_p",
             "paper_gain_points",
         ],
         a.env.iter().map(|e| {
@@ -152,19 +215,24 @@ pub fn env(a: &Analysis) -> Result<Vec<u8>, String> {
                 e.reading.name().to_string(),
                 e.env.n.to_string(),
                 num(e.env.mean),
-                num(e.env.half_width),
+                num(e.env.low),
+                num(e.env.high),
                 e.not_env.n.to_string(),
                 num(e.not_env.mean),
-                num(e.not_env.half_width),
+                num(e.not_env.low),
+                num(e.not_env.high),
                 num(e.gain()),
+                num(e.diff.low),
+                num(e.diff.high),
+                num(e.diff.p),
                 num(e.setting.paper_env_gain()),
             ]
         }),
     )
 }
 
-/// compare.csv: one row per contender's run. The rates are written by `Display` (the
-/// shortest form, "1" for 1.0), as this file always has been.
+/// compare.csv: one row per contender's run, then what produced it. The rates are written
+/// by `Display` (the shortest form, "1" for 1.0), as this file always has been.
 pub fn compare(rows: &[Row]) -> Result<Vec<u8>, String> {
     table(
         "compare.csv",
@@ -176,8 +244,22 @@ pub fn compare(rows: &[Row]) -> Result<Vec<u8>, String> {
             "success_at_half",
             "early_fraction",
             "constant_answer",
+            "test_reaches",
+            "success_low",
+            "success_high",
+            "lr",
+            "cl",
+            "profile",
+            "rule",
+            "learn_steps",
+            "test_steps",
+            "neurons",
+            "network_seed",
+            "version",
+            "commit",
         ],
         rows.iter().map(|r| {
+            let x = &r.result;
             [
                 r.contender.to_string(),
                 r.setting.name().to_string(),
@@ -187,7 +269,20 @@ pub fn compare(rows: &[Row]) -> Result<Vec<u8>, String> {
                 r.result
                     .early_fraction
                     .map_or(String::new(), |f| f.to_string()),
-                r.result.constant_answer.to_string(),
+                x.constant_answer.to_string(),
+                x.test_reaches.to_string(),
+                x.success_low.to_string(),
+                x.success_high.to_string(),
+                table1::name(x.lr).to_string(),
+                table1::name(x.cl).to_string(),
+                x.profile.clone(),
+                x.rule.to_string(),
+                x.learn_steps.to_string(),
+                x.test_steps.to_string(),
+                x.neurons.to_string(),
+                x.network_seed.to_string(),
+                x.version.clone(),
+                x.commit.clone(),
             ]
         }),
     )

@@ -3,8 +3,8 @@
 
 use crate::experiments::compare::{estimate, CompareSpec, Row, CONTENDERS, IMPROVED};
 use crate::experiments::fixed::Pair;
-use crate::experiments::sweep::{lowest, Analysis, SettingSummary, SweepSpec};
-use crate::metrics::Estimate;
+use crate::experiments::sweep::{lowest, Analysis, EnvRow, SettingSummary, SweepSpec};
+use crate::metrics::{Difference, Estimate};
 use crate::protocol::Setting;
 use crate::table1;
 use alsm::{ClSetting, LrSetting};
@@ -13,8 +13,8 @@ use std::fmt::Write as _;
 /// One honest sentence on how a setting's mean differs from the paper's.
 fn success_sentence(s: &SettingSummary) -> String {
     let d = s.success.mean - s.setting.paper_success();
-    let covered = s.success.low() <= s.setting.paper_success()
-        && s.setting.paper_success() <= s.success.high();
+    let covered =
+        s.success.low <= s.setting.paper_success() && s.setting.paper_success() <= s.success.high;
     let mut out = if covered {
         format!(
             "{}: {:.1}% against the paper's {:.2}%; the paper's figure lies inside our 95% interval.",
@@ -62,28 +62,38 @@ fn env_sentence(a: &Analysis, s: Setting) -> String {
         return String::new();
     };
     let p = s.paper_env_gain();
-    let judge = |g: f64| {
-        if g > 0.0 && (g - p).abs() <= 5.0 {
-            "close to the paper's"
-        } else if g > 0.0 && p > 0.0 {
-            if g > p {
-                "the same sign as the paper's but larger"
-            } else {
-                "the same sign as the paper's but smaller"
-            }
+    // A gain is called a gain only when the permutation test finds one; then its interval
+    // says whether the paper's figure is within reach.
+    let judge = |e: &EnvRow| {
+        let d = &e.diff;
+        if !d.significant() {
+            format!(
+                "not distinguishable from no gain (permutation p = {:.3})",
+                d.p
+            )
+        } else if d.mean < 0.0 {
+            format!("a loss (p = {:.3}), not the paper's sign", d.p)
+        } else if d.low <= p && p <= d.high {
+            format!("a gain (p = {:.3}) whose interval holds the paper's", d.p)
+        } else if d.high < p {
+            format!("a gain (p = {:.3}) smaller than the paper's", d.p)
         } else {
-            "not the paper's sign"
+            format!("a gain (p = {:.3}) larger than the paper's", d.p)
         }
     };
     format!(
-        "{}: Env - !Env is {:+.1} points when Env means either parameter adaptive, and {:+.1} when it means both ({} runs), against the paper's {:+.0}: {} and {} respectively.",
+        "{}: Env - !Env is {:+.1} points (95% interval {:+.1} to {:+.1}) when Env means either parameter adaptive, and {:+.1} ({:+.1} to {:+.1}) when it means both ({} runs), against the paper's {:+.0}: {}, and {}.",
         s.name(),
         e1.gain(),
+        e1.diff.low,
+        e1.diff.high,
         e2.gain(),
+        e2.diff.low,
+        e2.diff.high,
         e2.env.n,
         p,
-        judge(e1.gain()),
-        judge(e2.gain())
+        judge(e1),
+        judge(e2)
     )
 }
 
@@ -118,7 +128,9 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
     }
     let _ = writeln!(
         m,
-        "Success is strict: a test reach succeeds when argmax(OUT) at its end is the reached object and no other output ties with it. Intervals are 95% t-intervals over runs; the runs of a setting differ in LR and CL, so a setting's interval describes the spread of the grid, not only noise.\n"
+        "Success is strict: a test reach succeeds when argmax(OUT) at its end is the reached object and no other output ties with it. Intervals are 95%: for a mean over runs, the percentile bootstrap over runs (each run has its own seed; {} resamples, fixed seed), widened to hold the Wilson interval of the pooled test reaches, so it never leaves 0-100 nor collapses to a point; the runs of a setting differ in LR and CL, so a setting's interval describes the spread of the grid, not only noise. A gain is tested by permuting the runs between Env and !Env ({} relabellings); p < 0.05 is read as a difference.\n",
+        crate::metrics::RESAMPLES,
+        crate::metrics::PERMUTATIONS
     );
     let _ = writeln!(m, "## Mean success per setting\n");
     let _ = writeln!(
@@ -132,8 +144,8 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
             "| {} | {:.1} | {:.1}-{:.1} | {:.2} | {:.1} | {:.2} | {:.1} | {:.1} | {:.0} | {:.3e} | {:.2} / {:.2} |",
             s.setting.name(),
             s.success.mean,
-            s.success.low(),
-            s.success.high(),
+            s.success.low,
+            s.success.high,
             s.setting.paper_success(),
             s.success_at_half,
             s.early_fraction,
@@ -154,19 +166,21 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
         m,
         "!Env: R0-R4 with L0-L4 (25 cells). Env, reading \"either\": R5/R6 or L5/L6 (24 cells); reading \"both\": R5/R6 with L5/L6 (4 cells).\n"
     );
-    let _ = writeln!(m, "| setting | !Env % | Env (either) % | gain (either) | Env (both) % | gain (both) | paper gain |");
-    let _ = writeln!(m, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(m, "| setting | !Env % | Env (either) % | gain (either) | p (either) | Env (both) % | gain (both) | p (both) | paper gain |");
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|");
     for s in &a.settings {
         if let Some((e1, e2)) = a.env_both(s.setting) {
             let _ = writeln!(
                 m,
-                "| {} | {:.1} | {:.1} | {:+.1} | {:.1} | {:+.1} | {:+.0} |",
+                "| {} | {} | {} | {} | {:.3} | {} | {} | {:.3} | {:+.0} |",
                 s.setting.name(),
-                e1.not_env.mean,
-                e1.env.mean,
-                e1.gain(),
-                e2.env.mean,
-                e2.gain(),
+                cell(&e1.not_env),
+                cell(&e1.env),
+                gain_cell(&e1.diff),
+                e1.diff.p,
+                cell(&e2.env),
+                gain_cell(&e2.diff),
+                e2.diff.p,
                 s.setting.paper_env_gain()
             );
         }
@@ -237,18 +251,23 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
     let _ = writeln!(m, "## Fig. 10\n\n![Env vs !Env](fig10.svg)\n");
     let _ = writeln!(
         m,
-        "Files: runs.csv (one row per run, with every diagnostic), summary.csv (per setting and per cell, 95% CI), env.csv (both readings of Env)."
+        "Files: runs.csv (one row per run, with every diagnostic, its Wilson interval and what produced it), summary.csv (per setting and per cell, 95% intervals), env.csv (both readings of Env, the gains' intervals and permutation p-values)."
     );
     m
 }
 
-/// A table cell: the mean and, with two or more seeds, its 95% interval.
+/// A table cell: the mean and, when known, its 95% interval.
 fn cell(e: &Estimate) -> String {
-    if e.half_width.is_finite() {
-        format!("{:.1} ({:.1}-{:.1})", e.mean, e.low(), e.high())
+    if e.low.is_finite() {
+        format!("{:.1} ({:.1}-{:.1})", e.mean, e.low, e.high)
     } else {
         format!("{:.1}", e.mean)
     }
+}
+
+/// A gain's table cell: the difference and its 95% interval.
+fn gain_cell(d: &Difference) -> String {
+    format!("{:+.1} ({:+.1} to {:+.1})", d.mean, d.low, d.high)
 }
 
 /// `compare`'s markdown tables: success, success at 50% of the reach, and the target
@@ -257,7 +276,8 @@ pub fn compare_tables(spec: &CompareSpec, rows: &[Row]) -> String {
     let seeds: Vec<String> = spec.seeds.iter().map(u64::to_string).collect();
     let mut md = format!(
         "Seeds {} (sweep seeds, as `alsm-sim run --seed`); every contender of a (setting, seed) \
-         runs on the same reach streams. Success %, mean and 95% CI over the seeds.\n\n",
+         runs on the same reach streams. Success %, mean and 95% interval over the seeds \
+         (bootstrap over seeds, widened to the Wilson interval of the pooled test reaches).\n\n",
         seeds.join(", ")
     );
     let header = |md: &mut String| {
@@ -298,16 +318,22 @@ pub fn compare_tables(spec: &CompareSpec, rows: &[Row]) -> String {
         }
         md.push('\n');
     }
-    md.push_str("\n### Against the target (paper + 10 points)\n\n| setting | target % | improved % | met |\n|---|---|---|---|\n");
+    md.push_str("\n### Against the target (paper + 10 points)\n\nMet when the whole interval lies at or above the target, missed when it lies below, open otherwise.\n\n| setting | target % | improved % | met |\n|---|---|---|---|\n");
     for &s in &spec.settings {
         let target = s.paper_success() + 10.0;
         let e = estimate(rows, IMPROVED.name, s, |r| r.success);
+        let met = if e.low >= target {
+            "yes"
+        } else if e.high < target {
+            "no"
+        } else {
+            "open (the interval holds the target)"
+        };
         md.push_str(&format!(
-            "| {} | {:.1} | {:.1} | {} |\n",
+            "| {} | {:.1} | {} | {met} |\n",
             s.name(),
             target,
-            e.mean,
-            if e.mean >= target { "yes" } else { "no" }
+            cell(&e)
         ));
     }
     md
@@ -341,8 +367,8 @@ pub fn fixed_table(settings: &[Setting], pairs: &[Pair]) -> String {
             f.mean,
             x.mean,
             d.mean,
-            d.low(),
-            d.high()
+            d.low,
+            d.high
         );
     }
     t

@@ -10,6 +10,7 @@ pub mod typeset;
 
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::{CompareSpec, Row};
+use crate::experiments::shard::ShardInfo;
 use crate::experiments::sweep::{analyse, Analysis, SweepSpec};
 use crate::output::OutDir;
 use crate::protocol::RunResult;
@@ -32,8 +33,8 @@ pub fn write_sweep(
 ) -> Result<Analysis, String> {
     let a = analyse(results);
     out.write("runs.csv", &csv::runs(results)?)?;
-    out.write("summary.csv", &csv::summary(&a)?)?;
-    out.write("env.csv", &csv::env(&a)?)?;
+    out.write("summary.csv", &csv::summary(spec, &a)?)?;
+    out.write("env.csv", &csv::env(spec, &a)?)?;
     out.write("REPORT.md", markdown::report_md(spec, &a).as_bytes())?;
     if let Some(f) = &spec.file {
         out.write(EXPERIMENT_COPY, f.text.as_bytes())?;
@@ -60,15 +61,40 @@ fn plot_compare(out: &mut OutDir, settings: &[Setting], scores: &[Success]) -> R
     plot_both(out, "compare", FIG10_SIZE, &chart)
 }
 
+/// Where a part of a sharded sweep records itself.
+pub const SHARD_RECORD: &str = "shard.json";
+
+/// A part of a sharded sweep: its runs.csv (the rows of its slice of the grid) and its
+/// record.
+pub fn write_shard(
+    out: &mut OutDir,
+    info: &ShardInfo,
+    results: &[RunResult],
+) -> Result<(), String> {
+    let record = serde_json::to_string_pretty(info).map_err(|e| e.to_string())? + "\n";
+    out.write("runs.csv", &csv::runs(results)?)?;
+    out.write(SHARD_RECORD, record.as_bytes())
+}
+
+/// Reads a part's record and runs back from `dir`.
+pub fn read_shard(dir: &Path) -> Result<(ShardInfo, Vec<RunResult>), String> {
+    let record = read_file(&dir.join(SHARD_RECORD))?;
+    let info = serde_json::from_slice(&record)
+        .map_err(|e| format!("{}: {e}", dir.join(SHARD_RECORD).display()))?;
+    Ok((info, csv::read_runs(&read_file(&dir.join("runs.csv"))?)?))
+}
+
+fn read_file(path: &Path) -> Result<Vec<u8>, String> {
+    fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
 /// `plot`: draws again the pictures of the CSVs in `from` (runs.csv: the sweep's; compare.csv:
 /// `compare`'s) into `out`, from the numbers alone, without running anything. Returns the
 /// CSVs read.
 pub fn replot(from: &Path, out: &mut OutDir) -> Result<Vec<&'static str>, String> {
     let read = |name: &str| {
         let path = from.join(name);
-        path.exists()
-            .then(|| fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display())))
-            .transpose()
+        path.exists().then(|| read_file(&path)).transpose()
     };
     let mut done = Vec::new();
     if let Some(bytes) = read("runs.csv")? {

@@ -323,13 +323,13 @@ fn bar_chart<'a, DB: DrawingBackend>(
     Ok(chart)
 }
 
-/// One bar from x to x + width at height `mean`, with its 95% interval (clipped to
-/// 0-100) as a whisker with caps when `half_width` is finite.
+/// One bar from x to x + width at height `mean`, with its 95% interval (low, high) as a
+/// whisker with caps when the interval is known.
 fn bar<DB: DrawingBackend>(
     chart: &mut Bars<'_, DB>,
     x: f64,
     width: f64,
-    (mean, half_width): (f64, f64),
+    (mean, lo, hi): (f64, f64, f64),
     colour: RGBColor,
 ) -> DrawResult<DB> {
     if !mean.is_finite() {
@@ -339,9 +339,8 @@ fn bar<DB: DrawingBackend>(
         [(x, 0.0), (x + width, mean)],
         colour.filled(),
     )))?;
-    if half_width.is_finite() {
+    if lo.is_finite() && hi.is_finite() {
         let (xm, cap) = (x + width / 2.0, width / 4.0);
-        let (lo, hi) = ((mean - half_width).max(0.0), (mean + half_width).min(100.0));
         let lines = [
             vec![(xm, lo), (xm, hi)],
             vec![(xm - cap, lo), (xm + cap, lo)],
@@ -376,8 +375,8 @@ fn chance_line<DB: DrawingBackend>(
 /// The notes under a bar chart: what the whiskers and the chance line are.
 fn notes(what: &str) -> [String; 2] {
     [
-        format!("Bars: mean success {what}; whiskers: 95 % confidence interval of that mean"),
-        "(Student t, cut at 0 and 100 %). Chance: 100 % / the number of objects (2 in A and B, 4 in C and D)."
+        format!("Bars: mean success {what}; whiskers: 95 % interval of that mean, bootstrap over runs"),
+        "(seeded), widened to the Wilson interval of the pooled test reaches. Chance: 100 % / the number of objects."
             .to_string(),
     ]
 }
@@ -435,7 +434,13 @@ impl Picture for Fig10<'_> {
             let bars = [e1.env, e2.env, e1.not_env];
             for (k, est) in bars.iter().enumerate() {
                 let x = base + 0.15 + 0.24 * k as f64;
-                bar(&mut chart, x, 0.2, (est.mean, est.half_width), colours[k])?;
+                bar(
+                    &mut chart,
+                    x,
+                    0.2,
+                    (est.mean, est.low, est.high),
+                    colours[k],
+                )?;
             }
             chance_line(&mut chart, i, s.setting)?;
         }
@@ -449,6 +454,7 @@ pub struct Success {
     pub contender: String,
     pub setting: Setting,
     pub success: f64,
+    pub test_reaches: u32,
 }
 
 impl Success {
@@ -458,6 +464,7 @@ impl Success {
                 contender: r.contender.to_string(),
                 setting: r.setting,
                 success: r.result.success,
+                test_reaches: r.result.test_reaches,
             })
             .collect()
     }
@@ -487,13 +494,12 @@ impl Picture for CompareChart<'_> {
         ];
         let groups: Vec<String> = self.settings.iter().map(|s| s.name().to_string()).collect();
         let estimate = |name: &str, s: Setting| {
-            let xs: Vec<f64> = self
-                .scores
-                .iter()
-                .filter(|r| r.contender == name && r.setting == s)
-                .map(|r| 100.0 * r.success)
-                .collect();
-            Estimate::of(&xs)
+            Estimate::of_rates(
+                self.scores
+                    .iter()
+                    .filter(|r| r.contender == name && r.setting == s)
+                    .map(|r| (r.success, r.test_reaches)),
+            )
         };
         let seeds = self
             .settings
@@ -511,10 +517,10 @@ impl Picture for CompareChart<'_> {
         )?;
         for (i, &s) in self.settings.iter().enumerate() {
             let base = i as f64;
-            let mut bars = vec![(s.paper_success(), f64::NAN)];
+            let mut bars = vec![(s.paper_success(), f64::NAN, f64::NAN)];
             for name in shown {
                 let e = estimate(name, s);
-                bars.push((e.mean, e.half_width));
+                bars.push((e.mean, e.low, e.high));
             }
             for (k, &b) in bars.iter().enumerate() {
                 bar(&mut chart, base + 0.1 + 0.2 * k as f64, 0.17, b, colours[k])?;

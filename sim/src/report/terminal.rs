@@ -27,8 +27,8 @@ pub fn sweep_table(a: &Analysis) -> String {
             "{:<8} {:>6.2} ({:>6.2}-{:>6.2})  {:>7.2}  | {:>+13.1} {:>+6.1} {:>+6.0}  | {:>9.1}  {:>8}  {:>8}",
             s.setting.name(),
             s.success.mean,
-            s.success.low(),
-            s.success.high(),
+            s.success.low,
+            s.success.high,
             s.setting.paper_success(),
             e1,
             e2,
@@ -101,10 +101,15 @@ pub fn tuning_text(rows: &[TuneRow]) -> String {
 pub fn baselines_table(scores: &[Score]) -> String {
     let mut s = String::new();
     let pct = |e: &Estimate| {
-        if e.half_width.is_nan() {
-            format!("{:5.1}%        ", 100.0 * e.mean)
+        if e.low.is_nan() {
+            format!("{:5.1}%              ", 100.0 * e.mean)
         } else {
-            format!("{:5.1}% ± {:4.1}", 100.0 * e.mean, 100.0 * e.half_width)
+            format!(
+                "{:5.1}% ({:5.1}-{:5.1})",
+                100.0 * e.mean,
+                100.0 * e.low,
+                100.0 * e.high
+            )
         }
     };
     s.push_str("setting  baseline      seeds  success (95% CI)  at half (95% CI)\n");
