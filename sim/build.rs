@@ -12,15 +12,24 @@ fn git(args: &[&str]) -> Option<String> {
 
 fn main() {
     // Rebuild when HEAD moves: HEAD itself (a branch switch) and the branch's ref (a commit).
+    // Only files that exist: cargo reruns the script on every build for a missing one.
+    let mut watch = Vec::new();
     if let Some(dir) = git(&["rev-parse", "--git-dir"]) {
-        println!("cargo:rerun-if-changed={dir}/HEAD");
+        watch.push(format!("{dir}/HEAD"));
     }
-    if let Some(head) = git(&["symbolic-ref", "-q", "HEAD"]) {
-        if let Some(common) = git(&["rev-parse", "--git-common-dir"]) {
-            println!("cargo:rerun-if-changed={common}/{head}");
-            println!("cargo:rerun-if-changed={common}/packed-refs");
-        }
+    if let (Some(head), Some(common)) = (
+        git(&["symbolic-ref", "-q", "HEAD"]),
+        git(&["rev-parse", "--git-common-dir"]),
+    ) {
+        watch.push(format!("{common}/{head}"));
+        watch.push(format!("{common}/packed-refs"));
     }
+    for path in watch.iter().filter(|p| std::path::Path::new(p).exists()) {
+        println!("cargo:rerun-if-changed={path}");
+    }
+    // Without any watched file cargo would watch the whole package; the script reads
+    // nothing else.
+    println!("cargo:rerun-if-changed=build.rs");
     if let Some(commit) = git(&["rev-parse", "--short=12", "HEAD"]) {
         println!("cargo:rustc-env=ALSM_GIT_COMMIT={commit}");
     }

@@ -103,7 +103,7 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
     let _ = writeln!(m, "# alsm-sim: reproduction of Fig. 9 and Fig. 10\n");
     let _ = writeln!(
         m,
-        "Sweep: settings {}, 7 LR x 7 CL, {} repetition(s) per cell, seed {}, learning {:.1} s and testing {:.1} s (simulated, 1 ms steps). Every file here is a deterministic function of these options.\n",
+        "Sweep: settings {}, 7 LR x 7 CL, {} repetition(s) per cell, seed {}, learning {:.1} s and testing {:.1} s (simulated, 1 ms steps). Every file here is a deterministic function of these options and of the build, whose version and commit every row of the CSVs records.\n",
         spec.settings.iter().map(|s| s.name()).collect::<Vec<_>>().join(","),
         spec.reps,
         spec.seed,
@@ -135,7 +135,7 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
     let _ = writeln!(m, "## Mean success per setting\n");
     let _ = writeln!(
         m,
-        "| setting | ours % | 95% CI | paper % | success at 50% of the reach % | reach fraction when right for good | mean ambiguity | constant-answer runs % | mean AllNeg | median peak charge | firing at rest / reaching (Hz) |"
+        "| setting | ours % | 95% interval | paper % | success at 50% of the reach % | reach fraction when right for good | mean ambiguity | constant-answer runs % | mean AllNeg | median peak charge | firing at rest / reaching (Hz) |"
     );
     let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|---|---|");
     for s in &a.settings {

@@ -13,25 +13,25 @@ pub fn sweep_table(a: &Analysis) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "setting  success % (95% CI)      paper %  | Env-!Env either  both   paper | constant %  R2 worst  L0 worst"
+        "setting  success % (95% interval)  paper %  | Env-!Env either (p)  both (p)      paper | constant %  R2 worst  L0 worst"
     );
     for s in &a.settings {
-        let e1 = a
-            .env_of(s.setting, EnvReading::Either)
-            .map_or(f64::NAN, |e| e.gain());
-        let e2 = a
-            .env_of(s.setting, EnvReading::Both)
-            .map_or(f64::NAN, |e| e.gain());
+        // Each gain beside its permutation p-value: a gain is read as one only when p < 0.05.
+        let gain = |r: EnvReading| {
+            a.env_of(s.setting, r).map_or("-".to_string(), |e| {
+                format!("{:+.1} ({:.3})", e.gain(), e.diff.p)
+            })
+        };
         let _ = writeln!(
             t,
-            "{:<8} {:>6.2} ({:>6.2}-{:>6.2})  {:>7.2}  | {:>+13.1} {:>+6.1} {:>+6.0}  | {:>9.1}  {:>8}  {:>8}",
+            "{:<8} {:>6.2} ({:>6.2}-{:>6.2})    {:>7.2}  | {:>19} {:>14} {:>+5.0} | {:>9.1}  {:>8}  {:>8}",
             s.setting.name(),
             s.success.mean,
             s.success.low,
             s.success.high,
             s.setting.paper_success(),
-            e1,
-            e2,
+            gain(EnvReading::Either),
+            gain(EnvReading::Both),
             s.setting.paper_env_gain(),
             s.constant_share,
             if s.r2_worst() { "yes" } else { "no" },
