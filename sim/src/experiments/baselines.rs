@@ -277,6 +277,12 @@ pub struct Score {
     pub baseline: String,
     pub success: f64,
     pub success_at_half: f64,
+    /// The test reaches scored, and what made the row (as in runs.csv).
+    pub test_reaches: u32,
+    pub learn_steps: u32,
+    pub test_steps: u32,
+    pub version: &'static str,
+    pub commit: &'static str,
 }
 
 /// The baselines in table order.
@@ -300,6 +306,11 @@ pub fn evaluate(c: &Coords, steps: Steps) -> Result<Vec<Score>, alsm::Error> {
         baseline: baseline.to_string(),
         success,
         success_at_half,
+        test_reaches: rec.alsm.test_reaches,
+        learn_steps: spec.learn_steps,
+        test_steps: spec.test_steps,
+        version: crate::spec::VERSION,
+        commit: crate::spec::COMMIT,
     };
     let feats = esn_reaches(&rec, &CHOSEN_ESN, esn_seed(&spec));
     let chance = 1.0 / rec.n_objects as f64;
@@ -315,7 +326,11 @@ pub fn evaluate(c: &Coords, steps: Steps) -> Result<Vec<Score>, alsm::Error> {
             esn_score(&rec, &feats, CHOSEN_ESN_FEATURE, CHOSEN_ESN_LAMBDA),
         ),
         row("majority", (maj, maj)),
-        row("chance", (chance, chance)),
+        // Chance is 1 / objects, not measured on the reaches: no trial, no interval.
+        Score {
+            test_reaches: 0,
+            ..row("chance", (chance, chance))
+        },
     ])
 }
 

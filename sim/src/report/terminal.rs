@@ -97,22 +97,18 @@ pub fn tuning_text(rows: &[TuneRow]) -> String {
     t
 }
 
-/// The per-setting table: mean success and 95% CI over seeds, at the end and at half.
+/// The per-setting table: mean success and its 95% interval over seeds, at the end and at
+/// half.
 pub fn baselines_table(scores: &[Score]) -> String {
     let mut s = String::new();
     let pct = |e: &Estimate| {
         if e.low.is_nan() {
-            format!("{:5.1}%              ", 100.0 * e.mean)
+            format!("{:5.1}%              ", e.mean)
         } else {
-            format!(
-                "{:5.1}% ({:5.1}-{:5.1})",
-                100.0 * e.mean,
-                100.0 * e.low,
-                100.0 * e.high
-            )
+            format!("{:5.1}% ({:5.1}-{:5.1})", e.mean, e.low, e.high)
         }
     };
-    s.push_str("setting  baseline      seeds  success (95% CI)  at half (95% CI)\n");
+    s.push_str("setting  baseline      seeds  success (95% interval)  at half (95% interval)\n");
     for setting in Setting::ALL {
         for b in BASELINES {
             let sel: Vec<&Score> = scores
@@ -122,8 +118,10 @@ pub fn baselines_table(scores: &[Score]) -> String {
             if sel.is_empty() {
                 continue;
             }
-            let e = Estimate::of(&sel.iter().map(|x| x.success).collect::<Vec<_>>());
-            let h = Estimate::of(&sel.iter().map(|x| x.success_at_half).collect::<Vec<_>>());
+            let of = |f: fn(&Score) -> f64| {
+                Estimate::of_rates(sel.iter().map(|x| (f(x), x.test_reaches)))
+            };
+            let (e, h) = (of(|x| x.success), of(|x| x.success_at_half));
             s.push_str(&format!(
                 "{:<8} {:<13} {:>5}  {}    {}\n",
                 setting.name(),
