@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 mod support;
-use support::bin;
+use support::{bin, names};
 
 /// A fresh, empty scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
@@ -44,15 +44,6 @@ const SWEEP_FILES: [&str; 8] = [
     "fig10.svg",
     "fig10.png",
 ];
-
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
 
 #[test]
 fn short_sweep_files_parse_and_are_deterministic() {

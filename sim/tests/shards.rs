@@ -2,23 +2,18 @@
 //! refuses shards of different sweeps and incomplete or overlapping sets; and every
 //! interval the sweep and `compare` write lies inside [0, 100].
 
+mod support;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+use support::{bin, names};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("shards")
-        .join(name);
-    let _ = fs::remove_dir_all(&d);
-    d
+    support::scratch("shards", name)
 }
 
 fn run<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_alsm-sim"))
-        .args(args)
-        .output()
-        .unwrap()
+    bin().args(args).output().unwrap()
 }
 
 fn ok<S: AsRef<std::ffi::OsStr>>(args: &[S]) {
@@ -61,15 +56,6 @@ fn sweep(seed: &str, settings: &str, out: &Path, shard: Option<&str>) {
         args.extend(["--shard".into(), s.into()]);
     }
     ok(&args);
-}
-
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 /// Every value of the columns named `cols` in the CSV `file` (empty cells skipped).

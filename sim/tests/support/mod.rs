@@ -18,3 +18,14 @@ pub fn scratch(group: &str, name: &str) -> PathBuf {
     fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// The names of the files in `dir`, sorted. (Not every test file lists a directory.)
+#[allow(dead_code)]
+pub fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
