@@ -124,12 +124,16 @@ fn assert_bar_chart(name: &str, svg: &Svg) {
         svg.text.contains("stroke=\"#C81E1E\""),
         "{name}: no chance line drawn"
     );
-    assert!(
-        svg.labels()
-            .iter()
-            .any(|l| l.contains("whiskers: 95 % confidence interval")),
-        "{name}: the whiskers are not explained"
-    );
+    // What the whiskers are: the bootstrap interval held to the pooled reaches' Wilson one.
+    for words in [
+        "whiskers: 95 % interval of that mean, bootstrap",
+        "Wilson interval",
+    ] {
+        assert!(
+            svg.labels().iter().any(|l| l.contains(words)),
+            "{name}: the whiskers are not explained ({words})"
+        );
+    }
 }
 
 fn results() -> PathBuf {
