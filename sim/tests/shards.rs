@@ -84,19 +84,30 @@ fn columns(file: &Path, cols: &[&str]) -> Vec<f64> {
 
 /// The bounds of every "(low-high)" interval of a markdown file.
 fn markdown_intervals(file: &Path) -> Vec<(f64, f64)> {
-    let text = fs::read_to_string(file).unwrap();
+    intervals_in(&fs::read_to_string(file).unwrap())
+}
+
+/// The bounds of every "(low-high)" in `text`; a low bound may be negative ("(-84.7-153.5)").
+fn intervals_in(text: &str) -> Vec<(f64, f64)> {
     let mut v = Vec::new();
     for part in text.split('(').skip(1) {
-        let Some(inner) = part.split(')').next() else {
+        let inner = part.split(')').next().unwrap_or("");
+        // The separator is the first '-' after the low bound's first character.
+        let Some(cut) = inner.get(1..).and_then(|t| t.find('-')).map(|i| i + 1) else {
             continue;
         };
-        if let Some((a, b)) = inner.split_once('-') {
-            if let (Ok(a), Ok(b)) = (a.trim().parse::<f64>(), b.trim().parse::<f64>()) {
-                v.push((a, b));
-            }
+        let (a, b) = (inner[..cut].trim(), inner[cut + 1..].trim());
+        if let (Ok(a), Ok(b)) = (a.parse::<f64>(), b.parse::<f64>()) {
+            v.push((a, b));
         }
     }
     v
+}
+
+#[test]
+fn the_interval_reader_sees_bounds_outside_0_100() {
+    let text = "| B | 34.4 (-84.7-153.5) | 91.7 (70.2-113.1) | +2.0 (-7.0 to +10.7) | (p = 0.2) |";
+    assert_eq!(intervals_in(text), [(-84.7, 153.5), (70.2, 113.1)]);
 }
 
 fn inside(xs: &[f64], hi: f64, what: &str) {
