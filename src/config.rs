@@ -35,6 +35,18 @@ pub const RECURRENT_GAIN: f32 = 20.0;
 /// weights of 0.5 on average a reach drives its connected neurons with roughly 5-15
 /// units, above the ~4 an RS neuron needs to fire.
 pub const INPUT_GAIN: f32 = 0.05;
+/// Chosen: the valid range of STO, +-STO_MAX px/s; the step saturates every STO value to it
+/// (NaN and the infinities are refused). The simulated hand's reach peaks at a few hundred
+/// px/s and never covers more than 2 px in a 1 ms step (2,000 px/s); the fastest human hand,
+/// about 10 m/s, is some 10,000 px/s at a camera's usual 1,000 px/m, so a value past this is
+/// a sensor glitch. Saturating it keeps one glitch, or a short burst, from driving the
+/// reservoir into a state the learning does not recover from: one step of 1e5 px/s (finite,
+/// so accepted) left a trained two-object f32 network at 10 of 20 correct even after 40 more
+/// rewarded reaches, while one step at +-STO_MAX leaves it at 20 of 20
+/// (ffi/tests/integrity.rs). Inside the range nothing changes: the golden and pinned runs
+/// are bit for bit those of before.
+pub const STO_MAX: f32 = 1.0e4;
+
 /// Chosen: initial readout weights are uniform in [-READOUT_INIT, +READOUT_INIT].
 /// Small and of both signs, so that the outputs start mixed and AllNeg has something to
 /// correct (see docs/paper-notes.md).
@@ -90,7 +102,8 @@ pub mod bounds {
     pub const CHARGE: f32 = 1.6e7;
     /// Readout weights saturate at +-READOUT (3-minute runs were seen near 1e3).
     pub const READOUT: f32 = 1.0e6;
-    /// STO inputs are clamped to +-INPUT before they become current.
+    /// No STO value past +-INPUT reaches the reservoir (a bound recorded in every blob; the
+    /// step saturates STO at the tighter `STO_MAX`).
     pub const INPUT: f32 = 1.0e6;
     /// Outputs saturate at +-OUTPUT, to stay finite between rewards.
     pub const OUTPUT: f32 = 1.0e30;
@@ -177,6 +190,21 @@ impl Default for Config {
     }
 }
 
+/// `x` is finite and in [lo, hi] (finite bounds), by integer compares of the bits: each f32
+/// is mapped to an integer in the order of its value (-0.0 to the key of +0.0; NaN and the
+/// infinities beyond every finite key), so that no soft-float routine is needed.
+fn finite_in(x: f32, lo: f32, hi: f32) -> bool {
+    let key = |x: f32| {
+        let magnitude = (x.to_bits() & 0x7FFF_FFFF) as i32;
+        if x.is_sign_negative() {
+            -magnitude
+        } else {
+            magnitude
+        }
+    };
+    x.is_finite() && key(lo) <= key(x) && key(x) <= key(hi)
+}
+
 impl Config {
     /// The `improved` profile for `n_objects` objects: LR = R0 (1), CL = L6 (from
     /// Omega(OUT)) and `Rule::IMPROVED`, one configuration for every setting, chosen on
@@ -191,9 +219,9 @@ impl Config {
         }
     }
 
-    /// Checks every field; `max_objects` is the capacity of the network being built.
+    /// Checks every field; `max_objects` is the capacity of the network being built. Integer
+    /// operations only (`finite_in`): the C ABI runs it on every call of a fixed-point state.
     pub fn validate(&self, max_objects: usize) -> Result<(), crate::Error> {
-        let finite_in = |x: f32, lo: f32, hi: f32| x.is_finite() && x >= lo && x <= hi;
         let ok = self.n_objects >= 1
             && self.n_objects <= max_objects
             && self.tf >= 1
@@ -224,6 +252,35 @@ impl Config {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn finite_in_by_bits_is_the_float_compare() {
+        let xs = [
+            0.0,
+            -0.0,
+            1.0e-45,
+            -1.0e-45,
+            0.01,
+            -3.5,
+            999.9,
+            1.0e3,
+            1000.0001,
+            -1.0e4,
+            -10000.001,
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            -f32::NAN,
+        ];
+        for x in xs {
+            for (lo, hi) in [(0.0, 1.0e3), (-1.0e4, 1.0e4), (0.5, 0.5)] {
+                let float = x.is_finite() && x >= lo && x <= hi;
+                assert_eq!(finite_in(x, lo, hi), float, "{x} in [{lo}, {hi}]");
+            }
+        }
+    }
 
     #[test]
     fn each_parameter_name_is_its_own_field() {
