@@ -6,15 +6,16 @@ does, and draws the bars with matplotlib:
 - Env (either): LR or CL adaptive (R5/R6 or L5/L6, Table I);
 - Env (both): LR and CL both adaptive;
 - !Env: neither (R0-R4 with L0-L4).
-Bars are the mean success in percent; error bars the 95 % confidence interval of the mean
-(Student's t), as in the simulator's env.csv.
+Bars are the mean success in percent; error bars the 95 % intervals the simulator wrote
+into env.csv beside runs.csv (a seeded bootstrap over runs, widened to the Wilson interval
+of the pooled test reaches; sim/README.md, "Intervals and tests").
 
     python examples/python/fig10.py [results/runs.csv] [--out fig10_python.png]
 """
 
 import argparse
 import csv
-import math
+import pathlib
 from collections import defaultdict
 
 import matplotlib
@@ -27,10 +28,6 @@ ADAPTIVE_CL = {"L5", "L6"}
 GROUPS = ["Env (either)", "Env (both)", "!Env"]
 CHANCE = {"A": 50.0, "B": 50.0, "C": 25.0, "D": 25.0}  # 1 / objects in the scene
 
-# t(0.975, df) for df = 1..30; past 30 the normal 1.96.
-T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-        2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-        2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
 
 
 def groups_of(lr, cl):
@@ -41,14 +38,16 @@ def groups_of(lr, cl):
     return ["Env (either)"] + (["Env (both)"] if a and b else [])
 
 
-def mean_ci(xs):
-    n = len(xs)
-    mean = sum(xs) / n
-    if n < 2:
-        return mean, float("nan")
-    sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1))
-    t = T975[n - 2] if n - 2 < len(T975) else 1.96
-    return mean, t * sd / math.sqrt(n)
+def intervals(env_csv):
+    """(setting, group) -> (low, high) of its mean, as env.csv gives them."""
+    out = {}
+    with open(env_csv, newline="") as f:
+        for row in csv.DictReader(f):
+            s = row["setting"]
+            out[s, f"Env ({row['reading']})"] = (float(row["env_ci95_low"]),
+                                                 float(row["env_ci95_high"]))
+            out[s, "!Env"] = (float(row["not_env_ci95_low"]), float(row["not_env_ci95_high"]))
+    return out
 
 
 def main():
@@ -63,19 +62,23 @@ def main():
             for g in groups_of(row["lr"], row["cl"]):
                 success[row["setting"], g].append(100.0 * float(row["success"]))
     settings = sorted({s for s, _ in success})
+    ci = intervals(pathlib.Path(args.runs).with_name("env.csv"))
 
     fig, ax = plt.subplots(figsize=(8, 4.2), layout="constrained")
     width = 0.26
     colours = ["#2a7fd4", "#2aa198", "#9e9e9e"]
     for k, (group, colour) in enumerate(zip(GROUPS, colours)):
-        xs, means, cis = [], [], []
+        xs, means, below, above = [], [], [], []
         for i, s in enumerate(settings):
-            mean, ci = mean_ci(success[s, group])
+            runs = success[s, group]
+            mean = sum(runs) / len(runs)
+            low, high = ci[s, group]
             xs.append(i + (k - 1) * width)
             means.append(mean)
-            cis.append(ci)
-            print(f"{s}  {group:13s} n={len(success[s, group]):4d}  {mean:6.2f} % +- {ci:.2f}")
-        ax.bar(xs, means, width, yerr=cis, capsize=3, color=colour, label=group)
+            below.append(mean - low)
+            above.append(high - mean)
+            print(f"{s}  {group:13s} n={len(runs):4d}  {mean:6.2f} % ({low:.2f}-{high:.2f})")
+        ax.bar(xs, means, width, yerr=[below, above], capsize=3, color=colour, label=group)
     for i, s in enumerate(settings):
         ax.hlines(CHANCE[s], i - 1.6 * width, i + 1.6 * width, colors="black",
                   linestyles="dashed", linewidth=1, label="chance" if i == 0 else None)
@@ -84,8 +87,8 @@ def main():
     ax.set_ylabel("success (%)")
     ax.set_title("Env (adaptive LR or CL) vs !Env")
     ax.legend(loc="upper right", ncols=4, fontsize="small", frameon=False)
-    ax.set_xlabel("error bars: 95 % confidence interval of the mean over runs; "
-                  "dashed: chance (1 / objects)", fontsize="small")
+    ax.set_xlabel("error bars: 95 % interval of the mean (env.csv: bootstrap over runs, "
+                  "Wilson floor); dashed: chance (1 / objects)", fontsize="small")
     fig.savefig(args.out, dpi=150)
     print(f"wrote {args.out}")
 

@@ -31,14 +31,18 @@ def test_the_fig10_redraw_gives_the_groups_of_env_csv(tmp_path):
         capture_output=True, text=True, check=True,
     ).stdout
     drawn = {}
-    for m in re.finditer(r"^(\w)\s+(.+?)\s+n=\s*(\d+)\s+([\d.]+) % \+- ([\d.]+)$", out, re.M):
-        drawn[m.group(1), m.group(2)] = (int(m.group(3)), float(m.group(4)), float(m.group(5)))
+    pattern = r"^(\w)\s+(.+?)\s+n=\s*(\d+)\s+([\d.]+) % \(([\d.]+)-([\d.]+)\)$"
+    for m in re.finditer(pattern, out, re.M):
+        drawn[m.group(1), m.group(2)] = (int(m.group(3)), float(m.group(4)),
+                                         float(m.group(5)), float(m.group(6)))
     with open(REPO / "results" / "env.csv", newline="") as f:
         for row in csv.DictReader(f):
             env = drawn[row["setting"], f"Env ({row['reading']})"]
             assert env[0] == int(row["env_runs"])
             assert env[1] == pytest.approx(float(row["env_mean_pct"]), abs=0.01)
-            assert env[2] == pytest.approx(float(row["env_ci95"]), abs=0.01)
+            assert env[2] == pytest.approx(float(row["env_ci95_low"]), abs=0.01)
+            assert env[3] == pytest.approx(float(row["env_ci95_high"]), abs=0.01)
+            assert env[2] <= env[1] <= env[3]
             not_env = drawn[row["setting"], "!Env"]
             assert not_env[1] == pytest.approx(float(row["not_env_mean_pct"]), abs=0.01)
     assert (tmp_path / "fig10.png").stat().st_size > 0

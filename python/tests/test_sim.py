@@ -93,7 +93,9 @@ def test_reproduce_runs_the_grid_of_the_sweep(tmp_path):
     with open(tmp_path / "runs.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 49
-    assert [int(row["seed"]) for row in rows] == [r["seed"] for r in records]
+    # Seeds are decimal text in both (JSON numbers would round those above 2^53).
+    assert [row["seed"] for row in rows] == [r["seed"] for r in records]
+    assert all(int(r["seed"]) >= 0 for r in records)
 
 
 def test_reproduce_takes_a_list_of_settings_once_each_in_order():

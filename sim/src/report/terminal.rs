@@ -13,25 +13,25 @@ pub fn sweep_table(a: &Analysis) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "setting  success % (95% CI)      paper %  | Env-!Env either  both   paper | constant %  R2 worst  L0 worst"
+        "setting  success % (95% interval)  paper %  | Env-!Env either (p)  both (p)      paper | constant %  R2 worst  L0 worst"
     );
     for s in &a.settings {
-        let e1 = a
-            .env_of(s.setting, EnvReading::Either)
-            .map_or(f64::NAN, |e| e.gain());
-        let e2 = a
-            .env_of(s.setting, EnvReading::Both)
-            .map_or(f64::NAN, |e| e.gain());
+        // Each gain beside its permutation p-value: a gain is read as one only when p < 0.05.
+        let gain = |r: EnvReading| {
+            a.env_of(s.setting, r).map_or("-".to_string(), |e| {
+                format!("{:+.1} ({:.3})", e.gain(), e.diff.p)
+            })
+        };
         let _ = writeln!(
             t,
-            "{:<8} {:>6.2} ({:>6.2}-{:>6.2})  {:>7.2}  | {:>+13.1} {:>+6.1} {:>+6.0}  | {:>9.1}  {:>8}  {:>8}",
+            "{:<8} {:>6.2} ({:>6.2}-{:>6.2})    {:>7.2}  | {:>19} {:>14} {:>+5.0} | {:>9.1}  {:>8}  {:>8}",
             s.setting.name(),
             s.success.mean,
-            s.success.low(),
-            s.success.high(),
+            s.success.low,
+            s.success.high,
             s.setting.paper_success(),
-            e1,
-            e2,
+            gain(EnvReading::Either),
+            gain(EnvReading::Both),
             s.setting.paper_env_gain(),
             s.constant_share,
             if s.r2_worst() { "yes" } else { "no" },
@@ -97,17 +97,18 @@ pub fn tuning_text(rows: &[TuneRow]) -> String {
     t
 }
 
-/// The per-setting table: mean success and 95% CI over seeds, at the end and at half.
+/// The per-setting table: mean success and its 95% interval over seeds, at the end and at
+/// half.
 pub fn baselines_table(scores: &[Score]) -> String {
     let mut s = String::new();
     let pct = |e: &Estimate| {
-        if e.half_width.is_nan() {
-            format!("{:5.1}%        ", 100.0 * e.mean)
+        if e.low.is_nan() {
+            format!("{:5.1}%              ", e.mean)
         } else {
-            format!("{:5.1}% ± {:4.1}", 100.0 * e.mean, 100.0 * e.half_width)
+            format!("{:5.1}% ({:5.1}-{:5.1})", e.mean, e.low, e.high)
         }
     };
-    s.push_str("setting  baseline      seeds  success (95% CI)  at half (95% CI)\n");
+    s.push_str("setting  baseline      seeds  success (95% interval)  at half (95% interval)\n");
     for setting in Setting::ALL {
         for b in BASELINES {
             let sel: Vec<&Score> = scores
@@ -117,8 +118,10 @@ pub fn baselines_table(scores: &[Score]) -> String {
             if sel.is_empty() {
                 continue;
             }
-            let e = Estimate::of(&sel.iter().map(|x| x.success).collect::<Vec<_>>());
-            let h = Estimate::of(&sel.iter().map(|x| x.success_at_half).collect::<Vec<_>>());
+            let of = |f: fn(&Score) -> f64| {
+                Estimate::of_rates(sel.iter().map(|x| (f(x), x.test_reaches)))
+            };
+            let (e, h) = (of(|x| x.success), of(|x| x.success_at_half));
             s.push_str(&format!(
                 "{:<8} {:<13} {:>5}  {}    {}\n",
                 setting.name(),
