@@ -47,7 +47,7 @@ PY
 done
 cat <<'TXT'
 
-Targets: M4F f32 <= 6000 instructions/step; M0 fixed <= 25000; alsm_t <= 12 KiB
-(12288 B); library <= 16 KiB flash. Sizes in bytes; ram = the whole image's .data + .bss
+Targets: M4F f32 <= 11000 instructions/step; M4F fixed <= 20000; M0 fixed <= 25000 per
+step and per reward; alsm_t <= 12 KiB (12288 B); library <= 20 KiB flash with one arithmetic. Sizes in bytes; ram = the whole image's .data + .bss
 (alsm_t is in .bss); stack = peak of the whole firmware (main + library).
 TXT

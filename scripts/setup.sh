@@ -32,6 +32,8 @@ command -v valgrind >/dev/null || need+=(valgrind)
 # CMake and pkg-config for scripts/test-packaging.sh (the C packages).
 command -v cmake >/dev/null || need+=(cmake)
 command -v pkg-config >/dev/null || need+=(pkg-config)
+# A one-node Slurm for scripts/test-slurm.sh (the sharded sweep as an array job).
+command -v sbatch >/dev/null || need+=(slurm-wlm munge)
 if [ ${#need[@]} -gt 0 ]; then
   as_root apt-get update -q
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${need[@]}"

@@ -22,6 +22,9 @@ bash scripts/integrity.sh
 echo "== the Python package: a fresh venv, pip install ./python, pytest"
 bash scripts/test-python.sh
 
+echo "== the sharded sweep as a Slurm array job on a one-node cluster"
+bash scripts/test-slurm.sh
+
 echo "== the same bits with the widest vectors: golden tests built for this CPU (as scripts/reproduce.sh is)"
 RUSTFLAGS="-C target-cpu=native" cargo test --release --test golden --target-dir target/native
 
