@@ -8,6 +8,7 @@
 //! to read and check them, to check them in a live state, or to hash them.
 
 use crate::invariant::Violation;
+use crate::learner::Learner;
 use crate::network::Fnv;
 use crate::persist::{Reader, Writer};
 use core::ops::{Bound, RangeBounds};
@@ -249,11 +250,16 @@ pub(crate) trait Visit<Net> {
 }
 
 /// A network's state as a list of fields, in blob order.
-pub(crate) trait Fields: Sized {
+pub(crate) trait Fields: Learner {
     /// The number of objects in use.
-    fn objects(&self) -> usize;
-    /// Whether the reach sums enter the checksum (`rule::bits::REACH_AMBIGUITY`).
-    fn sums_reach(&self) -> bool;
+    fn objects(&self) -> usize {
+        self.n_objects()
+    }
+    /// Whether the reach sums enter the checksum: only when `rule::bits::REACH_AMBIGUITY` is
+    /// in use, so that the paper rule's checksums stay those of earlier versions.
+    fn sums_reach(&self) -> bool {
+        self.config().rule.has(crate::rule::bits::REACH_AMBIGUITY)
+    }
     /// What init sets and no blob holds (the configuration, the reservoir's scalars, the
     /// arithmetic's own scales), fed to the CRC of [`slow_crc`].
     fn digest_built(&self, d: &mut Digest<'_>);

@@ -213,6 +213,8 @@ struct One {
     network_seed: Option<u64>,
     #[command(flatten)]
     durations: Durations,
+    #[command(flatten)]
+    print: Print,
 }
 
 impl One {
@@ -238,8 +240,6 @@ struct RunArgs {
     one: One,
     #[command(flatten)]
     experiment: Experiment,
-    #[command(flatten)]
-    print: Print,
 }
 
 #[derive(Args, Clone, Copy)]
@@ -265,8 +265,6 @@ impl Print {
 struct TraceArgs {
     #[command(flatten)]
     one: One,
-    #[command(flatten)]
-    print: Print,
     /// Output directory for trace.csv and trace.h.
     #[arg(long)]
     out: PathBuf,
@@ -276,8 +274,6 @@ struct TraceArgs {
 struct RenderArgs {
     #[command(flatten)]
     one: One,
-    #[command(flatten)]
-    print: Print,
     /// Output directory for scene.svg/png and outputs.svg/png.
     #[arg(long)]
     out: PathBuf,
@@ -548,7 +544,7 @@ fn run_one(a: &RunArgs) -> Result<(), Failure> {
     check_tested([&r]);
     let value = serde_json::json!({ "run": r.record(), "test_reaches": &r.reaches });
     let text = terminal::run_text(&r) + &a.experiment.line();
-    a.print.show(&text, a.experiment.record(value))
+    a.one.print.show(&text, a.experiment.record(value))
 }
 
 fn trace_one(a: &TraceArgs) -> Result<(), Failure> {
@@ -569,7 +565,7 @@ fn trace_one(a: &TraceArgs) -> Result<(), Failure> {
         "checkpoints": t.checks.len(),
         "files": &files,
     });
-    a.print.show(&text, value)
+    a.one.print.show(&text, value)
 }
 
 fn render_one(a: &RenderArgs) -> Result<(), Failure> {
@@ -583,7 +579,7 @@ fn render_one(a: &RenderArgs) -> Result<(), Failure> {
         a.out.display()
     );
     let value = serde_json::json!({ "reach": chosen, "run": &r, "files": &files });
-    a.print.show(&text, value)
+    a.one.print.show(&text, value)
 }
 
 fn compare(a: &CompareArgs) -> Result<(), Failure> {

@@ -354,15 +354,16 @@ pub fn check_world(w: &World) -> Result<(), String> {
         "world.table_y",
         "[low, high] with low < high",
     )?;
-    non_negative(
-        "world",
-        &[
-            ("reach_margin", w.reach_margin),
-            ("min_spacing", w.min_spacing),
-            ("min_reach_length", w.min_reach_length),
-            ("min_move", w.min_move),
-        ],
-    )?;
+    let m = &w.motion;
+    non_negative(&[
+        ("world.reach_margin", w.reach_margin),
+        ("world.min_spacing", w.min_spacing),
+        ("world.min_reach_length", w.min_reach_length),
+        ("world.min_move", w.min_move),
+        ("motion.goal_noise_px", m.goal_noise_px),
+        ("motion.rest_noise_px", m.rest_noise_px),
+        ("motion.via_noise_rad", m.via_noise_rad),
+    ])?;
     let layouts = [("layout_a", &w.layout_a[..]), ("layout_c", &w.layout_c[..])];
     for (key, layout) in layouts {
         for (i, p) in layout.iter().enumerate() {
@@ -379,7 +380,6 @@ pub fn check_world(w: &World) -> Result<(), String> {
         "a table with room for 4 objects min_spacing apart, reachable by both arms, and for \
          each to move min_move",
     )?;
-    let m = &w.motion;
     for (key, x) in [("reach_ms", m.reach_ms), ("return_ms", m.return_ms)] {
         need(
             finite_at_least(x, 2.0) && x <= 60_000.0,
@@ -391,25 +391,14 @@ pub fn check_world(w: &World) -> Result<(), String> {
         finite_at_least(m.duration_jitter, 0.0) && m.duration_jitter < 1.0,
         "motion.duration_jitter",
         "in [0, 1)",
-    )?;
-    non_negative(
-        "motion",
-        &[
-            ("goal_noise_px", m.goal_noise_px),
-            ("rest_noise_px", m.rest_noise_px),
-            ("via_noise_rad", m.via_noise_rad),
-        ],
     )
 }
 
-/// Refuses the first of `values` (keys of the table `table`) that is negative or not finite.
-fn non_negative(table: &str, values: &[(&str, f64)]) -> Result<(), String> {
+/// Refuses the first of `values` (each with its key, table and name) that is negative or not
+/// finite.
+fn non_negative(values: &[(&str, f64)]) -> Result<(), String> {
     for &(key, x) in values {
-        need(
-            finite_at_least(x, 0.0),
-            &format!("{table}.{key}"),
-            "finite and >= 0",
-        )?;
+        need(finite_at_least(x, 0.0), key, "finite and >= 0")?;
     }
     Ok(())
 }

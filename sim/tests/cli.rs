@@ -231,32 +231,29 @@ fn run_json_trace_and_render() {
     assert!(v["test_reaches"].is_array());
 
     let t = d.join("trace");
-    let o = bin()
-        .args("trace --setting A --seed 1 --learn-secs 2 --test-secs 2 --out".split(' '))
-        .arg(&t)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(
-        names(&t),
-        vec!["trace.csv".to_string(), "trace.h".to_string()]
-    );
+    let args = "trace --setting A --seed 1 --learn-secs 2 --test-secs 2";
+    assert_eq!(files_made(args, &t), ["trace.csv", "trace.h"]);
     let h = fs::read_to_string(t.join("trace.h")).unwrap();
     assert!(h.contains("#define TRACE_N_ROWS 4000u") && h.contains("trace_ops[TRACE_N_OPS]"));
 
-    let r = d.join("render");
+    let args = "render --setting D --seed 1 --learn-secs 3 --test-secs 4";
+    assert_eq!(
+        files_made(args, &d.join("render")),
+        ["outputs.png", "outputs.svg", "scene.png", "scene.svg"]
+    );
+}
+
+/// Runs the binary with `args` (words apart) and `--out out`, expecting success; the names
+/// of the files in `out`.
+fn files_made(args: &str, out: &Path) -> Vec<String> {
     let o = bin()
-        .args("render --setting D --seed 1 --learn-secs 3 --test-secs 4 --out".split(' '))
-        .arg(&r)
+        .args(args.split(' '))
+        .arg("--out")
+        .arg(out)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(
-        names(&r),
-        ["outputs.png", "outputs.svg", "scene.png", "scene.svg"]
-            .map(String::from)
-            .to_vec()
-    );
+    names(out)
 }
 
 #[test]

@@ -349,14 +349,6 @@ fn correction_q32<const M: usize>(
 impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<N, M, F, FI>> Fields
     for FixedNetwork<N, M, F, FI, T>
 {
-    fn objects(&self) -> usize {
-        self.n_objects()
-    }
-
-    fn sums_reach(&self) -> bool {
-        self.rule().has(bits::REACH_AMBIGUITY)
-    }
-
     fn digest_built(&self, d: &mut Digest<'_>) {
         self.shell.config.digest(d);
         self.reservoir.digest(d);

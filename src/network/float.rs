@@ -293,16 +293,6 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
 impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<N, M, F, FI>> Fields
     for Network<N, M, F, FI, T>
 {
-    fn objects(&self) -> usize {
-        self.n_objects()
-    }
-
-    fn sums_reach(&self) -> bool {
-        // Only when it is in use, so that the paper rule's checksums stay those of earlier
-        // versions.
-        self.rule().has(bits::REACH_AMBIGUITY)
-    }
-
     fn digest_built(&self, d: &mut Digest<'_>) {
         self.shell.config.digest(d);
         self.reservoir.digest(d);
