@@ -471,6 +471,16 @@ mod tests {
             .sum()
     }
 
+    /// The bits of `x`, every NaN as one: Rust leaves the payload of a NaN that arithmetic
+    /// makes unspecified (Miri draws it at random), so only "a NaN" can be compared.
+    fn same_bits(x: f32) -> u32 {
+        if x.is_nan() {
+            f32::NAN.to_bits()
+        } else {
+            x.to_bits()
+        }
+    }
+
     /// One step of `p` (neuron 0 excitatory, the rest inhibitory) with charges `charges`,
     /// by both ways of `advance`, which must agree bit for bit (v, u, charges, the spikes
     /// in order, the peak): how many neurons fired.
@@ -492,12 +502,16 @@ mod tests {
             } else {
                 p.advance::<false>(&mut buf, 1, exc, inh, charges, charge, on_spike)
             };
-            (peak.to_bits(), fired, n)
+            (same_bits(peak), fired, n)
         };
         let (mut q, mut q_charges) = (p.clone(), *charges);
         let vector = run(p, charges, false);
         let scalar = run(&mut q, &mut q_charges, true);
-        let bits = |x: &[f32]| x.iter().map(|v| v.to_bits()).collect::<std::vec::Vec<_>>();
+        let bits = |x: &[f32]| {
+            x.iter()
+                .map(|&v| same_bits(v))
+                .collect::<std::vec::Vec<_>>()
+        };
         assert_eq!(vector, scalar);
         assert_eq!(bits(&p.v), bits(&q.v));
         assert_eq!(bits(&p.u), bits(&q.u));

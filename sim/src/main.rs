@@ -549,7 +549,11 @@ fn run_one(a: &RunArgs) -> Result<(), Failure> {
 
 fn trace_one(a: &TraceArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
-    let t = trace::record(&a.one.spec()).map_err(refused)?;
+    // The C library's reservoir is a flash table of one seed, so a trace meant for it runs
+    // that network unless --network-seed says otherwise.
+    let mut spec = a.one.spec();
+    spec.network_seed = spec.network_seed.or(Some(alsm_ffi::ALSM_RESERVOIR_SEED));
+    let t = trace::record(&spec).map_err(refused)?;
     report::write_trace(&mut out, &t)?;
     let files = out.commit()?;
     let text = format!(

@@ -235,6 +235,8 @@ fn run_json_trace_and_render() {
     assert_eq!(files_made(args, &t), ["trace.csv", "trace.h"]);
     let h = fs::read_to_string(t.join("trace.h")).unwrap();
     assert!(h.contains("#define TRACE_N_ROWS 4000u") && h.contains("trace_ops[TRACE_N_OPS]"));
+    // Without --network-seed, the network of the C library's reservoir table (seed 1).
+    assert!(h.contains("#define TRACE_SEED UINT64_C(1)\n"), "{h}");
 
     let args = "render --setting D --seed 1 --learn-secs 3 --test-secs 4";
     assert_eq!(
