@@ -78,51 +78,43 @@ pub(crate) trait Cells {
     fn cells_mut(&mut self) -> &mut [Self::Item];
 }
 
-impl<X: Scalar> Cells for X {
-    type Item = X;
-    const LEN: usize = 1;
-    fn cells(&self) -> &[X] {
-        core::slice::from_ref(self)
-    }
-    fn cells_mut(&mut self) -> &mut [X] {
-        core::slice::from_mut(self)
-    }
+/// One `Cells` impl: `$ty`'s values are `$view` (and `$view_mut`) of `$s`, the field.
+macro_rules! cells {
+    ($(#[$doc:meta])* [$($generics:tt)*] $ty:ty => $item:ty, $len:expr, |$s:ident| $view:expr, $view_mut:expr) => {
+        $(#[$doc])*
+        impl<$($generics)*> Cells for $ty {
+            type Item = $item;
+            const LEN: usize = $len;
+            fn cells(&self) -> &[$item] {
+                let $s = self;
+                $view
+            }
+            fn cells_mut(&mut self) -> &mut [$item] {
+                let $s = self;
+                $view_mut
+            }
+        }
+    };
 }
 
-impl<X: Scalar, const K: usize> Cells for [X; K] {
-    type Item = X;
-    const LEN: usize = K;
-    fn cells(&self) -> &[X] {
-        self
-    }
-    fn cells_mut(&mut self) -> &mut [X] {
-        self
-    }
-}
-
-/// W_o of the fixed-point network, `[neuron][object]`.
-impl<X: Scalar, const M: usize, const N: usize> Cells for [[X; M]; N] {
-    type Item = X;
-    const LEN: usize = M * N;
-    fn cells(&self) -> &[X] {
-        self.as_flattened()
-    }
-    fn cells_mut(&mut self) -> &mut [X] {
-        self.as_flattened_mut()
-    }
-}
-
-/// W_o (M x N, column-major: neuron by neuron) and OUT (M x 1) of the f32 network.
-impl<const R: usize, const C: usize> Cells for nalgebra::SMatrix<f32, R, C> {
-    type Item = f32;
-    const LEN: usize = R * C;
-    fn cells(&self) -> &[f32] {
-        self.as_slice()
-    }
-    fn cells_mut(&mut self) -> &mut [f32] {
-        self.as_mut_slice()
-    }
-}
+cells!(
+    /// A scalar field: one value.
+    [X: Scalar] X => X, 1, |s| core::slice::from_ref(s), core::slice::from_mut(s)
+);
+cells!(
+    /// One value per neuron (or per object).
+    [X: Scalar, const K: usize] [X; K] => X, K, |s| s.as_slice(), s.as_mut_slice()
+);
+cells!(
+    /// W_o of the fixed-point network, `[neuron][object]`.
+    [X: Scalar, const M: usize, const N: usize] [[X; M]; N] => X, M * N,
+    |s| s.as_flattened(), s.as_flattened_mut()
+);
+cells!(
+    /// W_o (M x N, column-major: neuron by neuron) and OUT (M x 1) of the f32 network.
+    [const R: usize, const C: usize] nalgebra::SMatrix<f32, R, C> => f32, R * C,
+    |s| s.as_slice(), s.as_mut_slice()
+);
 
 /// How many of a field's values a blob holds (the invariants and the checksum take them all).
 #[derive(Clone, Copy, Debug)]

@@ -24,11 +24,9 @@ pub fn sweep_table(a: &Analysis) -> String {
         };
         let _ = writeln!(
             t,
-            "{:<8} {:>6.2} ({:>6.2}-{:>6.2})    {:>7.2}  | {:>19} {:>14} {:>+5.0} | {:>9.1}  {:>8}  {:>8}",
+            "{:<8} {}    {:>7.2}  | {:>19} {:>14} {:>+5.0} | {:>9.1}  {:>8}  {:>8}",
             s.setting.name(),
-            s.success.mean,
-            s.success.low,
-            s.success.high,
+            with_interval(&s.success),
             s.setting.paper_success(),
             gain(EnvReading::Either),
             gain(EnvReading::Both),
@@ -133,4 +131,9 @@ pub fn baselines_table(scores: &[Score]) -> String {
         }
     }
     s
+}
+
+/// A mean success and its 95% interval, as the summary table's column shows them.
+fn with_interval(e: &Estimate) -> String {
+    format!("{:>6.2} ({:>6.2}-{:>6.2})", e.mean, e.low, e.high)
 }
