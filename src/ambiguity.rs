@@ -8,7 +8,7 @@
 //!   and CL in [0, 3] as Sec. III.C requires;
 //! - a single object (no other value) or an index out of range: 0 and 100 respectively.
 //!
-//! The integer twin ([`omega_q16`]) takes values of any fixed-point format (they only enter
+//! The integer twin (`omega_q16`) takes values of any fixed-point format (they only enter
 //! as ratios) and gives Omega in Q16.16.
 
 use crate::q::OMEGA_FRAC;

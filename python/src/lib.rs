@@ -19,6 +19,28 @@ fn refused(what: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(what.to_string())
 }
 
+/// A `seed` keyword: an int in 0..2**64. An int outside that range is a `ValueError`, as
+/// every other bad value is (PyO3 alone raises `OverflowError` for it); a value that is not
+/// an int stays a `TypeError`.
+fn seed(value: &Bound<'_, PyAny>) -> PyResult<u64> {
+    value.extract::<u64>().map_err(|e| {
+        if value.is_instance_of::<pyo3::types::PyInt>() {
+            refused(format!("seed must be in 0..2**64, not {value}"))
+        } else {
+            e
+        }
+    })
+}
+
+/// An optional `seed` keyword (`network_seed`): None, or as [`seed`].
+fn optional_seed(value: &Bound<'_, PyAny>) -> PyResult<Option<u64>> {
+    if value.is_none() {
+        Ok(None)
+    } else {
+        seed(value).map(Some)
+    }
+}
+
 /// The `profile` keyword of `alsm.Network` and `alsm.sim`: the simulator's own names
 /// ("paper", "improved"), read by its own parser.
 fn profile(name: &str) -> PyResult<alsm_sim::spec::Profile> {

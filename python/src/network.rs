@@ -204,7 +204,7 @@ impl Network {
     #[allow(clippy::too_many_arguments)] // one keyword per `Config` field, as Python passes them
     fn new(
         n_objects: i64,
-        seed: u64,
+        #[pyo3(from_py_with = crate::seed)] seed: u64,
         profile: &str,
         arithmetic: &str,
         lr: Option<&Bound<'_, PyAny>>,

@@ -111,6 +111,8 @@ def test_the_profiles_and_keywords_reach_the_core():
         ({"tf": 0}, "tf"),
         ({"tf": -3}, "tf"),
         ({"rule": 1 << 20}, "rule"),
+        ({"seed": -1}, "seed"),
+        ({"seed": 2**64}, "seed"),
         ({"lr": 7}, "LR setting"),
         ({"cl": "L9"}, "CL setting"),
         ({"profile": "fast"}, "profile"),
@@ -120,6 +122,11 @@ def test_the_profiles_and_keywords_reach_the_core():
 def test_a_configuration_out_of_range_is_refused_by_name(keywords, named):
     with pytest.raises(ValueError, match=named):
         alsm.Network(**keywords)
+
+
+def test_a_seed_that_is_not_an_int_is_a_type_error():
+    with pytest.raises(TypeError):
+        alsm.Network(seed="1")
 
 
 @pytest.mark.parametrize("arithmetic", ["f32", "fixed"])

@@ -110,6 +110,15 @@ def test_reproduce_takes_a_list_of_settings_once_each_in_order():
         alsm.sim.reproduce(settings="A", reps=0)
     with pytest.raises(ValueError):
         alsm.sim.reproduce(settings="A", reps=1, threads=0)
+    with pytest.raises(ValueError, match="seed"):
+        alsm.sim.reproduce(settings="A", reps=1, seed=-1)
+
+
+def test_sim_run_refuses_a_negative_seed_as_a_value_error():
+    with pytest.raises(ValueError, match="seed"):
+        alsm.sim.run("A", seed=-1)
+    with pytest.raises(ValueError, match="seed"):
+        alsm.sim.run("A", network_seed=-5)
 
 
 def test_sim_run_reads_an_experiment_file_as_alsm_sim_run_config(tmp_path):

@@ -707,7 +707,8 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
         success: share(&|r| r.success),
         success_at_half: share(&|r| r.success_at_half),
         early_fraction: (!early.is_empty()).then(|| early.iter().sum::<f64>() / early.len() as f64),
-        mean_ambiguity: reaches.iter().map(|r| r.ambiguity as f64).sum::<f64>() / tests,
+        // An empty sum of floats is -0.0; a run without test reaches has ambiguity 0.
+        mean_ambiguity: reaches.iter().map(|r| r.ambiguity as f64).sum::<f64>() / tests + 0.0,
         learn_reaches,
         test_reaches: reaches.len() as u32,
         pos_known: stats.rewards[0],
