@@ -4,6 +4,8 @@
 #   make            build the three images into build/
 #   make run        run them in QEMU (semihosting output, exit status 0 on success)
 #   make TRACE=path/to/trace.h   use another STO trace (e.g. from `alsm-sim trace`)
+#   make realtime   the same trace stepped by a 1 kHz SysTick interrupt (realtime.c), three images
+#   make run-realtime   run those (bench/realtime.sh prints their table)
 #
 # Copying this into your project: you need the header (include/alsm.h), libalsm.a built
 # for your core (cargo build --manifest-path capi/Cargo.toml --release --target <rust target>), the compiler
@@ -32,7 +34,7 @@ LIBS        := -lgcc
 
 LIB_M4F     := $(CARGO_TARGET_DIR)/$(M4F_RUST)/release/libalsm.a
 LIB_M0      := $(CARGO_TARGET_DIR)/$(M0_RUST)/release/libalsm.a
-SOURCES     := firmware.c startup.c board.h
+SOURCES     := firmware.c startup.c board.h report.h
 
 IMAGES      := $(BUILD)/mps2-an386-f32.elf $(BUILD)/mps2-an386-fixed.elf $(BUILD)/microbit-fixed.elf
 
@@ -65,6 +67,29 @@ $(BUILD)/microbit-fixed.elf: $(SOURCES) $(TRACE) $(LIB_M0) microbit.ld sections.
 	$(CC) $(M0_FLAGS) $(CFLAGS) -DFW_ARITHMETIC=ALSM_ARITHMETIC_FIXED -DINSTRUCTIONS_PER_TICK_X2=125 \
 	  firmware.c startup.c $(LIB_M0) $(LIBS) $(LDFLAGS) -Tmicrobit.ld -Wl,-Map=$@.map -o $@
 
+# Real time (realtime.c): one alsm_step per 1 ms SysTick tick at a stated core clock. QEMU's
+# SysTick counts at the board's clock (SYSTICK_HZ) and -icount shift=0 runs one instruction per
+# ns, so a tick of CORE_HZ / 1000 cycles is CORE_HZ / 1000 instructions (one per cycle).
+M4F_CORE_HZ := 64000000
+M0_CORE_HZ  := 48000000
+MPS2_SYSTICK_HZ     := 25000000
+MICROBIT_SYSTICK_HZ := 16000000
+RT_SOURCES  := realtime.c startup.c board.h report.h
+RT_IMAGES   := $(BUILD)/realtime-mps2-an386-f32.elf $(BUILD)/realtime-mps2-an386-fixed.elf \
+               $(BUILD)/realtime-microbit-fixed.elf
+realtime: $(RT_IMAGES)
+
+# The two Cortex-M4F images differ only in the arithmetic, named by the file (f32 or fixed).
+$(BUILD)/realtime-mps2-an386-%.elf: $(RT_SOURCES) $(TRACE) $(LIB_M4F) mps2-an386.ld sections.ld | $(BUILD)
+	$(CC) $(M4F_FLAGS) $(CFLAGS) -DFW_ARITHMETIC=$(if $(filter f32,$*),ALSM_ARITHMETIC_F32,ALSM_ARITHMETIC_FIXED) \
+	  -DCORE_HZ=$(M4F_CORE_HZ) -DSYSTICK_HZ=$(MPS2_SYSTICK_HZ) \
+	  realtime.c startup.c $(LIB_M4F) $(LIBS) $(LDFLAGS) -Tmps2-an386.ld -Wl,-Map=$@.map -o $@
+
+$(BUILD)/realtime-microbit-fixed.elf: $(RT_SOURCES) $(TRACE) $(LIB_M0) microbit.ld sections.ld | $(BUILD)
+	$(CC) $(M0_FLAGS) $(CFLAGS) -DFW_ARITHMETIC=ALSM_ARITHMETIC_FIXED \
+	  -DCORE_HZ=$(M0_CORE_HZ) -DSYSTICK_HZ=$(MICROBIT_SYSTICK_HZ) \
+	  realtime.c startup.c $(LIB_M0) $(LIBS) $(LDFLAGS) -Tmicrobit.ld -Wl,-Map=$@.map -o $@
+
 QEMU_FLAGS  := -cpu cortex-m4 -nographic -semihosting-config enable=on,target=native -icount shift=0
 run: $(IMAGES)
 	$(QEMU) -machine mps2-an386 $(QEMU_FLAGS) -kernel $(BUILD)/mps2-an386-f32.elf
@@ -72,7 +97,13 @@ run: $(IMAGES)
 	$(QEMU) -machine microbit -nographic -semihosting-config enable=on,target=native -icount shift=0 \
 	  -kernel $(BUILD)/microbit-fixed.elf
 
+run-realtime: $(RT_IMAGES)
+	$(QEMU) -machine mps2-an386 $(QEMU_FLAGS) -kernel $(BUILD)/realtime-mps2-an386-f32.elf
+	$(QEMU) -machine mps2-an386 $(QEMU_FLAGS) -kernel $(BUILD)/realtime-mps2-an386-fixed.elf
+	$(QEMU) -machine microbit -nographic -semihosting-config enable=on,target=native -icount shift=0 \
+	  -kernel $(BUILD)/realtime-microbit-fixed.elf
+
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all run clean FORCE
+.PHONY: all run realtime run-realtime clean FORCE

@@ -14,6 +14,9 @@ int main(void);
 
 void Reset_Handler(void);
 void Fault_Handler(void);
+/* A program that uses these interrupts defines them (realtime.c); otherwise they fault. */
+void PendSV_Handler(void) __attribute__((weak, alias("Fault_Handler")));
+void SysTick_Handler(void) __attribute__((weak, alias("Fault_Handler")));
 
 /* Cortex-M exception vectors: the initial stack pointer, then the handlers. */
 typedef struct {
@@ -35,8 +38,8 @@ static const vector_table_t vectors = {
         Fault_Handler, /* SVCall */
         Fault_Handler, /* DebugMonitor */
         0,
-        Fault_Handler, /* PendSV */
-        Fault_Handler, /* SysTick: not enabled as an interrupt */
+        PendSV_Handler,
+        SysTick_Handler,
     },
 };
 

@@ -298,30 +298,38 @@ fn check_no_soft_float(elf: &Path) {
     );
 }
 
+/// Builds the make `goal` of `c_examples/firmware` on the default build's trace
+/// (examples/firmware_trace.rs, seed 7) into a directory of its own, and returns the trace
+/// and that directory. The libraries' target dir is shared (cargo locks it).
+fn build_firmware(goal: &str) -> (synthetic_trace::Trace, PathBuf) {
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("firmware");
+    let build = tmp.join(format!("build-{goal}"));
+    std::fs::create_dir_all(&build).unwrap();
+    let trace = synthetic_trace::generate(7, 4, 16, 8, 300);
+    let trace_h = build.join("trace.h");
+    std::fs::write(&trace_h, synthetic_trace::to_c_header(&trace)).unwrap();
+    let status = Command::new("make")
+        .arg("-C")
+        .arg(common::root().join("c_examples/firmware"))
+        .arg(format!("BUILD={}", build.display()))
+        .arg(format!("TRACE={}", trace_h.display()))
+        .arg(format!("CARGO_TARGET_DIR={}", tmp.join("cargo").display()))
+        .arg(format!("CARGO={}", env!("CARGO")))
+        .arg(goal)
+        .status()
+        .expect("make");
+    assert!(status.success(), "building the firmware ({goal}) failed");
+    (trace, build)
+}
+
 #[test]
 #[cfg_attr(miri, ignore)]
 fn firmware_matches_host_bit_for_bit() {
     if !tools_present() {
         return;
     }
-    let root = common::root();
+    let (trace, build) = build_firmware("all");
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("firmware");
-    std::fs::create_dir_all(&tmp).unwrap();
-    // The same trace as the firmware's default build (examples/firmware_trace.rs, seed 7).
-    let trace = synthetic_trace::generate(7, 4, 16, 8, 300);
-    let trace_h = tmp.join("trace.h");
-    std::fs::write(&trace_h, synthetic_trace::to_c_header(&trace)).unwrap();
-    let build = tmp.join("build");
-    let status = Command::new("make")
-        .arg("-C")
-        .arg(root.join("c_examples/firmware"))
-        .arg(format!("BUILD={}", build.display()))
-        .arg(format!("TRACE={}", trace_h.display()))
-        .arg(format!("CARGO_TARGET_DIR={}", tmp.join("cargo").display()))
-        .arg(format!("CARGO={}", env!("CARGO")))
-        .status()
-        .expect("make");
-    assert!(status.success(), "building the firmware failed");
 
     let host_f32 = host_run(&trace, ALSM_ARITHMETIC_F32);
     let host_fixed = host_run(&trace, ALSM_ARITHMETIC_FIXED);
@@ -338,7 +346,75 @@ fn firmware_matches_host_bit_for_bit() {
         assert_eq!(&exact_part(&got), expected, "{image} differs from the host");
     }
     check_no_soft_float(&build.join("microbit-fixed.elf"));
-    compile_docs_snippet(&root, &tmp);
+    compile_docs_snippet(&common::root(), &tmp);
+}
+
+/// The `key value` pairs of the output's `bench` lines.
+fn bench_fields(output: &str) -> BTreeMap<String, u64> {
+    let mut fields = BTreeMap::new();
+    for line in output.lines().filter_map(|l| l.strip_prefix("bench ")) {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        for pair in words.chunks(2) {
+            let value = pair[1].parse().unwrap_or_else(|_| panic!("bench {line}"));
+            fields.insert(pair[0].to_string(), value);
+        }
+    }
+    fields
+}
+
+/// The real-time firmware (c_examples/firmware/realtime.c: one step per SysTick tick, the
+/// rewards in the main loop) computes what the host computes, bit for bit, and its counters
+/// agree with the trace and with each other. How long anything took is not checked here
+/// (bench/realtime.sh reports it): the checks hold for a step of any cost.
+#[test]
+#[cfg_attr(miri, ignore)]
+fn realtime_firmware_matches_host_and_counts_agree() {
+    if !tools_present() {
+        return;
+    }
+    let (trace, build) = build_firmware("realtime");
+    let host_f32 = host_run(&trace, ALSM_ARITHMETIC_F32);
+    let host_fixed = host_run(&trace, ALSM_ARITHMETIC_FIXED);
+    let steps: u64 = trace.reaches.iter().map(|r| r.sto.len() as u64).sum();
+    let rewards = trace.reaches.iter().filter(|r| r.learning).count() as u64;
+    let runs = [
+        ("mps2-an386", "realtime-mps2-an386-f32.elf", &host_f32, 64_000_000, 80),
+        ("mps2-an386", "realtime-mps2-an386-fixed.elf", &host_fixed, 64_000_000, 80),
+        ("microbit", "realtime-microbit-fixed.elf", &host_fixed, 48_000_000, 125),
+    ];
+    for (machine, image, expected, core_hz, per_count_x2) in runs {
+        let got = run_qemu(machine, &build.join(image));
+        println!("{image}:\n{got}");
+        assert_eq!(&exact_part(&got), expected, "{image} differs from the host");
+        let b = bench_fields(&got);
+        let f = |key: &str| *b.get(key).unwrap_or_else(|| panic!("{image}: no {key}"));
+        // Built for the stated clock: a tick is core_hz / 1000 instructions, one SysTick
+        // count 1e9 / (the board's SysTick rate) instructions.
+        assert_eq!(f("core_hz"), core_hz, "{image}");
+        assert_eq!(f("tick_instructions") * 1000, core_hz, "{image}");
+        assert_eq!(f("instructions_per_count_x2"), per_count_x2, "{image}");
+        // Every step and reward of the trace ran, each step released by a tick of its own.
+        assert_eq!(f("steps"), steps, "{image}");
+        assert_eq!(f("rewards"), rewards, "{image}");
+        assert!(f("ticks") >= steps, "{image}: {b:?}");
+        // A late start is an overrun. Released steps wait (a backlog above 1) only behind a
+        // step that overran, and a step starts late only behind one that is still running.
+        assert!(f("late_starts") <= f("overruns"), "{image}: {b:?}");
+        assert!(f("overruns") <= steps, "{image}: {b:?}");
+        assert!(f("backlog_max") >= 1, "{image}: {b:?}");
+        if f("backlog_max") > 1 {
+            assert!(f("overruns") > 0, "{image}: {b:?}");
+        }
+        if f("late_starts") > 0 {
+            assert!(f("backlog_max") > 1, "{image}: {b:?}");
+        }
+        // A worst case is at least the mean, and both were measured.
+        assert!(0 < f("step_mean") && f("step_mean") <= f("step_max"), "{image}: {b:?}");
+        assert!(
+            0 < f("reward_mean") && f("reward_mean") <= f("reward_max"),
+            "{image}: {b:?}"
+        );
+    }
 }
 
 /// The C snippet of docs/firmware.md ("Using alsm in firmware") compiles for both cores.
