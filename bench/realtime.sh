@@ -24,8 +24,8 @@ run() { # machine image
     -semihosting-config enable=on,target=native -icount shift=0 -kernel "$build/$2" 2>&1 </dev/null
 }
 
-fmt='%-32s %5s %7s | %7s %7s %6s %6s %7s | %7s %7s %7s %7s | %9s %6s %7s %5s\n'
-printf "$fmt" image MHz budget step_max mean "max%" "mean%" "us" rew_max mean "mean%" us overruns late backlog score
+fmt='%-30s %3s %6s | %7s %7s %6s %6s %6s | %7s %7s %6s %6s | %9s %5s %8s %7s %5s\n'
+printf "$fmt" image MHz budget step_max mean "max%" "mean%" us rew_max mean "mean%" us overruns late latency backlog score
 for spec in mps2-an386:realtime-mps2-an386-f32.elf mps2-an386:realtime-mps2-an386-fixed.elf \
   microbit:realtime-microbit-fixed.elf; do
   machine="${spec%%:*}"; image="${spec#*:}"
@@ -41,14 +41,15 @@ for spec in mps2-an386:realtime-mps2-an386-f32.elf mps2-an386:realtime-mps2-an38
   printf "$fmt" "$image" "$mhz" "$budget" "$(get step_max)" "$(get step_mean)" "$(pct "$(get step_max)")" \
     "$(pct "$(get step_mean)")" "$(us "$(get step_mean)")" "$(get reward_max)" "$(get reward_mean)" \
     "$(pct "$(get reward_mean)")" "$(us "$(get reward_mean)")" "$(get overruns)/$(get steps)" \
-    "$(get late_starts)" "$(get backlog_max)" "$correct/$tests"
+    "$(get late_starts)" "$(get latency_max)" "$(get backlog_max)" "$correct/$tests"
 done
 cat <<'TXT'
 
 Instructions per call (a cycle = an instruction, see c_examples/firmware/realtime.c); budget =
 one 1 ms tick at the stated clock; max% and mean% = share of that budget; us = microseconds at
 the stated clock. Steps run in PendSV, released by SysTick; a step overruns when it ends after
-the next tick, "late" counts those that started after it, backlog = the most released steps
-waiting at once (1 = none waiting). Rewards run in the main loop between reaches; no step is
+the next tick, "late" counts those that started after it, latency = the longest a step waited
+from its tick to its start (instructions), backlog = the most released steps waiting at once
+(1 = none waiting). Rewards run in the main loop between reaches; no step is
 due meanwhile, so a reward longer than a tick delays the next reach but is not an overrun.
 TXT

@@ -5,7 +5,9 @@
 //! compares every output line except the `bench` line with the same trace run through the
 //! library on the host: the Cortex-M4F f32 image with the host f32 network, both
 //! fixed-point images (M4F and M0) with the host fixed-point network. It also checks that
-//! the M0 image's fixed-point step and reward reach no soft-float routine.
+//! the M0 image's fixed-point step and reward reach no soft-float routine. The real-time
+//! images (`make realtime`: one step per SysTick tick) are held to the same outputs and
+//! their counters to the trace; how long their steps took is bench/realtime.sh's to report.
 //!
 //! Without the ARM tools the test says so and passes, except under CI (`CI` set), where the
 //! tools are installed and their absence is a failure.
@@ -378,11 +380,17 @@ fn realtime_firmware_matches_host_and_counts_agree() {
     let steps: u64 = trace.reaches.iter().map(|r| r.sto.len() as u64).sum();
     let rewards = trace.reaches.iter().filter(|r| r.learning).count() as u64;
     let runs = [
-        ("mps2-an386", "realtime-mps2-an386-f32.elf", &host_f32, 64_000_000, 80),
-        ("mps2-an386", "realtime-mps2-an386-fixed.elf", &host_fixed, 64_000_000, 80),
-        ("microbit", "realtime-microbit-fixed.elf", &host_fixed, 48_000_000, 125),
+        ("mps2-an386", "realtime-mps2-an386-f32.elf", &host_f32),
+        ("mps2-an386", "realtime-mps2-an386-fixed.elf", &host_fixed),
+        ("microbit", "realtime-microbit-fixed.elf", &host_fixed),
     ];
-    for (machine, image, expected, core_hz, per_count_x2) in runs {
+    for (machine, image, expected) in runs {
+        // The stated core clock, and the board's SysTick rate as instructions per count x 2
+        // (mps2-an386 25 MHz, microbit 16 MHz), from the Makefile.
+        let (core_hz, per_count_x2) = match machine {
+            "microbit" => (48_000_000, 125),
+            _ => (64_000_000, 80),
+        };
         let got = run_qemu(machine, &build.join(image));
         println!("{image}:\n{got}");
         assert_eq!(&exact_part(&got), expected, "{image} differs from the host");
@@ -409,7 +417,10 @@ fn realtime_firmware_matches_host_and_counts_agree() {
             assert!(f("backlog_max") > 1, "{image}: {b:?}");
         }
         // A worst case is at least the mean, and both were measured.
-        assert!(0 < f("step_mean") && f("step_mean") <= f("step_max"), "{image}: {b:?}");
+        assert!(
+            0 < f("step_mean") && f("step_mean") <= f("step_max"),
+            "{image}: {b:?}"
+        );
         assert!(
             0 < f("reward_mean") && f("reward_mean") <= f("reward_max"),
             "{image}: {b:?}"
