@@ -302,8 +302,12 @@ fn check_no_soft_float(elf: &Path) {
 
 /// Builds the make `goal` of `c_examples/firmware` on the default build's trace
 /// (examples/firmware_trace.rs, seed 7) into a directory of its own, and returns the trace
-/// and that directory. The libraries' target dir is shared (cargo locks it).
-fn build_firmware(goal: &str) -> (synthetic_trace::Trace, PathBuf) {
+/// and that directory (None, and nothing built, without the Cortex-M tools). The libraries'
+/// target dir is shared (cargo locks it).
+fn build_firmware(goal: &str) -> Option<(synthetic_trace::Trace, PathBuf)> {
+    if !tools_present() {
+        return None;
+    }
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("firmware");
     let build = tmp.join(format!("build-{goal}"));
     std::fs::create_dir_all(&build).unwrap();
@@ -321,27 +325,20 @@ fn build_firmware(goal: &str) -> (synthetic_trace::Trace, PathBuf) {
         .status()
         .expect("make");
     assert!(status.success(), "building the firmware ({goal}) failed");
-    (trace, build)
+    Some((trace, build))
 }
 
 #[test]
 #[cfg_attr(miri, ignore)]
 fn firmware_matches_host_bit_for_bit() {
-    if !tools_present() {
+    let Some((trace, build)) = build_firmware("all") else {
         return;
-    }
-    let (trace, build) = build_firmware("all");
+    };
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("firmware");
 
-    let host_f32 = host_run(&trace, ALSM_ARITHMETIC_F32);
-    let host_fixed = host_run(&trace, ALSM_ARITHMETIC_FIXED);
-    assert!(host_f32.contains("test 23 "), "{host_f32}");
-    let runs = [
-        ("mps2-an386", "mps2-an386-f32.elf", &host_f32),
-        ("mps2-an386", "mps2-an386-fixed.elf", &host_fixed),
-        ("microbit", "microbit-fixed.elf", &host_fixed),
-    ];
-    for (machine, image, expected) in runs {
+    let runs = images(&trace, "");
+    assert!(runs[0].2.contains("test 23 "), "{}", runs[0].2);
+    for (machine, image, expected) in &runs {
         let got = run_qemu(machine, &build.join(image));
         println!("{image}:\n{got}");
         assert!(got.lines().any(|l| l.starts_with("bench ")), "{got}");
@@ -349,6 +346,22 @@ fn firmware_matches_host_bit_for_bit() {
     }
     check_no_soft_float(&build.join("microbit-fixed.elf"));
     compile_docs_snippet(&common::root(), &tmp);
+}
+
+/// The three firmware images `{prefix}{board}-{arithmetic}.elf`, each with its QEMU machine
+/// and the host's output on `trace` that it must print.
+fn images(trace: &synthetic_trace::Trace, prefix: &str) -> [(&'static str, String, String); 3] {
+    let f32 = host_run(trace, ALSM_ARITHMETIC_F32);
+    let fixed = host_run(trace, ALSM_ARITHMETIC_FIXED);
+    [
+        ("mps2-an386", format!("{prefix}mps2-an386-f32.elf"), f32),
+        (
+            "mps2-an386",
+            format!("{prefix}mps2-an386-fixed.elf"),
+            fixed.clone(),
+        ),
+        ("microbit", format!("{prefix}microbit-fixed.elf"), fixed),
+    ]
 }
 
 /// The `key value` pairs of the output's `bench` lines.
@@ -371,23 +384,15 @@ fn bench_fields(output: &str) -> BTreeMap<String, u64> {
 #[test]
 #[cfg_attr(miri, ignore)]
 fn realtime_firmware_matches_host_and_counts_agree() {
-    if !tools_present() {
+    let Some((trace, build)) = build_firmware("realtime") else {
         return;
-    }
-    let (trace, build) = build_firmware("realtime");
-    let host_f32 = host_run(&trace, ALSM_ARITHMETIC_F32);
-    let host_fixed = host_run(&trace, ALSM_ARITHMETIC_FIXED);
+    };
     let steps: u64 = trace.reaches.iter().map(|r| r.sto.len() as u64).sum();
     let rewards = trace.reaches.iter().filter(|r| r.learning).count() as u64;
-    let runs = [
-        ("mps2-an386", "realtime-mps2-an386-f32.elf", &host_f32),
-        ("mps2-an386", "realtime-mps2-an386-fixed.elf", &host_fixed),
-        ("microbit", "realtime-microbit-fixed.elf", &host_fixed),
-    ];
-    for (machine, image, expected) in runs {
+    for (machine, image, expected) in &images(&trace, "realtime-") {
         // The stated core clock, and the board's SysTick rate as instructions per count x 2
         // (mps2-an386 25 MHz, microbit 16 MHz), from the Makefile.
-        let (core_hz, per_count_x2) = match machine {
+        let (core_hz, per_count_x2) = match *machine {
             "microbit" => (48_000_000, 125),
             _ => (64_000_000, 80),
         };
