@@ -63,6 +63,14 @@ pub const V_PEAK: f32 = 30.0;
 /// Izhikevich 2003: resting state used at init (v = c = -65 mV, u = b * v).
 pub const V_REST: f32 = -65.0;
 
+/// Izhikevich 2003: standard deviation of the random background ("thalamic") current of an
+/// excitatory neuron in his demonstration network, drawn anew every step (ms). Used only
+/// under `rule::bits::BACKGROUND_CURRENT`, off by default: the paper feeds the reservoir
+/// the STO channels alone (docs/paper-notes.md). An integer, so every draw is exact.
+pub const BACKGROUND_SD_EXCITATORY: f32 = 5.0;
+/// Izhikevich 2003: the same for an inhibitory neuron.
+pub const BACKGROUND_SD_INHIBITORY: f32 = 2.0;
+
 /// Izhikevich 2003 parameters of one neuron type.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NeuronParams {
@@ -130,8 +138,8 @@ pub struct Config {
     pub recurrent_gain: f32,
     pub input_gain: f32,
     pub readout_init: f32,
-    /// Learning-rule options beyond the paper (`rule::bits`); `Rule::PAPER` (none) is the
-    /// paper-faithful default.
+    /// Options beyond the paper (`rule::bits`: the learning-rule options and the background
+    /// current); `Rule::PAPER` (none) is the paper-faithful default.
     pub rule: Rule,
 }
 

@@ -1,12 +1,16 @@
-//! Learning-rule options beyond the paper. Each is one documented switch; with none set
-//! (the default) the network is the paper-faithful model, bit for bit.
+//! Options beyond the paper, as bits of one `Rule`: the learning-rule options, and the
+//! background current of Izhikevich's demonstration network. Each is one documented switch;
+//! with none set (the default) the network is the paper-faithful model, bit for bit.
 //!
-//! Why they exist (see docs/paper-notes.md on the rule taken literally): the subtractive
-//! leak lets the charge of fast-firing neurons grow without bound, so the charge stops
-//! telling one reach from the next; a constant LR only rescales W_o; and with more than two
-//! objects the PosKnown/NegKnown tables push every row but one down, so the outputs drift
-//! negative. Each option attacks one of these, and every one stays online, reward-driven
-//! (no per-step target signal), allocation-free and bit-exact across targets.
+//! Why the learning-rule options exist (see docs/paper-notes.md on the rule taken
+//! literally): the subtractive leak lets the charge of fast-firing neurons grow without
+//! bound, so the charge stops telling one reach from the next; a constant LR only rescales
+//! W_o; and with more than two objects the PosKnown/NegKnown tables push every row but one
+//! down, so the outputs drift negative. Each option attacks one of these, and every one
+//! stays online, reward-driven (no per-step target signal), allocation-free and bit-exact
+//! across targets. The background current (`bits::BACKGROUND_CURRENT`) is not a learning
+//! rule: it keeps the reservoir active at rest, as Izhikevich's network is, so that the
+//! simulator can measure what that changes.
 //!
 //! Each option's kernel is written twice, side by side: in f32 and in the integer formats of
 //! `crate::q` (suffix `_q`), where the options are the same rules in integer arithmetic:
@@ -15,11 +19,13 @@
 //! 64-bit division per charged neuron and reward); `CENTRED_READOUT` subtracts from Cr
 //! (Q0.32) its mean, rounded to 2^-32; `REACH_AMBIGUITY` sums the Q23.8 STO, halving every
 //! sum rather than saturating one (Omega depends only on their ratios); `LEAKY_OUTPUT` takes
-//! round(OUT * 0.005) from OUT each step (a 128-bit product).
+//! round(OUT * 0.005) from OUT each step (a 128-bit product). `BACKGROUND_CURRENT` is one
+//! integer draw for both arithmetics ([`background`]), exact in f32 and in Q16.16.
 
 use crate::q::{q32, sat_i32, shr_round, CHARGE_FRAC, CHARGE_Q, INPUT_Q, ONE_Q32};
 
-/// The options, as bits of `Config::rule` (and `alsm_config_t::rule`).
+/// The options beyond the paper (the learning-rule options and the background current), as
+/// bits of `Config::rule` (and `alsm_config_t::rule`).
 pub mod bits {
     /// Multiplicative charge decay instead of the subtractive leak:
     /// ACh(t+1) = ACh(t) (1 - DECAY_PER_UNIT_LEAK * CL) + Cu * spike. The charge becomes a
@@ -46,7 +52,19 @@ pub mod bits {
     /// reach. A hand that passes near another object on its way no longer leaves that
     /// object's output ahead for the rest of the reach.
     pub const LEAKY_OUTPUT: u32 = 1 << 6;
-    /// Every option.
+    /// Every neuron gets, each step, a random background ("thalamic") current added to its
+    /// input, as in Izhikevich's (2003) demonstration network: Gaussian with standard
+    /// deviation `config::BACKGROUND_SD_EXCITATORY` (5) for excitatory and
+    /// `config::BACKGROUND_SD_INHIBITORY` (2) for inhibitory neurons. The paper does not
+    /// use one (docs/paper-notes.md); with it the reservoir fires at rest. The draw is
+    /// [`super::background`]: a hash of the seed, the step counter and the neuron, so it
+    /// needs no state and is the same in both arithmetics. (Bit 5 is unused.)
+    pub const BACKGROUND_CURRENT: u32 = 1 << 7;
+    /// Every bit a `Rule` may hold: the learning-rule options and the background current.
+    pub const KNOWN: u32 = ALL | BACKGROUND_CURRENT;
+    /// Every learning-rule option (the background current, which changes the neurons'
+    /// input and not the rule, is not one: `KNOWN` is every bit). Its value is the one the
+    /// pinned runs were recorded with.
     pub const ALL: u32 = LEAKY_OUTPUT
         | DECAY_LEAK
         | RESET_CHARGE
@@ -82,9 +100,9 @@ impl Rule {
         self.0 & bit != 0
     }
 
-    /// True when only known bits are set.
+    /// True when only known bits (`bits::KNOWN`) are set.
     pub fn is_valid(self) -> bool {
-        self.0 & !bits::ALL == 0
+        self.0 & !bits::KNOWN == 0
     }
 }
 
@@ -184,6 +202,95 @@ pub(crate) fn accumulate_input<const M: usize>(sums: &mut [i32; M], input: &[i64
     }
 }
 
+// ---- The background current (`bits::BACKGROUND_CURRENT`) ----
+
+/// Fraction bits of a background draw: a draw of `background` is a current in units of
+/// 2^-BACKGROUND_FRAC, exact both as an f32 and in Q16.16.
+pub(crate) const BACKGROUND_FRAC: u32 = 8;
+/// The standard deviations of `config` as integers (checked exact below).
+const SD_EXCITATORY: i32 = crate::config::BACKGROUND_SD_EXCITATORY as i32;
+const SD_INHIBITORY: i32 = crate::config::BACKGROUND_SD_INHIBITORY as i32;
+const _: () = assert!(
+    SD_EXCITATORY as f32 == crate::config::BACKGROUND_SD_EXCITATORY
+        && SD_INHIBITORY as f32 == crate::config::BACKGROUND_SD_INHIBITORY,
+    "the background standard deviations are integers, so that every draw is exact"
+);
+/// Bytes summed per draw: 12, so that the sum has variance 12 x (2^16 - 1) / 12, that is
+/// (2^8)^2 to within 2^-16 (the discrete form of "twelve uniforms minus six").
+const BYTES: u32 = 12;
+/// The mean of the sum of `BYTES` uniform bytes: 12 x 255 / 2.
+const BYTE_SUM_MEAN: i32 = (BYTES * 255 / 2) as i32;
+
+/// A 32-bit integer hash with full avalanche (the "lowbias32" constants of Wellons'
+/// hash-prospector search): shifts, xors and two 32 x 32 -> 32-bit multiplies, which every
+/// target has (ARMv6-M too), so the draw is the same everywhere.
+#[inline]
+fn mix(mut x: u32) -> u32 {
+    x ^= x >> 16;
+    x = x.wrapping_mul(0x7feb_352d);
+    x ^= x >> 15;
+    x = x.wrapping_mul(0x846c_a68b);
+    x ^ (x >> 16)
+}
+
+/// The key of one step's background draws: a hash of the network's seed and the step
+/// counter (`Stats::steps` before the step, which is saved with the state, so a loaded
+/// network goes on with the same draws).
+#[inline]
+pub(crate) fn background_key(seed: u64, step: u64) -> u32 {
+    let words = [
+        seed as u32,
+        (seed >> 32) as u32,
+        step as u32,
+        (step >> 32) as u32,
+    ];
+    words.iter().fold(0x6a09_e667, |k, &w| mix(k ^ w))
+}
+
+/// A standard normal draw for `neuron` under `key`, in units of 2^-BACKGROUND_FRAC: the sum
+/// of the 12 bytes of three hashes of (key, neuron) less its mean, by the Irwin-Hall
+/// approximation. Its mean is exactly 0 and its standard deviation 256 x sqrt(1 - 2^-16),
+/// 1 to within 8e-6 in this unit. The approximation is in the tails: the draw lies in
+/// +-1530 / 256, within 6 sd, where a Gaussian passes 6 sd once in 5e8 draws, and its excess
+/// kurtosis is -0.1 (a Gaussian's is 0).
+#[inline]
+pub(crate) fn normal_draw(key: u32, neuron: u32) -> i32 {
+    // Counter-based: three counters per neuron, spread by the golden-ratio increment.
+    let base = neuron.wrapping_mul(3);
+    // The bytes summed in two 16-bit lanes at once (each lane at most 6 x 255).
+    let lanes = (0..3u32).fold(0u32, |acc, j| {
+        let h = mix(key ^ base.wrapping_add(j).wrapping_mul(0x9e37_79b9));
+        acc + (h & 0x00ff_00ff) + ((h >> 8) & 0x00ff_00ff)
+    });
+    ((lanes & 0xffff) + (lanes >> 16)) as i32 - BYTE_SUM_MEAN
+}
+
+/// The background current of `neuron` (excitatory if below `n_exc`) under `key`, in units of
+/// 2^-BACKGROUND_FRAC: the type's standard deviation times [`normal_draw`]
+/// (|value| <= 5 x 1530, so exact in f32 and in Q16.16).
+#[inline]
+pub(crate) fn background(key: u32, neuron: usize, n_exc: usize) -> i32 {
+    let sd = if neuron < n_exc {
+        SD_EXCITATORY
+    } else {
+        SD_INHIBITORY
+    };
+    sd * normal_draw(key, neuron as u32)
+}
+
+/// A background draw as the f32 network's current: exact (an integer below 2^24 times a
+/// power of two).
+#[inline]
+pub(crate) fn background_f32(draw: i32) -> f32 {
+    draw as f32 * (1.0 / (1 << BACKGROUND_FRAC) as f32)
+}
+
+/// A background draw as the fixed-point network's current, Q16.16: exact.
+#[inline]
+pub(crate) fn background_q(draw: i32) -> i32 {
+    draw << (crate::q::V_FRAC - BACKGROUND_FRAC)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -215,9 +322,64 @@ mod tests {
     }
 
     #[test]
+    fn background_draws_are_standard_normal_within_the_irwin_hall_bounds() {
+        // 2^20 draws over 4096 steps x 256 neurons: the sample mean's standard error is
+        // 0.001 sd, the sample sd's 0.0007; the tolerances are five of each.
+        let (mut n, mut sum, mut sq, mut quad, mut max) = (0f64, 0f64, 0f64, 0f64, 0i32);
+        for step in 0..4096u64 {
+            let key = background_key(1, step);
+            for neuron in 0..256 {
+                let d = normal_draw(key, neuron);
+                max = max.max(d.abs());
+                let z = d as f64 / 256.0;
+                (n, sum, sq, quad) = (n + 1.0, sum + z, sq + z * z, quad + z * z * z * z);
+            }
+        }
+        let mean = sum / n;
+        let var = sq / n - mean * mean;
+        assert!(mean.abs() < 0.005, "mean {mean}");
+        assert!((var.sqrt() - 1.0).abs() < 0.0035, "sd {}", var.sqrt());
+        // Irwin-Hall of 12: kurtosis 2.9 (a Gaussian's is 3); its standard error here ~0.005.
+        let kurtosis = quad / n / (var * var);
+        assert!((kurtosis - 2.9).abs() < 0.03, "kurtosis {kurtosis}");
+        assert!(max <= BYTE_SUM_MEAN && max > 4 * 256, "max |draw| {max}");
+    }
+
+    #[test]
+    fn background_draws_depend_on_seed_step_and_neuron_only() {
+        let key = background_key(0x1234_5678_9abc_def0, 1 << 40);
+        assert_eq!(key, background_key(0x1234_5678_9abc_def0, 1 << 40));
+        // Each 32-bit word of seed and step changes the key.
+        for (seed, step) in [(0x1234_5678_9abc_def1, 1 << 40), (0x1234_5679_9abc_def0, 1 << 40)]
+            .into_iter()
+            .chain([(0x1234_5678_9abc_def0, (1 << 40) + 1), (0x1234_5678_9abc_def0, 1 << 41)])
+        {
+            assert_ne!(background_key(seed, step), key, "{seed:#x} {step}");
+        }
+        let draws: [i32; 64] = core::array::from_fn(|j| normal_draw(key, j as u32));
+        assert_eq!(draws, core::array::from_fn(|j| normal_draw(key, j as u32)));
+        assert!(draws.windows(2).filter(|w| w[0] == w[1]).count() < 4);
+        // Excitatory neurons (below n_exc) get 5 times the draw, inhibitory ones 2 times.
+        assert_eq!(background(key, 3, 4), 5 * draws[3]);
+        assert_eq!(background(key, 4, 4), 2 * draws[4]);
+    }
+
+    #[test]
+    fn both_arithmetics_get_the_same_background_current() {
+        // Every value a draw can take, as the f32 current and as Q16.16: the same number.
+        let limit = SD_EXCITATORY * BYTE_SUM_MEAN;
+        for draw in -limit..=limit {
+            let f = background_f32(draw);
+            assert_eq!(f * 65536.0, background_q(draw) as f32, "{draw}");
+            assert_eq!(f as f64, draw as f64 / 256.0, "{draw}: not exact");
+        }
+    }
+
+    #[test]
     fn unknown_bits_are_invalid() {
-        assert!(Rule(bits::ALL).is_valid());
-        assert!(!Rule(1 << 31).is_valid());
+        assert!(Rule(bits::ALL).is_valid() && Rule(bits::KNOWN).is_valid());
+        assert!(!Rule(1 << 31).is_valid() && !Rule(1 << 5).is_valid());
+        assert!(!Rule::IMPROVED.has(bits::BACKGROUND_CURRENT));
         assert!(Rule::PAPER.is_valid() && !Rule::PAPER.has(bits::DECAY_LEAK));
     }
 }

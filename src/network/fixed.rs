@@ -31,7 +31,8 @@ use crate::q::{
 use crate::readout::{add_q, initial_weight, learn_q, Reward};
 use crate::reservoir::{OwnedTables, Reservoir, Tables};
 use crate::rule::{
-    accumulate_input, bits, centre_q32, decay_q32, decay_update_q, leak_output, SUM_LIMIT,
+    accumulate_input, background, background_q, bits, centre_q32, decay_q32, decay_update_q,
+    leak_output, SUM_LIMIT,
 };
 use crate::schedule::{cl_q8, lr_q32};
 use crate::Error;
@@ -179,6 +180,13 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         let mut current = [0i32; N];
         self.reservoir
             .currents_q(&self.recurrent, input, &mut current);
+        // bits::BACKGROUND_CURRENT: the same draws as the f32 network's, in Q16.16.
+        let n_exc = self.reservoir.n_exc as usize;
+        if let Some(key) = self.shell.background_key() {
+            for (j, c) in current.iter_mut().enumerate() {
+                *c = c.saturating_add(background_q(background(key, j, n_exc)));
+            }
+        }
 
         // bits::LEAKY_OUTPUT: OUT keeps (1 - OUTPUT_DECAY) of itself before this step's spikes.
         if options.has(bits::LEAKY_OUTPUT) {
@@ -188,7 +196,6 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         let decay = options.has(bits::DECAY_LEAK).then(|| decay_q32(self.leak));
 
         // Neurons, charge (eq. 1) and OUT (eq. 8), neuron by neuron in index order.
-        let n_exc = self.reservoir.n_exc as usize;
         let mut fired = heapless::Vec::<u16, N>::new();
         let mut peak = 0u32;
         let (unit, leak) = (self.charge_unit, self.leak);

@@ -133,6 +133,13 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
 
         // Input currents; the integer drive is cleared for this step's spikes.
         let mut current = self.reservoir.take_currents(&mut self.recurrent, input);
+        // bits::BACKGROUND_CURRENT: each neuron's background draw joins its input.
+        if let Some(key) = self.shell.background_key() {
+            let n_exc = self.reservoir.n_exc as usize;
+            for (j, c) in current.iter_mut().enumerate() {
+                *c += rule::background_f32(rule::background(key, j, n_exc));
+            }
+        }
 
         // OUT's leak comes before this step's spikes are added (it does not depend on them).
         if self.rule().has(bits::LEAKY_OUTPUT) {

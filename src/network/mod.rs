@@ -355,6 +355,14 @@ impl<C: Copy + Default> Shell<C> {
         Rule(self.config.rule)
     }
 
+    /// The key of this step's background draws (`rule::background_key`), or None without
+    /// `bits::BACKGROUND_CURRENT`. Read before the step is counted.
+    pub(crate) fn background_key(&self) -> Option<u32> {
+        self.rule()
+            .has(crate::rule::bits::BACKGROUND_CURRENT)
+            .then(|| crate::rule::background_key(self.config.seed, self.stats.steps))
+    }
+
     /// Sets the correct object, one of the `n` in use, or None.
     pub(crate) fn set_target(&mut self, object: Option<usize>, n: usize) -> Result<(), Error> {
         self.target = match object {
