@@ -350,10 +350,15 @@ mod tests {
         let key = background_key(0x1234_5678_9abc_def0, 1 << 40);
         assert_eq!(key, background_key(0x1234_5678_9abc_def0, 1 << 40));
         // Each 32-bit word of seed and step changes the key.
-        for (seed, step) in [(0x1234_5678_9abc_def1, 1 << 40), (0x1234_5679_9abc_def0, 1 << 40)]
-            .into_iter()
-            .chain([(0x1234_5678_9abc_def0, (1 << 40) + 1), (0x1234_5678_9abc_def0, 1 << 41)])
-        {
+        for (seed, step) in [
+            (0x1234_5678_9abc_def1, 1 << 40),
+            (0x1234_5679_9abc_def0, 1 << 40),
+        ]
+        .into_iter()
+        .chain([
+            (0x1234_5678_9abc_def0, (1 << 40) + 1),
+            (0x1234_5678_9abc_def0, 1 << 41),
+        ]) {
             assert_ne!(background_key(seed, step), key, "{seed:#x} {step}");
         }
         let draws: [i32; 64] = core::array::from_fn(|j| normal_draw(key, j as u32));

@@ -170,6 +170,11 @@ pub const ALSM_RULE_CENTRED_READOUT: u32 = 1 << 3;
 pub const ALSM_RULE_REACH_AMBIGUITY: u32 = 1 << 4;
 /// Rule option: OUT leaks 0.5 % per step (a 200 ms time constant) instead of summing forever.
 pub const ALSM_RULE_LEAKY_OUTPUT: u32 = 1 << 6;
+/// Background current (not a learning rule): every neuron gets each step a random current
+/// drawn from a hash of the seed, the step counter and the neuron, Gaussian (Irwin-Hall of
+/// 12) with sd 5 (excitatory) or 2 (inhibitory), as in Izhikevich's 2003 network. The same
+/// draws in both arithmetics; off in the paper's model.
+pub const ALSM_RULE_BACKGROUND_CURRENT: u32 = 1 << 7;
 
 // The C names are literals so that cbindgen can print them; they must be the core's bits.
 const _: () = assert!(
@@ -179,6 +184,7 @@ const _: () = assert!(
         && ALSM_RULE_CENTRED_READOUT == rule::bits::CENTRED_READOUT
         && ALSM_RULE_REACH_AMBIGUITY == rule::bits::REACH_AMBIGUITY
         && ALSM_RULE_LEAKY_OUTPUT == rule::bits::LEAKY_OUTPUT
+        && ALSM_RULE_BACKGROUND_CURRENT == rule::bits::BACKGROUND_CURRENT
 );
 
 /// The valid range of STO, -ALSM_STO_MAX to ALSM_STO_MAX px/s: `alsm_step` saturates a

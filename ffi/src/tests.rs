@@ -141,13 +141,14 @@ fn init_step_reward_predict() {
     );
 }
 
-const RULES: [u32; 6] = [
+const RULES: [u32; 7] = [
     ALSM_RULE_DECAY_LEAK,
     ALSM_RULE_RESET_CHARGE,
     ALSM_RULE_NORMALISED_UPDATE,
     ALSM_RULE_CENTRED_READOUT,
     ALSM_RULE_REACH_AMBIGUITY,
     ALSM_RULE_LEAKY_OUTPUT,
+    ALSM_RULE_BACKGROUND_CURRENT,
 ];
 
 #[path = "../tests/support/reach.rs"]

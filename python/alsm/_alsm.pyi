@@ -12,6 +12,8 @@ RULE_PAPER: int
 """The paper-faithful rule: no option (0)."""
 RULE_IMPROVED: int
 """The rule options of the ``improved`` profile, as a bit set."""
+RULE_BACKGROUND_CURRENT: int
+"""The background-current bit (1 << 7): Izhikevich's random current to every neuron each step."""
 
 Setting = Union[int, str]
 """A Table I setting: its index 0..6, or its name ("R0".."R6", "L0".."L6")."""

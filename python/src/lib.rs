@@ -47,5 +47,9 @@ fn _alsm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_OBJECTS", network::MAX_OBJECTS)?;
     m.add("RULE_PAPER", alsm::Rule::PAPER.0)?;
     m.add("RULE_IMPROVED", alsm::Rule::IMPROVED.0)?;
+    m.add(
+        "RULE_BACKGROUND_CURRENT",
+        alsm::rule::bits::BACKGROUND_CURRENT,
+    )?;
     Ok(())
 }

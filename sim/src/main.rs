@@ -15,7 +15,7 @@ use alsm_sim::protocol::{run_any, RunResult, RunSpec, Setting, LEARN_SECS, TEST_
 use alsm_sim::report::{self, markdown, terminal};
 use alsm_sim::runner::Runner;
 use alsm_sim::setup::ExperimentFile;
-use alsm_sim::spec::{single_run, valid_secs, Profile, Steps, MAX_SECS};
+use alsm_sim::spec::{single_run, valid_secs, with_noise, Noise, Profile, Steps, MAX_SECS};
 use alsm_sim::{render, table1, trace};
 use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
@@ -138,6 +138,12 @@ struct ReproduceArgs {
     /// Learning rule: the paper's, or the improved profile's options in every cell.
     #[arg(long, value_enum, default_value_t = Profile::Paper)]
     profile: Profile,
+    /// Background current: none (the paper's reservoir, silent between reaches) or thalamic
+    /// (Izhikevich 2003: Gaussian, sd 5 excitatory / 2 inhibitory, every ms); sets or clears
+    /// rule bit 0x80 (alsm::rule::bits::BACKGROUND_CURRENT) [default: the rule's own bit,
+    /// none for both profiles].
+    #[arg(long, value_enum)]
+    noise: Option<Noise>,
     #[command(flatten)]
     durations: Durations,
     #[command(flatten)]
@@ -201,6 +207,12 @@ struct One {
     /// Rule options as a bit set (alsm::rule::bits), instead of the profile's.
     #[arg(long, allow_negative_numbers = true)]
     rule: Option<u32>,
+    /// Background current: none (the paper's reservoir, silent between reaches) or thalamic
+    /// (Izhikevich 2003: Gaussian, sd 5 excitatory / 2 inhibitory, every ms); sets or clears
+    /// rule bit 0x80 (alsm::rule::bits::BACKGROUND_CURRENT) [default: the rule's own bit,
+    /// none for both profiles].
+    #[arg(long, value_enum)]
+    noise: Option<Noise>,
     /// Sweep seed (the run is the one `reproduce --seed` would run at this cell and rep).
     #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     seed: u64,
@@ -220,9 +232,11 @@ struct One {
 impl One {
     /// The run at the cell of the model asked for: what `reproduce --seed` runs there.
     fn spec(&self) -> RunSpec {
-        let model = self
-            .profile
-            .model_with(self.lr, self.cl, self.rule.map(Rule));
+        let model = with_noise(
+            self.profile
+                .model_with(self.lr, self.cl, self.rule.map(Rule)),
+            self.noise,
+        );
         single_run(
             self.seed,
             self.setting,
@@ -331,6 +345,12 @@ struct FixedArgs {
     /// paper: R6/L6 and the paper's rule; improved: R0/L6 and the improved rule options.
     #[arg(long, value_enum, default_value_t = Profile::Paper)]
     profile: Profile,
+    /// Background current: none (the paper's reservoir, silent between reaches) or thalamic
+    /// (Izhikevich 2003: Gaussian, sd 5 excitatory / 2 inhibitory, every ms); sets or clears
+    /// rule bit 0x80 (alsm::rule::bits::BACKGROUND_CURRENT) [default: the rule's own bit,
+    /// none for both profiles].
+    #[arg(long, value_enum)]
+    noise: Option<Noise>,
     #[command(flatten)]
     batch: Batch,
 }
@@ -454,7 +474,7 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
         reps: a.reps as usize,
         seed: a.seed,
         steps: a.durations.steps(),
-        rule: a.profile.model().rule,
+        rule: with_noise(a.profile.model(), a.noise).rule,
         file: a.experiment.config.clone(),
     };
     let runner = a.workers.runner()?;
@@ -643,7 +663,7 @@ fn fixed(a: &FixedArgs) -> Result<(), Failure> {
     let spec = FixedSpec {
         settings: a.batch.settings.settings.0.clone(),
         seeds: a.seeds.0.clone(),
-        model: a.profile.model(),
+        model: with_noise(a.profile.model(), a.noise),
         steps: a.batch.durations.steps(),
     };
     let pairs = execute(&spec, &a.batch.workers.runner()?)?;

@@ -25,6 +25,37 @@ pub const COMMIT: &str = match option_env!("ALSM_GIT_COMMIT") {
     None => "unknown",
 };
 
+/// The background current of `--noise`. Not given, a run keeps the rule bits it has (the
+/// profile's, or `--rule`'s); given, it sets or clears `alsm::rule::bits::BACKGROUND_CURRENT`
+/// in them. The outputs record it in the rule bits (0x80).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Noise {
+    /// No background current: the paper's reservoir, silent without input.
+    None,
+    /// Izhikevich's (2003) random thalamic current every 1 ms step: Gaussian, sd 5 for
+    /// excitatory and 2 for inhibitory neurons.
+    Thalamic,
+}
+
+impl Noise {
+    /// `rule` with the background-current bit set (thalamic) or cleared (none).
+    pub fn apply(self, rule: Rule) -> Rule {
+        let bit = alsm::rule::bits::BACKGROUND_CURRENT;
+        match self {
+            Noise::None => Rule(rule.0 & !bit),
+            Noise::Thalamic => Rule(rule.0 | bit),
+        }
+    }
+}
+
+/// `model` with `noise` applied to its rule bits, if given.
+pub fn with_noise(model: Model, noise: Option<Noise>) -> Model {
+    Model {
+        rule: noise.map_or(model.rule, |n| n.apply(model.rule)),
+        ..model
+    }
+}
+
 /// The name of a rule's profile, as the outputs record it: "paper", "improved", or
 /// "custom" for any other set of options (the bits themselves are recorded beside it).
 pub fn profile_name(rule: Rule) -> &'static str {
@@ -256,6 +287,20 @@ mod tests {
             Coords::of_model(201, Setting::B, &Model::PAPER, 0).spec(&Model::PAPER, Steps::paper())
         );
         assert_ne!((paper.lr, paper.rule), (improved.lr, improved.rule));
+    }
+
+    #[test]
+    fn noise_sets_and_clears_only_the_background_bit() {
+        let bit = alsm::rule::bits::BACKGROUND_CURRENT;
+        let thalamic = with_noise(Model::IMPROVED, Some(Noise::Thalamic));
+        assert_eq!(thalamic.rule, Rule(Rule::IMPROVED.0 | bit));
+        assert_eq!(
+            (thalamic.lr, thalamic.cl),
+            (Model::IMPROVED.lr, Model::IMPROVED.cl)
+        );
+        assert_eq!(with_noise(thalamic, Some(Noise::None)), Model::IMPROVED);
+        assert_eq!(with_noise(thalamic, None), thalamic, "not given: unchanged");
+        assert_eq!(profile_name(thalamic.rule), "custom");
     }
 
     #[test]
