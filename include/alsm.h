@@ -280,6 +280,14 @@
 #define ALSM_RULE_LEAKY_OUTPUT (1 << 6)
 
 /**
+ * Background current (not a learning rule): every neuron gets each step a random current
+ * drawn from a hash of the seed, the step counter and the neuron, Gaussian (Irwin-Hall of
+ * 12) with sd 5 (excitatory) or 2 (inhibitory), as in Izhikevich's 2003 network. The same
+ * draws in both arithmetics; off in the paper's model.
+ */
+#define ALSM_RULE_BACKGROUND_CURRENT (1 << 7)
+
+/**
  * The valid range of STO, -ALSM_STO_MAX to ALSM_STO_MAX px/s: `alsm_step` saturates a
  * finite value past it to the bound.
  */

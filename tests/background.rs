@@ -47,8 +47,9 @@ macro_rules! background_tests {
                 );
                 let (active, _) = run(1, bits::BACKGROUND_CURRENT);
                 let total: u64 = active.iter().sum();
-                // Izhikevich's network fires at some Hz per neuron: well above one spike
-                // per 100 ms per neuron would be a runaway, none would be no effect.
+                // Between 2 and 10 Hz per neuron over the half second (seed 1 gives 3.3 Hz):
+                // a few Hz, as in Izhikevich's network; none would be no effect, far more a
+                // runaway.
                 assert!(total > 150, "{total} spikes in {STEPS} steps");
                 assert!(
                     total < 150 * STEPS as u64 / 100,
@@ -82,4 +83,4 @@ macro_rules! background_tests {
 }
 
 background_tests!(float, Network<150, 8>);
-background_tests!(fixed, FixedNetwork);
+background_tests!(fixed, FixedNetwork<150, 8>);
