@@ -213,6 +213,7 @@ mod tests {
             bits::CENTRED_READOUT | bits::REACH_AMBIGUITY,
             bits::LEAKY_OUTPUT,
             bits::ALL,
+            bits::KNOWN,
         ] {
             let cfg = Config {
                 n_objects: 3,
@@ -230,7 +231,7 @@ mod tests {
     #[test]
     #[cfg_attr(miri, ignore)] // two networks for hundreds of steps: too long interpreted
     fn the_fixed_point_network_is_the_same_on_flash_tables() {
-        for rule in [0, bits::ALL] {
+        for rule in [0, bits::ALL, bits::KNOWN] {
             let cfg = Config {
                 n_objects: 3,
                 lr: LrSetting::R5,
