@@ -14,7 +14,13 @@ True
 """
 
 from . import sim
-from ._alsm import MAX_OBJECTS, RULE_BACKGROUND_CURRENT, RULE_IMPROVED, RULE_PAPER, Network
+from ._alsm import (
+    MAX_OBJECTS,
+    RULE_BACKGROUND_CURRENT,
+    RULE_IMPROVED,
+    RULE_PAPER,
+    Network,
+)
 
 __all__ = [
     "Network",
