@@ -322,6 +322,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // 2^20 draws: minutes interpreted; the draw is plain integer code
     fn background_draws_are_standard_normal_within_the_irwin_hall_bounds() {
         // 2^20 draws over 4096 steps x 256 neurons: the sample mean's standard error is
         // 0.001 sd, the sample sd's 0.0007; the tolerances are five of each.

@@ -529,3 +529,34 @@ fn an_experiment_file_with_a_bad_key_or_value_is_refused_by_name() {
     let e = usage_error(&["reproduce", "--config", missing.to_str().unwrap()]);
     assert!(e.contains("cannot read"), "{e}");
 }
+
+#[test]
+fn noise_thalamic_sets_the_background_bit_and_the_reservoir_fires_at_rest() {
+    let rest = |noise: &str| {
+        let j = json_of(&[
+            "run",
+            "--setting",
+            "A",
+            "--learn-secs",
+            "5",
+            "--test-secs",
+            "3",
+            "--noise",
+            noise,
+        ]);
+        (
+            j["run"]["rule"].as_u64(),
+            j["run"]["rate_rest_hz"].as_f64().unwrap(),
+        )
+    };
+    let bit = u64::from(alsm::rule::bits::BACKGROUND_CURRENT);
+    let (rule, hz) = rest("none");
+    assert_eq!(
+        (rule, hz),
+        (Some(0), 0.0),
+        "--noise none: the paper's silent reservoir"
+    );
+    let (rule, hz) = rest("thalamic");
+    assert_eq!(rule, Some(bit));
+    assert!(hz > 0.0, "--noise thalamic: firing at rest, got {hz} Hz");
+}
