@@ -7,7 +7,8 @@
 //!    placement, and smooth noisy reaches.
 //! 2. [`vision`]: STO (eq. 7) from the moving hand: what the network sees.
 //! 3. [`protocol`]: one run: learning with the robot's hand, testing on the experimenter's,
-//!    in settings A-D, and the per-run metrics and diagnostics.
+//!    in settings A-D, and the per-run metrics and diagnostics; [`choices`]: the open
+//!    choices of the protocol as two-level factors, for `alsm-sim sensitivity`.
 //! 4. [`spec`]: every run's spec, from a sweep seed, the run's coordinates and the network
 //!    it runs; [`rng`]: the seeds and the world's generator; [`table1`]: the LR and CL
 //!    settings by name; [`setup`]: the network's size and values and the world, the
@@ -25,6 +26,7 @@
 //!
 //! Every value the paper leaves open is a named constant in the module that uses it.
 
+pub mod choices;
 pub mod experiments;
 pub mod metrics;
 pub mod models;

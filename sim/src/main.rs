@@ -3,10 +3,12 @@
 //! tables from `report`.
 
 use alsm::{ClSetting, LrSetting, Rule};
+use alsm_sim::choices::{parse_factors, Levels, FACTORS};
 use alsm_sim::experiments::baselines::{Baselines, Tuning};
 use alsm_sim::experiments::compare::CompareSpec;
 use alsm_sim::experiments::execute;
 use alsm_sim::experiments::fixed::FixedSpec;
+use alsm_sim::experiments::sensitivity::{self, SensitivitySpec};
 use alsm_sim::experiments::shard::{self, Shard, ShardInfo};
 use alsm_sim::experiments::sweep::{grid, SweepSpec};
 use alsm_sim::experiments::Experiment as _;
@@ -55,9 +57,62 @@ enum Cmd {
     Fixed(FixedArgs),
     /// Draw the pictures again from the CSVs of a `reproduce` or `compare` output directory.
     Plot(PlotArgs),
-    /// Combine the outputs of `reproduce --shard I/N` (every part, once) into the files of
-    /// the unsharded sweep.
+    /// Combine the outputs of `reproduce --shard I/N` or `sensitivity --shard I/N` (every
+    /// part, once) into the files of the unsharded run.
     Merge(MergeArgs),
+    /// The sweep under every combination of the levels of the paper's open choices, and
+    /// the Env - !Env gain of each (sensitivity.csv, SENSITIVITY.md, sensitivity.svg).
+    Sensitivity(SensitivityArgs),
+}
+
+#[derive(Args)]
+struct SensitivityArgs {
+    /// Repetitions per LR x CL cell, setting and combination.
+    #[arg(long, default_value_t = 3, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    reps: u32,
+    /// Seed of every combination's sweep (the same run seeds in each).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
+    seed: u64,
+    /// Output directory.
+    #[arg(long, default_value = "results/sensitivity")]
+    out: PathBuf,
+    /// The factors to vary, comma-separated, or none (the others stay at their default
+    /// level).
+    #[arg(long, default_value_t = all_factors(), value_parser = parse_factor_list)]
+    factors: FactorList,
+    #[command(flatten)]
+    settings: Settings,
+    #[command(flatten)]
+    workers: Workers,
+    #[command(flatten)]
+    durations: Durations,
+    /// Run only part I of N of all the combinations' runs (0 <= I < N) and write its
+    /// sensitivity_runs.csv and sensitivity-shard.json into --out, for `merge`.
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+    shard: Option<Shard>,
+    #[command(flatten)]
+    print: Print,
+}
+
+#[derive(Clone, Debug)]
+struct FactorList(Vec<usize>);
+
+impl std::fmt::Display for FactorList {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let names: Vec<&str> = self.0.iter().map(|&i| FACTORS[i].name).collect();
+        if names.is_empty() {
+            return f.write_str("none");
+        }
+        f.write_str(&names.join(","))
+    }
+}
+
+fn all_factors() -> FactorList {
+    FactorList((0..FACTORS.len()).collect())
+}
+
+fn parse_factor_list(s: &str) -> Result<FactorList, String> {
+    parse_factors(s).map(FactorList)
 }
 
 #[derive(Args)]
@@ -211,6 +266,11 @@ struct One {
     /// from --seed). `trace` defaults to the C library's reservoir seed.
     #[arg(long, allow_negative_numbers = true)]
     network_seed: Option<u64>,
+    /// Open choices at another level than the default, as NAME=LEVEL, comma-separated
+    /// (the factors of `sensitivity`: placement=per-reach, out_reset=reward, return=jump,
+    /// all_neg=init-only, layout_a=flanking).
+    #[arg(long, value_name = "NAME=LEVEL,...", default_value = "default", value_parser = Levels::parse)]
+    choice: Levels,
     #[command(flatten)]
     durations: Durations,
     #[command(flatten)]
@@ -223,14 +283,16 @@ impl One {
         let model = self
             .profile
             .model_with(self.lr, self.cl, self.rule.map(Rule));
-        single_run(
+        let mut spec = single_run(
             self.seed,
             self.setting,
             &model,
             self.rep as usize,
             self.network_seed,
             self.durations.steps(),
-        )
+        );
+        self.choice.apply(&mut spec);
+        spec
     }
 }
 
@@ -517,6 +579,19 @@ fn finish_sweep(
 
 fn merge(a: &MergeArgs) -> Result<(), Failure> {
     let out = OutDir::prepare(&a.out)?;
+    let kinds: Vec<bool> = a
+        .shards
+        .iter()
+        .map(|d| report::is_sensitivity_shard(d))
+        .collect();
+    if kinds.iter().any(|&k| k) {
+        if !kinds.iter().all(|&k| k) {
+            return Err("the shards mix parts of a sweep and of a sensitivity run"
+                .to_string()
+                .into());
+        }
+        return merge_sensitivity(a, out);
+    }
     let mut parts = Vec::new();
     for dir in &a.shards {
         let (info, runs) = report::read_shard(dir)?;
@@ -530,6 +605,95 @@ fn merge(a: &MergeArgs) -> Result<(), Failure> {
     );
     let (text, value) = finish_sweep(out, &a.out, &spec, &results, &how)?;
     a.print.show(&text, value)
+}
+
+fn merge_sensitivity(a: &MergeArgs, out: OutDir) -> Result<(), Failure> {
+    let mut parts = Vec::new();
+    for dir in &a.shards {
+        let (info, rows) = report::read_sensitivity_shard(dir)?;
+        parts.push((dir.display().to_string(), info, rows));
+    }
+    let (spec, results) = sensitivity::merge(parts)?;
+    let how = format!(
+        "{} runs merged from {} shards",
+        results.len(),
+        a.shards.len()
+    );
+    let (text, value) = finish_sensitivity(out, &a.out, &spec, &results, &how)?;
+    a.print.show(&text, value)
+}
+
+fn sensitivity(a: &SensitivityArgs) -> Result<(), Failure> {
+    let mut out = OutDir::prepare(&a.out)?;
+    let spec = SensitivitySpec {
+        sweep: SweepSpec {
+            settings: a.settings.settings.0.clone(),
+            reps: a.reps as usize,
+            seed: a.seed,
+            steps: a.durations.steps(),
+            rule: Rule::PAPER,
+            file: None,
+        },
+        factors: a.factors.0.clone(),
+    };
+    let runner = a.workers.runner()?;
+    let start = Instant::now();
+    let jobs = spec.jobs();
+    if let Some(part) = a.shard {
+        let info = spec.shard_info(part);
+        let range = part.range(jobs.len());
+        let mine = &jobs[range.clone()];
+        let results = runner.map(mine, |j| spec.run(j))?;
+        report::write_sensitivity_shard(&mut out, &info, mine, &results)?;
+        let files = out.commit()?;
+        check_tested(&results);
+        let text = format!(
+            "sensitivity shard {}/{}: runs {}..{} of {} in {:.1} s on {} thread(s), written to {}\n",
+            part.index,
+            part.count,
+            range.start,
+            range.end,
+            jobs.len(),
+            start.elapsed().as_secs_f64(),
+            runner.threads(),
+            a.out.display()
+        );
+        let value = serde_json::json!({ "shard": &info, "runs": &results, "files": &files });
+        return a.print.show(&text, value);
+    }
+    let results = runner.map(&jobs, |j| spec.run(j))?;
+    let how = format!(
+        "{} combinations, {} runs in {:.1} s on {} thread(s)",
+        spec.combinations().len(),
+        results.len(),
+        start.elapsed().as_secs_f64(),
+        runner.threads()
+    );
+    let (text, value) = finish_sensitivity(out, &a.out, &spec, &results, &how)?;
+    a.print.show(&text, value)
+}
+
+/// A whole sensitivity run's files, from `sensitivity` or `merge`: writes and commits
+/// them; returns the text to print and the JSON.
+fn finish_sensitivity(
+    mut out: OutDir,
+    dir: &std::path::Path,
+    spec: &SensitivitySpec,
+    results: &[RunResult],
+    how: &str,
+) -> Result<(String, serde_json::Value), Failure> {
+    let jobs = spec.jobs();
+    let combos = report::write_sensitivity(&mut out, spec, &jobs, results)?;
+    let files = out.commit()?;
+    check_tested(results);
+    let text = format!(
+        "{}{how}; {} files in {}\n",
+        terminal::sensitivity_table(&combos),
+        files.len(),
+        dir.display()
+    );
+    let value = serde_json::json!({ "files": &files, "combinations": combos.len() });
+    Ok((text, value))
 }
 
 fn run_one(a: &RunArgs) -> Result<(), Failure> {
@@ -681,6 +845,7 @@ fn main_inner(cli: Cli) -> Result<(), Failure> {
         Cmd::Fixed(a) => fixed(&a),
         Cmd::Plot(a) => replot(&a),
         Cmd::Merge(a) => merge(&a),
+        Cmd::Sensitivity(a) => sensitivity(&a),
     }
 }
 

@@ -24,6 +24,7 @@
 //!   other output ties with it (otherwise a silent network, all outputs 0, would "predict"
 //!   object 0 and score 50% in setting A).
 
+use crate::choices::Choices;
 use crate::rng::{stream_seed, SimRng, STREAM_NETWORK, STREAM_WORLD};
 use crate::setup::Setup;
 use crate::vision::{Sto, DT, MAX_OBJECTS};
@@ -164,6 +165,8 @@ pub struct RunSpec {
     /// The network's size and values and the world (`Setup::DEFAULT` unless an experiment
     /// file says otherwise).
     pub setup: Setup,
+    /// The protocol's open choices (`Choices::default()`: the protocol described above).
+    pub choices: Choices,
 }
 
 /// Seconds to steps (1 ms each), at least 1.
@@ -185,6 +188,7 @@ impl RunSpec {
             network_seed: None,
             rule: Rule::PAPER,
             setup: Setup::DEFAULT,
+            choices: Choices::default(),
         }
     }
 
@@ -477,8 +481,8 @@ impl<const N: usize, O: Observer<SimNetwork<N>>> Sim<'_, N, O> {
     }
 
     /// The hand's return from `from` to a fresh rest pose after a reach, cut short after
-    /// `budget` steps (what is left of the phase). Returns the pose reached and the steps
-    /// taken.
+    /// `budget` steps (what is left of the phase), or with `jump` the hand put at rest at
+    /// once. Returns the pose reached and the steps taken.
     fn return_to_rest(
         &mut self,
         arm: &Arm,
@@ -486,11 +490,22 @@ impl<const N: usize, O: Observer<SimNetwork<N>>> Sim<'_, N, O> {
         from: Joints,
         phase: Phase,
         budget: u32,
+        jump: bool,
     ) -> Result<(Joints, u32), alsm::Error> {
         let m = self.motion;
         let rest = noisy_rest(arm, rng, m.rest_noise_px);
         let back = Movement::between(rng, from, rest, m.return_ms, &m);
         let steps = back.steps.min(budget);
+        if jump {
+            // The same draws and the same time as the movement, so that every later reach
+            // is the default run's; the hand waits at rest, and STO takes no derivative
+            // across the jump.
+            self.sto.reset();
+            for _ in 1..=steps {
+                self.advance(arm, rest, phase, Stage::Rest)?;
+            }
+            return Ok((rest, steps));
+        }
         for k in 1..=steps {
             self.advance(arm, back.at(k), phase, Stage::Return)?;
         }
@@ -537,7 +552,11 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
 ) -> Result<RunResult, alsm::Error> {
     let n = spec.setting.n_objects();
     let world = &spec.setup.world;
-    let (mut rng, learn_objs, test_objs) = scenes(spec);
+    let choices = spec.choices;
+    let (mut rng, mut learn_objs, mut test_objs) = scenes(spec);
+    // Placing anew before every reach but the first of each phase (whose scene is the one
+    // `scenes` placed, so that a picture of the run shows it).
+    let replace = choices.place_every_reach && spec.setting.random();
     let mut sim = Sim {
         net: SimNetwork::<N>::new(&spec.config())?,
         motion: world.motion,
@@ -554,8 +573,9 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
 
     // ---- Learning, with the robot's hand.
     let robot = world.robot;
-    let all_learn: Vec<Option<Point>> = learn_objs.iter().map(|o| Some(o.pos)).collect();
-    sim.set_scene(Phase::Learn, &all_learn);
+    let all =
+        |objs: &[Object]| -> Vec<Option<Point>> { objs.iter().map(|o| Some(o.pos)).collect() };
+    sim.set_scene(Phase::Learn, &all(&learn_objs));
     let mut q = noisy_rest(&robot, &mut rng, world.motion.rest_noise_px);
     let mut elapsed: u32 = 0;
     let mut all_neg_initial = 0;
@@ -574,6 +594,10 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
     let mut first = true;
     loop {
         let obj = picker.pick(&mut rng);
+        if replace && !first {
+            learn_objs = world.place_random(&mut rng, n, None);
+            sim.set_scene(Phase::Learn, &all(&learn_objs));
+        }
         let pause = if first { 0 } else { PAUSE_MS };
         first = false;
         let goal = learn_objs[obj].pos;
@@ -582,7 +606,7 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
             break;
         };
         elapsed += pause;
-        if CLEAR_OUT_AT_LEARNING_REACH {
+        if CLEAR_OUT_AT_LEARNING_REACH && !choices.clear_only_at_reward {
             sim.clear();
         }
         sim.set_target(Some(obj))?;
@@ -591,8 +615,20 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
         }
         elapsed += reach.steps;
         let kind = sim.net.auto_reward(obj);
-        sim.obs.reward(kind, Some(obj), true, &sim.net);
-        sim.net.reward_auto(obj)?;
+        if choices.all_neg_only_at_init && kind == Reward::AllNeg {
+            // The reached object is known, so the reach is judged by argmax like any other.
+            let right = sim.net.predict().object == obj;
+            let kind = if right {
+                Reward::PosKnown
+            } else {
+                Reward::NegKnown
+            };
+            sim.obs.reward(kind, Some(obj), true, &sim.net);
+            sim.net.reward(kind, Some(obj))?;
+        } else {
+            sim.obs.reward(kind, Some(obj), true, &sim.net);
+            sim.net.reward_auto(obj)?;
+        }
         learn_reaches += 1;
         let budget = spec.learn_steps - elapsed;
         let (rest, steps) = sim.return_to_rest(
@@ -601,6 +637,7 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
             reach.at(reach.steps),
             Phase::Learn,
             budget,
+            choices.jump_home,
         )?;
         elapsed += steps;
         q = rest;
@@ -622,6 +659,11 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
     let mut shown: Option<Vec<Option<Point>>> = None;
     loop {
         let obj = picker.pick(&mut rng);
+        if replace && !reaches.is_empty() {
+            // Anew for every test reach: the learning spots are everywhere by now, so no
+            // object is kept away from one of them.
+            test_objs = world.place_random(&mut rng, n, None);
+        }
         let visible = spec.setting.test_visible(&test_objs, obj);
         if shown.as_ref() != Some(&visible) {
             sim.set_scene(Phase::Test, &visible);
@@ -662,8 +704,14 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
         sim.obs.test_reach(&r, &sim.net);
         reaches.push(r);
         let budget = spec.test_steps - elapsed;
-        let (rest, steps) =
-            sim.return_to_rest(&exp, &mut rng, reach.at(reach.steps), Phase::Test, budget)?;
+        let (rest, steps) = sim.return_to_rest(
+            &exp,
+            &mut rng,
+            reach.at(reach.steps),
+            Phase::Test,
+            budget,
+            choices.jump_home,
+        )?;
         elapsed += steps;
         q = rest;
     }

@@ -12,6 +12,7 @@
 //! --seed S --setting X` with its defaults ([`Coords::run_default`]: R6, L6, rep 0),
 //! whatever the model's own LR and CL.
 
+use crate::choices::Choices;
 use crate::protocol::{secs_to_steps, RunSpec, Setting, LEARN_SECS, TEST_SECS};
 use crate::rng::run_seed;
 use crate::setup::Setup;
@@ -223,6 +224,7 @@ impl Coords {
             network_seed: None,
             rule: model.rule,
             setup: Setup::DEFAULT,
+            choices: Choices::default(),
         }
     }
 }

@@ -8,6 +8,7 @@
 //! - [`baselines`]: ridge on the reservoir's charges, an echo-state network and chance.
 //! - [`fixed`]: the fixed-point step shadowing the f32 step.
 //! - [`shard`]: a sweep cut into parts that run apart, and merged back.
+//! - [`sensitivity`]: the sweep under every combination of some open choices' levels.
 //!
 //! The last three run on the streams of `alsm-sim run --seed S` ([`setting_seeds`]), so
 //! their figures for one seed are about the same reaches.
@@ -15,6 +16,7 @@
 pub mod baselines;
 pub mod compare;
 pub mod fixed;
+pub mod sensitivity;
 pub mod shard;
 pub mod sweep;
 

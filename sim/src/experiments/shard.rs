@@ -8,7 +8,7 @@
 //! once, and then writes what an unsharded run writes, from the same rows.
 
 use super::sweep::{grid, SweepSpec};
-use crate::protocol::{RunResult, Setting};
+use crate::protocol::{RunResult, RunSpec, Setting};
 use crate::setup::{fnv1a64, ExperimentFile};
 use crate::spec::{Steps, COMMIT, VERSION};
 use alsm::Rule;
@@ -89,10 +89,16 @@ pub fn description(spec: &SweepSpec) -> String {
 impl ShardInfo {
     /// The record of part `shard` of `spec`.
     pub fn new(spec: &SweepSpec, shard: Shard) -> Self {
-        let total = grid(spec).len();
+        let fingerprint = fnv1a64(description(spec).as_bytes());
+        ShardInfo::of(spec, shard, grid(spec).len(), fingerprint)
+    }
+
+    /// The record of part `shard` of a run of `total` jobs over `spec`'s sweep (the sweep
+    /// itself, or a factorial of it), named by `fingerprint`.
+    pub fn of(spec: &SweepSpec, shard: Shard, total: usize, fingerprint: String) -> Self {
         let range = shard.range(total);
         ShardInfo {
-            fingerprint: fnv1a64(description(spec).as_bytes()),
+            fingerprint,
             index: shard.index,
             count: shard.count,
             first_run: range.start,
@@ -137,20 +143,43 @@ impl ShardInfo {
 pub fn merge(
     parts: Vec<(String, ShardInfo, Vec<RunResult>)>,
 ) -> Result<(SweepSpec, Vec<RunResult>), String> {
+    let first = first_part(&parts)?;
+    let spec = first.spec()?;
+    let own = fnv1a64(description(&spec).as_bytes());
+    let results = assemble(parts, &own, &grid(&spec))?;
+    Ok((spec, results))
+}
+
+/// The first part's record, refused unless this build made it.
+pub fn first_part<T>(parts: &[(String, ShardInfo, T)]) -> Result<&ShardInfo, String> {
+    let (dir, first) = match parts.first() {
+        Some((d, info, _)) => (d, info),
+        None => return Err("no shard to merge".into()),
+    };
+    if first.version != VERSION || first.commit != COMMIT {
+        return Err(format!(
+            "{dir} was made by alsm-sim {} (commit {}), this is {VERSION} (commit {COMMIT}); merge with the build that ran the shards",
+            first.version, first.commit
+        ));
+    }
+    Ok(first)
+}
+
+/// The rows of `parts` in job order, checked: the first part's record matches `own`, the
+/// fingerprint recomputed from it; every part has that fingerprint, and the parts cover
+/// 0..N exactly once; each row is the run of `jobs` at its place.
+pub fn assemble(
+    parts: Vec<(String, ShardInfo, Vec<RunResult>)>,
+    own: &str,
+    jobs: &[RunSpec],
+) -> Result<Vec<RunResult>, String> {
     let (first_dir, first) = match parts.first() {
         Some((d, info, _)) => (d.clone(), info.clone()),
         None => return Err("no shard to merge".into()),
     };
-    let spec = first.spec()?;
-    if first.version != VERSION || first.commit != COMMIT {
+    if own != first.fingerprint {
         return Err(format!(
-            "{first_dir} was made by alsm-sim {} (commit {}), this is {VERSION} (commit {COMMIT}); merge with the build that ran the shards",
-            first.version, first.commit
-        ));
-    }
-    if fnv1a64(description(&spec).as_bytes()) != first.fingerprint {
-        return Err(format!(
-            "{first_dir}/shard.json does not match its own fingerprint"
+            "{first_dir}: its record does not match its own fingerprint"
         ));
     }
     let mut slots: Vec<Option<(String, Vec<RunResult>)>> = vec![None; first.count];
@@ -206,7 +235,6 @@ pub fn merge(
     let results: Vec<RunResult> = slots.into_iter().flatten().flat_map(|(_, r)| r).collect();
     // Each row must be the run the grid has at its place (the files could have been edited
     // or mixed up by hand).
-    let jobs = grid(&spec);
     if jobs.len() != results.len() {
         return Err(format!(
             "the shards hold {} runs, the sweep has {}",
@@ -223,7 +251,7 @@ pub fn merge(
             ));
         }
     }
-    Ok((spec, results))
+    Ok(results)
 }
 
 #[cfg(test)]

@@ -3,9 +3,12 @@
 //! are formatted, such as `num`'s four decimals or an empty cell for "none").
 
 use super::plot::Success;
+use crate::choices::{Levels, FACTORS};
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::Row;
+use crate::experiments::sensitivity::{Combination, Job, SensitivitySpec};
 use crate::experiments::sweep::{Analysis, SweepSpec};
+use crate::metrics::{Difference, EnvReading};
 use crate::protocol::{RunResult, Setting};
 use crate::spec::{profile_name, COMMIT, VERSION};
 use crate::table1;
@@ -368,4 +371,118 @@ pub fn trace(t: &Trace) -> Result<Vec<u8>, String> {
     let mut header = vec!["kind"];
     header.extend(TRACE_COLUMNS);
     table("trace.csv", &header, lines)
+}
+
+/// The columns sensitivity_runs.csv puts before runs.csv's: the combination's number and
+/// every factor's level.
+fn level_header() -> Vec<&'static str> {
+    std::iter::once("combination")
+        .chain(FACTORS.iter().map(|f| f.name))
+        .collect()
+}
+
+/// The values of [`level_header`] for combination `k` at `levels`.
+fn level_values(k: usize, levels: Levels) -> Vec<String> {
+    std::iter::once(k.to_string())
+        .chain(levels.names().into_iter().map(String::from))
+        .collect()
+}
+
+/// sensitivity_runs.csv: runs.csv's rows, each after its combination and levels (`jobs`
+/// and `results` side by side, in job order).
+pub fn sensitivity_runs(jobs: &[Job], results: &[RunResult]) -> Result<Vec<u8>, String> {
+    const FILE: &str = "sensitivity_runs.csv";
+    let plain = runs(results)?;
+    let mut r = csv::Reader::from_reader(plain.as_slice());
+    let mut header = level_header();
+    let run_header = r.headers().map_err(|e| format!("{FILE}: {e}"))?.clone();
+    header.extend(run_header.iter());
+    let mut rows = Vec::with_capacity(results.len());
+    for (job, rec) in jobs.iter().zip(r.records()) {
+        let rec = rec.map_err(|e| format!("{FILE}: {e}"))?;
+        let mut row = level_values(job.combination, job.levels);
+        row.extend(rec.iter().map(String::from));
+        rows.push(row);
+    }
+    table(FILE, &header, rows)
+}
+
+/// Reads sensitivity_runs.csv back: each row's combination, levels and run.
+pub fn read_sensitivity_runs(bytes: &[u8]) -> Result<Vec<(usize, Levels, RunResult)>, String> {
+    const FILE: &str = "sensitivity_runs.csv";
+    let mut r = csv::Reader::from_reader(bytes);
+    let header = r.headers().map_err(|e| format!("{FILE}: {e}"))?.clone();
+    let k = level_header().len();
+    if header.iter().take(k).ne(level_header()) {
+        return Err(format!(
+            "{FILE}: its first columns are not {}",
+            level_header().join(",")
+        ));
+    }
+    let run_header: csv::StringRecord = header.iter().skip(k).collect();
+    let mut out = Vec::new();
+    for (i, rec) in r.records().enumerate() {
+        let bad = |e: String| format!("{FILE}, row {}: {e}", i + 1);
+        let rec = rec.map_err(|e| bad(e.to_string()))?;
+        let combination = rec[0].parse().map_err(|_| bad("bad combination".into()))?;
+        let label: Vec<String> = FACTORS
+            .iter()
+            .zip(rec.iter().skip(1))
+            .map(|(f, level)| format!("{}={level}", f.name))
+            .collect();
+        let levels = Levels::parse(&label.join(",")).map_err(bad)?;
+        let rest: csv::StringRecord = rec.iter().skip(k).collect();
+        let run = rest
+            .deserialize(Some(&run_header))
+            .map_err(|e| bad(e.to_string()))?;
+        out.push((combination, levels, run));
+    }
+    Ok(out)
+}
+
+/// sensitivity.csv: one row per combination and setting: the levels, the success with its
+/// interval, and the Env − !Env gain under both readings with its interval and
+/// permutation p-value, then what produced the sweep and which factors were varied.
+pub fn sensitivity(spec: &SensitivitySpec, combos: &[Combination]) -> Result<Vec<u8>, String> {
+    let mut header = level_header();
+    header.extend([
+        "setting",
+        "runs",
+        "mean_success_pct",
+        "ci95_low",
+        "ci95_high",
+        "paper_mean_success_pct",
+    ]);
+    let gain_columns: Vec<String> = EnvReading::ALL
+        .iter()
+        .flat_map(|r| {
+            ["pts", "ci95_low", "ci95_high", "permutation_p"]
+                .map(|c| format!("gain_{}_{c}", r.name()))
+        })
+        .collect();
+    header.extend(gain_columns.iter().map(String::as_str));
+    header.extend(["paper_gain_pts", "factors_varied"]);
+    let varied = spec.factor_names().join(" ");
+    let rows = combos.iter().enumerate().flat_map(|(k, c)| {
+        let varied = varied.clone();
+        c.analysis.settings.iter().map(move |s| {
+            let mut row = level_values(k, c.levels);
+            row.extend([
+                s.setting.name().to_string(),
+                s.success.n.to_string(),
+                num(s.success.mean),
+                num(s.success.low),
+                num(s.success.high),
+                num(s.setting.paper_success()),
+            ]);
+            for r in EnvReading::ALL {
+                let d = c.analysis.env_of(s.setting, r).map(|e| e.diff);
+                let d = d.unwrap_or(Difference::of(&[], &[]));
+                row.extend([num(d.mean), num(d.low), num(d.high), num(d.p)]);
+            }
+            row.extend([num(s.setting.paper_env_gain()), varied.clone()]);
+            row
+        })
+    });
+    with_sweep(&spec.sweep, "sensitivity.csv", &header, rows)
 }

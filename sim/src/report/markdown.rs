@@ -1,10 +1,12 @@
 //! The markdown the simulator writes: REPORT.md for the sweep, COMPARE.md for `compare`, and
 //! the table `fixed` prints.
 
+use crate::choices::FACTORS;
 use crate::experiments::compare::{estimate, CompareSpec, Row, CONTENDERS, IMPROVED};
 use crate::experiments::fixed::Pair;
+use crate::experiments::sensitivity::{Combination, SensitivitySpec};
 use crate::experiments::sweep::{lowest, Analysis, EnvRow, SettingSummary, SweepSpec};
-use crate::metrics::{Difference, Estimate};
+use crate::metrics::{Difference, EnvReading, Estimate};
 use crate::protocol::Setting;
 use crate::table1;
 use alsm::{ClSetting, LrSetting};
@@ -97,19 +99,23 @@ fn env_sentence(a: &Analysis, s: Setting) -> String {
     )
 }
 
-/// REPORT.md: the sweep's tables, with one sentence per setting on each finding.
-pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
-    let mut m = String::new();
-    let _ = writeln!(m, "# alsm-sim: reproduction of Fig. 9 and Fig. 10\n");
-    let _ = writeln!(
-        m,
+/// What the sweep ran, and that its files are a function of that and of the build.
+fn sweep_sentence(spec: &SweepSpec) -> String {
+    format!(
         "Sweep: settings {}, 7 LR x 7 CL, {} repetition(s) per cell, seed {}, learning {:.1} s and testing {:.1} s (simulated, 1 ms steps). Every file here is a deterministic function of these options and of the build, whose version and commit every row of the CSVs records.\n",
         spec.settings.iter().map(|s| s.name()).collect::<Vec<_>>().join(","),
         spec.reps,
         spec.seed,
         spec.steps.learn as f64 / 1000.0,
         spec.steps.test as f64 / 1000.0,
-    );
+    )
+}
+
+/// REPORT.md: the sweep's tables, with one sentence per setting on each finding.
+pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
+    let mut m = String::new();
+    let _ = writeln!(m, "# alsm-sim: reproduction of Fig. 9 and Fig. 10\n");
+    let _ = writeln!(m, "{}", sweep_sentence(spec));
     if let Some(f) = &spec.file {
         let _ = writeln!(
             m,
@@ -372,4 +378,132 @@ pub fn fixed_table(settings: &[Setting], pairs: &[Pair]) -> String {
         );
     }
     t
+}
+
+/// A gain as SENSITIVITY.md writes it: [`gain_cell`], with "*" when the permutation test
+/// finds it (p < 0.05); "-" when there is none.
+fn marked_gain(d: &Difference) -> String {
+    if !d.mean.is_finite() {
+        return "-".into();
+    }
+    let star = if d.significant() { "*" } else { "" };
+    format!("{}{star}", gain_cell(d))
+}
+
+/// SENSITIVITY.md: what was varied, the gain of every combination and setting under both
+/// readings beside the paper's, and each factor's mean effect on the gain.
+pub fn sensitivity_md(spec: &SensitivitySpec, combos: &[Combination]) -> String {
+    let mut m = String::new();
+    let _ = writeln!(
+        m,
+        "# alsm-sim sensitivity: the Env − !Env gain under the paper's open choices\n"
+    );
+    let _ = writeln!(
+        m,
+        "Every combination of the levels of the factors below runs the whole sweep on the same run seeds, so the combinations differ only in these choices; the first level of each factor is the simulator's default, and combination 0 is the ordinary `reproduce` sweep. {}",
+        sweep_sentence(&spec.sweep)
+    );
+    let _ = writeln!(
+        m,
+        "| factor | default level | alternative | the alternative |"
+    );
+    let _ = writeln!(m, "|---|---|---|---|");
+    for &i in &spec.factors {
+        let f = &FACTORS[i];
+        let _ = writeln!(
+            m,
+            "| {} | {} | {} | {} |",
+            f.name, f.levels[0], f.levels[1], f.about
+        );
+    }
+    let varied: Vec<&str> = spec.factors.iter().map(|&i| FACTORS[i].name).collect();
+    let others: Vec<&str> = FACTORS
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !spec.factors.contains(i))
+        .map(|(_, f)| f.name)
+        .collect();
+    if !others.is_empty() {
+        let _ = writeln!(
+            m,
+            "\nAt their default level throughout: {}.",
+            others.join(", ")
+        );
+    }
+    let settings: Vec<Setting> = combos
+        .first()
+        .map(|c| c.analysis.settings.iter().map(|s| s.setting).collect())
+        .unwrap_or_default();
+    let paper: Vec<String> = settings
+        .iter()
+        .map(|s| format!("{} {:+.0}", s.name(), s.paper_env_gain()))
+        .collect();
+    let _ = writeln!(
+        m,
+        "\nThe paper's gains: {}. Cells give the gain in points with its 95% bootstrap interval over runs; * marks a gain the permutation test over runs finds (p < 0.05). sensitivity.csv has the success rates, the intervals and the p-values; sensitivity_runs.csv every run. `sensitivity.svg` draws the gains.\n",
+        paper.join(", ")
+    );
+    for reading in EnvReading::ALL {
+        let what = match reading {
+            EnvReading::Either => "Env = LR or CL adaptive (\"either\")",
+            EnvReading::Both => "Env = LR and CL adaptive (\"both\")",
+        };
+        let _ = writeln!(m, "## Gain, {what}\n");
+        let mut head = vec!["#".to_string()];
+        head.extend(varied.iter().map(|v| v.to_string()));
+        head.extend(settings.iter().map(|s| s.name().to_string()));
+        let _ = writeln!(m, "| {} |", head.join(" | "));
+        let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
+        for (k, c) in combos.iter().enumerate() {
+            let mut row = vec![k.to_string()];
+            row.extend(
+                spec.factors
+                    .iter()
+                    .map(|&i| FACTORS[i].levels[c.levels.level(i)].to_string()),
+            );
+            row.extend(settings.iter().map(|&s| {
+                c.analysis
+                    .env_of(s, reading)
+                    .map_or("-".into(), |e| marked_gain(&e.diff))
+            }));
+            let _ = writeln!(m, "| {} |", row.join(" | "));
+        }
+        let _ = writeln!(m);
+    }
+    if !spec.factors.is_empty() {
+        let _ = writeln!(
+            m,
+            "## Mean effect of each factor on the gain (\"either\")\n"
+        );
+        let _ = writeln!(
+            m,
+            "The mean gain over the combinations with the factor at its alternative level minus the mean over those at its default (points; the other factors balanced), a summary of the table above and not a test.\n"
+        );
+        let mut head = vec!["factor".to_string()];
+        head.extend(settings.iter().map(|s| s.name().to_string()));
+        let _ = writeln!(m, "| {} |", head.join(" | "));
+        let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
+        for &i in &spec.factors {
+            let mut row = vec![format!("{} = {}", FACTORS[i].name, FACTORS[i].levels[1])];
+            for &s in &settings {
+                let mean_at = |alt: bool| {
+                    let g: Vec<f64> = combos
+                        .iter()
+                        .filter(|c| c.levels.alternative(i) == alt)
+                        .filter_map(|c| c.analysis.env_of(s, EnvReading::Either))
+                        .map(|e| e.gain())
+                        .collect();
+                    g.iter().sum::<f64>() / g.len() as f64
+                };
+                let d = mean_at(true) - mean_at(false);
+                row.push(if d.is_finite() {
+                    format!("{d:+.1}")
+                } else {
+                    "-".into()
+                });
+            }
+            let _ = writeln!(m, "| {} |", row.join(" | "));
+        }
+    }
+    m
 }

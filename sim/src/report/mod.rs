@@ -8,15 +8,22 @@ pub mod plot;
 pub mod terminal;
 pub mod typeset;
 
+use crate::choices::Levels;
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::{CompareSpec, Row};
+use crate::experiments::sensitivity::{
+    analyse_all, Combination, Job, SensitivityShard, SensitivitySpec,
+};
 use crate::experiments::shard::ShardInfo;
 use crate::experiments::sweep::{analyse, Analysis, SweepSpec};
 use crate::output::OutDir;
 use crate::protocol::RunResult;
 use crate::protocol::Setting;
 use crate::trace::{c_header, Trace};
-use plot::{plot_both, CompareChart, Fig10, Heatmap, Success, FIG10_SIZE, HEATMAP_SIZE};
+use plot::{
+    plot_both, CompareChart, Fig10, Heatmap, SensitivityChart, Success, FIG10_SIZE, HEATMAP_SIZE,
+    SENSITIVITY_SIZE,
+};
 use std::fs;
 use std::path::Path;
 
@@ -142,4 +149,63 @@ pub fn write_tuning(out: &mut OutDir, rows: &[TuneRow]) -> Result<(), String> {
 pub fn write_trace(out: &mut OutDir, t: &Trace) -> Result<(), String> {
     out.write("trace.csv", &csv::trace(t)?)?;
     out.write("trace.h", c_header(t).as_bytes())
+}
+
+/// `sensitivity`'s files: sensitivity.csv, sensitivity_runs.csv, SENSITIVITY.md and
+/// sensitivity.svg/png, from the rows of every job in job order. Returns the combinations'
+/// analyses.
+pub fn write_sensitivity(
+    out: &mut OutDir,
+    spec: &SensitivitySpec,
+    jobs: &[Job],
+    results: &[RunResult],
+) -> Result<Vec<Combination>, String> {
+    let combos = analyse_all(spec, results);
+    out.write("sensitivity.csv", &csv::sensitivity(spec, &combos)?)?;
+    out.write(SENSITIVITY_RUNS, &csv::sensitivity_runs(jobs, results)?)?;
+    out.write(
+        "SENSITIVITY.md",
+        markdown::sensitivity_md(spec, &combos).as_bytes(),
+    )?;
+    plot_both(
+        out,
+        "sensitivity",
+        SENSITIVITY_SIZE,
+        &SensitivityChart(&combos),
+    )?;
+    Ok(combos)
+}
+
+/// Where a part of a sharded sensitivity run records itself, and where it and a whole
+/// run keep their runs.
+pub const SENSITIVITY_RECORD: &str = "sensitivity-shard.json";
+pub const SENSITIVITY_RUNS: &str = "sensitivity_runs.csv";
+
+/// A part of a sharded sensitivity run: its slice's runs and its record.
+pub fn write_sensitivity_shard(
+    out: &mut OutDir,
+    info: &SensitivityShard,
+    jobs: &[Job],
+    results: &[RunResult],
+) -> Result<(), String> {
+    let record = serde_json::to_string_pretty(info).map_err(|e| e.to_string())? + "\n";
+    out.write(SENSITIVITY_RUNS, &csv::sensitivity_runs(jobs, results)?)?;
+    out.write(SENSITIVITY_RECORD, record.as_bytes())
+}
+
+/// Whether `dir` holds a part of a sensitivity run (else, of a sweep).
+pub fn is_sensitivity_shard(dir: &Path) -> bool {
+    dir.join(SENSITIVITY_RECORD).exists()
+}
+
+/// Reads a sensitivity part's record and runs (each with its combination and levels)
+/// back from `dir`.
+pub fn read_sensitivity_shard(
+    dir: &Path,
+) -> Result<(SensitivityShard, Vec<(usize, Levels, RunResult)>), String> {
+    let path = dir.join(SENSITIVITY_RECORD);
+    let info = serde_json::from_slice(&read_file(&path)?)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let runs = csv::read_sensitivity_runs(&read_file(&dir.join(SENSITIVITY_RUNS))?)?;
+    Ok((info, runs))
 }

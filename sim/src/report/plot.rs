@@ -3,8 +3,9 @@
 //! bar chart and `compare`'s bar chart are here; `render` draws a run with the same means.
 
 use crate::experiments::compare::{Row, CONTENDERS, IMPROVED};
+use crate::experiments::sensitivity::Combination;
 use crate::experiments::sweep::Analysis;
-use crate::metrics::Estimate;
+use crate::metrics::{EnvReading, Estimate};
 use crate::output::OutDir;
 use crate::protocol::Setting;
 use crate::table1;
@@ -526,6 +527,123 @@ impl Picture for CompareChart<'_> {
                 bar(&mut chart, base + 0.1 + 0.2 * k as f64, 0.17, b, colours[k])?;
             }
             chance_line(&mut chart, i, s)?;
+        }
+        Ok(())
+    }
+}
+
+/// Canvas of the sensitivity chart (px): one panel per setting.
+pub const SENSITIVITY_SIZE: (u32, u32) = (900, 820);
+
+/// `alsm-sim sensitivity`: the Env − !Env gain of every combination (x: its number, as
+/// SENSITIVITY.md lists them) in one panel per setting, under both readings of Env, with
+/// the paper's gain as a dashed line.
+pub struct SensitivityChart<'a>(pub &'a [Combination]);
+
+impl Picture for SensitivityChart<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        root.fill(&WHITE)?;
+        let w = SENSITIVITY_SIZE.0 as i32;
+        text_at(
+            root,
+            "Env − !Env gain (points) per combination of the open choices",
+            (w / 2, 8),
+            18,
+            (HPos::Center, VPos::Top),
+        )?;
+        let readings = [
+            (
+                EnvReading::Either,
+                RGBColor(38, 139, 210),
+                "Env: LR or CL adaptive",
+            ),
+            (
+                EnvReading::Both,
+                RGBColor(42, 161, 152),
+                "Env: LR and CL adaptive",
+            ),
+        ];
+        let mut x = 140;
+        for (_, colour, name) in readings {
+            root.draw(&Circle::new((x, 40), 5, colour.filled()))?;
+            text_at(root, name, (x + 10, 40), 14, (HPos::Left, VPos::Center))?;
+            x += 240;
+        }
+        root.draw(&PathElement::new(
+            vec![(x, 40), (x + 18, 40)],
+            CHANCE.stroke_width(2),
+        ))?;
+        text_at(root, "paper", (x + 24, 40), 14, (HPos::Left, VPos::Center))?;
+        let (_, bottom) = root.split_vertically(56);
+        let bottom = bottom.margin(0, 20, 0, 0);
+        let (body, foot) = bottom.split_vertically(SENSITIVITY_SIZE.1 - 56 - 30);
+        text_at(
+            &foot,
+            "Whiskers: 95 % bootstrap interval of the gain over runs (seeded). x: the combination's number in SENSITIVITY.md.",
+            (16, 12),
+            13,
+            (HPos::Left, VPos::Center),
+        )?;
+        let settings: Vec<Setting> = self
+            .0
+            .first()
+            .map(|c| c.analysis.settings.iter().map(|s| s.setting).collect())
+            .unwrap_or_default();
+        let panels = body.split_evenly((settings.len().max(1), 1));
+        let n = self.0.len().max(1) as f64;
+        for (panel, &s) in panels.iter().zip(&settings) {
+            let mut chart = ChartBuilder::on(panel)
+                .margin(6)
+                .x_label_area_size(22)
+                .y_label_area_size(52)
+                .caption(format!("setting {}", s.name()), (SANS, 15))
+                .build_cartesian_2d(-0.5..n - 0.5, -100.0..100.0)?;
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .light_line_style(TRANSPARENT)
+                .x_labels(self.0.len().min(33))
+                .x_label_formatter(&|v| format!("{v:.0}"))
+                .y_labels(5)
+                .y_label_formatter(&|v| format!("{v:.0}"))
+                .y_desc("gain, points")
+                .label_style((SANS, 12))
+                .axis_desc_style((SANS, 13))
+                .draw()?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(-0.5, 0.0), (n - 0.5, 0.0)],
+                BLACK.stroke_width(1),
+            )))?;
+            let paper = s.paper_env_gain();
+            chart.draw_series(DashedLineSeries::new(
+                [(-0.5, paper), (n - 0.5, paper)],
+                6,
+                4,
+                CHANCE.stroke_width(2),
+            ))?;
+            for (k, c) in self.0.iter().enumerate() {
+                for (j, (reading, colour, _)) in readings.iter().enumerate() {
+                    let Some(e) = c.analysis.env_of(s, *reading) else {
+                        continue;
+                    };
+                    let d = e.diff;
+                    if !d.mean.is_finite() {
+                        continue;
+                    }
+                    let x = k as f64 + if j == 0 { -0.15 } else { 0.15 };
+                    if d.low.is_finite() && d.high.is_finite() {
+                        chart.draw_series(std::iter::once(PathElement::new(
+                            vec![(x, d.low), (x, d.high)],
+                            colour.stroke_width(1),
+                        )))?;
+                    }
+                    chart.draw_series(std::iter::once(Circle::new(
+                        (x, d.mean),
+                        3,
+                        colour.filled(),
+                    )))?;
+                }
+            }
         }
         Ok(())
     }

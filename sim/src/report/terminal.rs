@@ -2,6 +2,7 @@
 //! metrics, the baselines' table and the best points of the tuning grid.
 
 use crate::experiments::baselines::{Score, TuneRow, BASELINES};
+use crate::experiments::sensitivity::Combination;
 use crate::experiments::sweep::Analysis;
 use crate::metrics::{EnvReading, Estimate};
 use crate::protocol::{RunResult, Setting};
@@ -133,4 +134,37 @@ pub fn baselines_table(scores: &[Score]) -> String {
         }
     }
     s
+}
+
+/// The table printed after `sensitivity`: the "either" gain (and its p-value) of every
+/// combination and setting.
+pub fn sensitivity_table(combos: &[Combination]) -> String {
+    let mut t = String::from("Env-!Env gain, either reading (permutation p)\n");
+    let settings: Vec<Setting> = combos
+        .first()
+        .map(|c| c.analysis.settings.iter().map(|s| s.setting).collect())
+        .unwrap_or_default();
+    let _ = write!(t, "{:>3}", "#");
+    for s in &settings {
+        let _ = write!(
+            t,
+            " {:>16}",
+            format!("{} (paper {:+.0})", s.name(), s.paper_env_gain())
+        );
+    }
+    let _ = writeln!(t, "  levels");
+    for (k, c) in combos.iter().enumerate() {
+        let _ = write!(t, "{k:>3}");
+        for &s in &settings {
+            let cell = c
+                .analysis
+                .env_of(s, EnvReading::Either)
+                .map_or("-".to_string(), |e| {
+                    format!("{:+.1} ({:.3})", e.gain(), e.diff.p)
+                });
+            let _ = write!(t, " {cell:>16}");
+        }
+        let _ = writeln!(t, "  {}", c.levels.label());
+    }
+    t
 }
