@@ -23,6 +23,9 @@
 //! - success is strict: argmax(OUT) at the end of the reach is the reached object and no
 //!   other output ties with it (otherwise a silent network, all outputs 0, would "predict"
 //!   object 0 and score 50% in setting A).
+//!
+//! `RunSpec::choices` switches some of these to another reading (`crate::choices`, the
+//! factors of `alsm-sim sensitivity`); its default is the protocol above.
 
 use crate::choices::Choices;
 use crate::rng::{stream_seed, SimRng, STREAM_NETWORK, STREAM_WORLD};
@@ -857,6 +860,39 @@ mod tests {
             }
             assert!(seen.iter().all(|&s| s));
         }
+    }
+
+    /// A short run of setting `s` with the choices `levels` (see `crate::choices`).
+    fn short_with(s: Setting, levels: &str) -> RunResult {
+        let mut spec = RunSpec::short(s, 5, 12_000, 6_000);
+        crate::choices::Levels::parse(levels)
+            .unwrap()
+            .apply(&mut spec);
+        run(&spec, &mut NoObserver).unwrap()
+    }
+
+    #[test]
+    fn every_choice_changes_the_run_where_it_applies() {
+        let b = short_with(Setting::B, "default");
+        assert!(
+            b.all_neg > b.all_neg_initial,
+            "some reach ends in AllNeg: {b:?}"
+        );
+        for levels in [
+            "placement=per-reach",
+            "out_reset=reward",
+            "return=jump",
+            "all_neg=init-only",
+        ] {
+            assert_ne!(short_with(Setting::B, levels), b, "{levels}");
+        }
+        let only_init = short_with(Setting::B, "all_neg=init-only");
+        assert_eq!(only_init.all_neg, only_init.all_neg_initial);
+        // Setting A's layout only in A, and placement only in B and D.
+        let a = short_with(Setting::A, "default");
+        assert_ne!(short_with(Setting::A, "layout_a=flanking"), a);
+        assert_eq!(short_with(Setting::A, "placement=per-reach"), a);
+        assert_eq!(short_with(Setting::B, "layout_a=flanking"), b);
     }
 
     #[test]
