@@ -80,18 +80,12 @@ struct SensitivityArgs {
     /// level).
     #[arg(long, default_value_t = all_factors(), value_parser = parse_factor_list)]
     factors: FactorList,
-    #[command(flatten)]
-    settings: Settings,
-    #[command(flatten)]
-    workers: Workers,
-    #[command(flatten)]
-    durations: Durations,
     /// Run only part I of N of all the combinations' runs (0 <= I < N) and write its
     /// sensitivity_runs.csv and sensitivity-shard.json into --out, for `merge`.
     #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
     shard: Option<Shard>,
     #[command(flatten)]
-    print: Print,
+    batch: Batch,
 }
 
 #[derive(Clone, Debug)]
@@ -509,6 +503,33 @@ fn check_tested<'a>(results: impl IntoIterator<Item = &'a RunResult>) {
     warn_untested(untested, runs);
 }
 
+/// What a command prints after running its `part` (the jobs `range` of `total`), started
+/// at `start` on `runner`, into `dir`.
+fn shard_text(
+    what: &str,
+    part: Shard,
+    range: &std::ops::Range<usize>,
+    total: usize,
+    (start, runner): (Instant, &Runner),
+    dir: &std::path::Path,
+) -> String {
+    format!(
+        "{what} {}/{}: runs {}..{} of {total} in {:.1} s on {} thread(s), written to {}\n",
+        part.index,
+        part.count,
+        range.start,
+        range.end,
+        start.elapsed().as_secs_f64(),
+        runner.threads(),
+        dir.display()
+    )
+}
+
+/// What `merge` prints of how the runs were made.
+fn merged(runs: usize, shards: usize) -> String {
+    format!("{runs} runs merged from {shards} shards")
+}
+
 fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
     let spec = SweepSpec {
@@ -529,17 +550,7 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
         report::write_shard(&mut out, &info, &results)?;
         let files = out.commit()?;
         check_tested(&results);
-        let text = format!(
-            "shard {}/{}: runs {}..{} of {} in {:.1} s on {} thread(s), written to {}\n",
-            part.index,
-            part.count,
-            range.start,
-            range.end,
-            jobs.len(),
-            start.elapsed().as_secs_f64(),
-            runner.threads(),
-            a.out.display()
-        );
+        let text = shard_text("shard", part, &range, jobs.len(), (start, &runner), &a.out);
         let value = serde_json::json!({ "shard": &info, "runs": &results, "files": &files });
         return a.print.show(&text, value);
     }
@@ -555,6 +566,21 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
         .show(&(a.experiment.line() + &text), a.experiment.record(value))
 }
 
+/// Commits the files of a whole run in `out` (made from `results`) into `dir`; returns
+/// their names and the text to print: `table`, then `how` the runs were made, and where.
+fn committed(
+    out: OutDir,
+    dir: &std::path::Path,
+    results: &[RunResult],
+    table: String,
+    how: &str,
+) -> Result<(String, Vec<PathBuf>), Failure> {
+    let files = out.commit()?;
+    check_tested(results);
+    let text = format!("{table}{how}; {} files in {}\n", files.len(), dir.display());
+    Ok((text, files))
+}
+
 /// A whole sweep's files, from `reproduce` or `merge`: writes and commits them; returns
 /// the text to print (the per-setting table, then `how` the runs were made) and the JSON.
 fn finish_sweep(
@@ -565,14 +591,7 @@ fn finish_sweep(
     how: &str,
 ) -> Result<(String, serde_json::Value), Failure> {
     let analysis = report::write_sweep(&mut out, spec, results)?;
-    let files = out.commit()?;
-    check_tested(results);
-    let text = format!(
-        "{}{how}; {} files in {}\n",
-        terminal::sweep_table(&analysis),
-        files.len(),
-        dir.display()
-    );
+    let (text, files) = committed(out, dir, results, terminal::sweep_table(&analysis), how)?;
     let value = serde_json::json!({ "analysis": &analysis, "runs": results, "files": &files });
     Ok((text, value))
 }
@@ -592,33 +611,26 @@ fn merge(a: &MergeArgs) -> Result<(), Failure> {
         }
         return merge_sensitivity(a, out);
     }
-    let mut parts = Vec::new();
-    for dir in &a.shards {
-        let (info, runs) = report::read_shard(dir)?;
-        parts.push((dir.display().to_string(), info, runs));
-    }
-    let (spec, results) = shard::merge(parts)?;
-    let how = format!(
-        "{} runs merged from {} shards",
-        results.len(),
-        a.shards.len()
-    );
+    let (spec, results) = shard::merge(read_parts(&a.shards, report::read_shard)?)?;
+    let how = merged(results.len(), a.shards.len());
     let (text, value) = finish_sweep(out, &a.out, &spec, &results, &how)?;
     a.print.show(&text, value)
 }
 
+/// Every part's directory name, record and rows, read by `read`.
+fn read_parts<I, R>(
+    dirs: &[PathBuf],
+    read: fn(&std::path::Path) -> Result<(I, R), String>,
+) -> Result<Vec<(String, I, R)>, String> {
+    dirs.iter()
+        .map(|d| read(d).map(|(info, rows)| (d.display().to_string(), info, rows)))
+        .collect()
+}
+
 fn merge_sensitivity(a: &MergeArgs, out: OutDir) -> Result<(), Failure> {
-    let mut parts = Vec::new();
-    for dir in &a.shards {
-        let (info, rows) = report::read_sensitivity_shard(dir)?;
-        parts.push((dir.display().to_string(), info, rows));
-    }
+    let parts = read_parts(&a.shards, report::read_sensitivity_shard)?;
     let (spec, results) = sensitivity::merge(parts)?;
-    let how = format!(
-        "{} runs merged from {} shards",
-        results.len(),
-        a.shards.len()
-    );
+    let how = merged(results.len(), a.shards.len());
     let (text, value) = finish_sensitivity(out, &a.out, &spec, &results, &how)?;
     a.print.show(&text, value)
 }
@@ -627,16 +639,16 @@ fn sensitivity(a: &SensitivityArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
     let spec = SensitivitySpec {
         sweep: SweepSpec {
-            settings: a.settings.settings.0.clone(),
+            settings: a.batch.settings.settings.0.clone(),
             reps: a.reps as usize,
             seed: a.seed,
-            steps: a.durations.steps(),
+            steps: a.batch.durations.steps(),
             rule: Rule::PAPER,
             file: None,
         },
         factors: a.factors.0.clone(),
     };
-    let runner = a.workers.runner()?;
+    let runner = a.batch.workers.runner()?;
     let start = Instant::now();
     let jobs = spec.jobs();
     if let Some(part) = a.shard {
@@ -647,19 +659,16 @@ fn sensitivity(a: &SensitivityArgs) -> Result<(), Failure> {
         report::write_sensitivity_shard(&mut out, &info, mine, &results)?;
         let files = out.commit()?;
         check_tested(&results);
-        let text = format!(
-            "sensitivity shard {}/{}: runs {}..{} of {} in {:.1} s on {} thread(s), written to {}\n",
-            part.index,
-            part.count,
-            range.start,
-            range.end,
+        let text = shard_text(
+            "sensitivity shard",
+            part,
+            &range,
             jobs.len(),
-            start.elapsed().as_secs_f64(),
-            runner.threads(),
-            a.out.display()
+            (start, &runner),
+            &a.out,
         );
         let value = serde_json::json!({ "shard": &info, "runs": &results, "files": &files });
-        return a.print.show(&text, value);
+        return a.batch.print.show(&text, value);
     }
     let results = runner.map(&jobs, |j| spec.run(j))?;
     let how = format!(
@@ -670,7 +679,7 @@ fn sensitivity(a: &SensitivityArgs) -> Result<(), Failure> {
         runner.threads()
     );
     let (text, value) = finish_sensitivity(out, &a.out, &spec, &results, &how)?;
-    a.print.show(&text, value)
+    a.batch.print.show(&text, value)
 }
 
 /// A whole sensitivity run's files, from `sensitivity` or `merge`: writes and commits
@@ -684,14 +693,8 @@ fn finish_sensitivity(
 ) -> Result<(String, serde_json::Value), Failure> {
     let jobs = spec.jobs();
     let combos = report::write_sensitivity(&mut out, spec, &jobs, results)?;
-    let files = out.commit()?;
-    check_tested(results);
-    let text = format!(
-        "{}{how}; {} files in {}\n",
-        terminal::sensitivity_table(&combos),
-        files.len(),
-        dir.display()
-    );
+    let table = terminal::sensitivity_table(&combos);
+    let (text, files) = committed(out, dir, results, table, how)?;
     let value = serde_json::json!({ "files": &files, "combinations": combos.len() });
     Ok((text, value))
 }

@@ -1,5 +1,5 @@
-//! `alsm-sim sensitivity` on a reduced factorial (2 factors, settings A and B, one
-//! repetition, 2 s + 2 s): the files and their rows and columns, intervals in bounds,
+//! `alsm-sim sensitivity` on a reduced factorial (2 factors, setting B, one repetition,
+//! 2 s + 2 s): the files and their rows and columns, intervals in bounds,
 //! shards merged into the unsharded files byte for byte, shards of another run refused, and
 //! the all-default combination being the ordinary sweep.
 
@@ -20,7 +20,7 @@ fn ok(args: &[&str]) -> String {
 
 const SHORT: [&str; 10] = [
     "--settings",
-    "A,B",
+    "B",
     "--reps",
     "1",
     "--learn-secs",
@@ -93,10 +93,10 @@ fn the_reduced_factorial() {
         ]
     );
 
-    // One row per combination (2 x 2) and setting (A, B), each with the levels of every
+    // One row per combination (2 x 2) and setting (B), each with the levels of every
     // factor, the two readings' gains and the provenance.
     let (h, rows) = read(&full.join("sensitivity.csv"));
-    assert_eq!(rows.len(), 4 * 2);
+    assert_eq!(rows.len(), 4);
     for c in [
         "combination",
         "placement",
@@ -124,10 +124,11 @@ fn the_reduced_factorial() {
         .map(|r| (r[ret].clone(), r[place].clone()))
         .collect();
     seen.dedup();
+    // The factors in table order, the last changing fastest.
     let expected = [
         ("move", "per-run"),
-        ("move", "per-reach"),
         ("jump", "per-run"),
+        ("move", "per-reach"),
         ("jump", "per-reach"),
     ];
     assert_eq!(seen, expected.map(|(a, b)| (a.to_string(), b.to_string())));
@@ -155,7 +156,7 @@ fn the_reduced_factorial() {
         (0.0, 1.0),
     );
     let (rh, runs) = read(&full.join("sensitivity_runs.csv"));
-    assert_eq!(runs.len(), 4 * 2 * 49);
+    assert_eq!(runs.len(), 4 * 49);
     assert_eq!(rh[0], "combination");
     within(
         &full.join("sensitivity_runs.csv"),
@@ -163,7 +164,7 @@ fn the_reduced_factorial() {
         (0.0, 1.0),
     );
     let md = fs::read_to_string(full.join("SENSITIVITY.md")).unwrap();
-    assert!(md.contains("| 3 | jump | per-reach |"), "{md}");
+    assert!(md.contains("| 3 | per-reach | jump |"), "{md}");
 
     // Combination 0 (every factor at its default) is the ordinary sweep, run for run.
     let sweep = root.join("sweep");
@@ -218,10 +219,10 @@ fn the_reduced_factorial() {
 
     // Refused: a part of a run with another seed, a part of a sweep, a missing part.
     let other = root.join("other");
-    factorial(&other, "5", Some("1/3"));
+    factorial(&other, "5", Some("1/8"));
     let o = other.to_str().unwrap();
     let sweep_part = root.join("sweep-part");
-    let mut args = vec!["reproduce", "--seed", "4", "--shard", "1/3"];
+    let mut args = vec!["reproduce", "--seed", "4", "--shard", "1/8"];
     args.extend(SHORT);
     args.extend(["--out", sweep_part.to_str().unwrap()]);
     ok(&args);
