@@ -95,6 +95,9 @@ impl SensitivityShard {
     }
 }
 
+/// A row of sensitivity_runs.csv: the combination's number, its levels and the run.
+pub type LabelledRun = (usize, Levels, RunResult);
+
 /// One job: a run of the grid at a combination (its index in `combinations`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Job {
@@ -137,7 +140,7 @@ impl Experiment for SensitivitySpec {
 /// or why they cannot be merged: the checks of a sweep's merge (`shard::assemble`), and
 /// each row at the combination and levels of its job.
 pub fn merge(
-    parts: Vec<(String, SensitivityShard, Vec<(usize, Levels, RunResult)>)>,
+    parts: Vec<(String, SensitivityShard, Vec<LabelledRun>)>,
 ) -> Result<(SensitivitySpec, Vec<RunResult>), String> {
     let first = match parts.first() {
         Some((_, info, _)) => info.clone(),

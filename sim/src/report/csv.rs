@@ -6,7 +6,7 @@ use super::plot::Success;
 use crate::choices::{Levels, FACTORS};
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::Row;
-use crate::experiments::sensitivity::{Combination, Job, SensitivitySpec};
+use crate::experiments::sensitivity::{Combination, Job, LabelledRun, SensitivitySpec};
 use crate::experiments::sweep::{Analysis, SweepSpec};
 use crate::metrics::{Difference, EnvReading};
 use crate::protocol::{RunResult, Setting};
@@ -408,7 +408,7 @@ pub fn sensitivity_runs(jobs: &[Job], results: &[RunResult]) -> Result<Vec<u8>, 
 }
 
 /// Reads sensitivity_runs.csv back: each row's combination, levels and run.
-pub fn read_sensitivity_runs(bytes: &[u8]) -> Result<Vec<(usize, Levels, RunResult)>, String> {
+pub fn read_sensitivity_runs(bytes: &[u8]) -> Result<Vec<LabelledRun>, String> {
     const FILE: &str = "sensitivity_runs.csv";
     let mut r = csv::Reader::from_reader(bytes);
     let header = r.headers().map_err(|e| format!("{FILE}: {e}"))?.clone();

@@ -8,11 +8,10 @@ pub mod plot;
 pub mod terminal;
 pub mod typeset;
 
-use crate::choices::Levels;
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::{CompareSpec, Row};
 use crate::experiments::sensitivity::{
-    analyse_all, Combination, Job, SensitivityShard, SensitivitySpec,
+    analyse_all, Combination, Job, LabelledRun, SensitivityShard, SensitivitySpec,
 };
 use crate::experiments::shard::ShardInfo;
 use crate::experiments::sweep::{analyse, Analysis, SweepSpec};
@@ -200,9 +199,7 @@ pub fn is_sensitivity_shard(dir: &Path) -> bool {
 
 /// Reads a sensitivity part's record and runs (each with its combination and levels)
 /// back from `dir`.
-pub fn read_sensitivity_shard(
-    dir: &Path,
-) -> Result<(SensitivityShard, Vec<(usize, Levels, RunResult)>), String> {
+pub fn read_sensitivity_shard(dir: &Path) -> Result<(SensitivityShard, Vec<LabelledRun>), String> {
     let path = dir.join(SENSITIVITY_RECORD);
     let info = serde_json::from_slice(&read_file(&path)?)
         .map_err(|e| format!("{}: {e}", path.display()))?;
