@@ -178,6 +178,13 @@
 #define ALSM_ERR_ALIGN (-16)
 
 /**
+ * The library was built without what the call needs (see ALSM_FEATURES): `alsm_init` or
+ * `alsm_load` of an arithmetic, or of rule options, that the build left out; `alsm_save`
+ * and `alsm_load` in a build without persistence. Nothing was written.
+ */
+#define ALSM_ERR_NOT_BUILT (-17)
+
+/**
  * The alignment `alsm_t` needs (it is an array of uint64_t).
  */
 #define ALSM_STATE_ALIGN 8
@@ -284,6 +291,36 @@
  * finite value past it to the bound.
  */
 #define ALSM_STO_MAX 10000.0
+
+/**
+ * Feature bit: ALSM_ARITHMETIC_F32 is in the library.
+ */
+#define ALSM_FEATURE_F32 (1 << 0)
+
+/**
+ * Feature bit: ALSM_ARITHMETIC_FIXED is in the library.
+ */
+#define ALSM_FEATURE_FIXED (1 << 1)
+
+/**
+ * Feature bit: `alsm_save` and `alsm_load` work (without it they return ALSM_ERR_NOT_BUILT).
+ */
+#define ALSM_FEATURE_PERSIST (1 << 2)
+
+/**
+ * Feature bit: the rule options ALSM_RULE_* are in the library (without it a configuration
+ * or blob with a rule bit set is refused with ALSM_ERR_NOT_BUILT).
+ */
+#define ALSM_FEATURE_RULES (1 << 3)
+
+/**
+ * The features of the library this header describes, a bitwise OR of ALSM_FEATURE_*, for
+ * `#if`. The header in include/ describes the default build, which has them all; a build
+ * with fewer features (`cargo build --no-default-features --features ...`) writes its own
+ * copy of this header, with this line changed, to `include/alsm.h` beside its libalsm.a.
+ * `alsm_features()` returns what the linked library has.
+ */
+#define ALSM_FEATURES 15
 
 /**
  * `alsm_set_target` object meaning "unknown" (testing).
@@ -445,6 +482,15 @@ extern "C" {
 uint32_t alsm_version(void);
 
 /**
+ * The features the linked library was built with, a bitwise OR of ALSM_FEATURE_*. A
+ * program can check at start that it links the library its header describes:
+ * `alsm_features() == ALSM_FEATURES`.
+ *
+ * @return the feature bits.
+ */
+uint32_t alsm_features(void);
+
+/**
  * The seed of the reservoir table compiled into this library: ALSM_RESERVOIR_SEED, unless
  * the library was built with the environment variable ALSM_RESERVOIR_SEED set to another.
  * `alsm_init` accepts this seed only.
@@ -471,10 +517,12 @@ alsm_status_t alsm_config_default(struct alsm_config_t *cfg);
  *
  * @param[out] net  the state to initialise, ALSM_STATE_SIZE bytes.
  * @param[in]  cfg  the configuration.
- * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_CONFIG (a value out of
+ * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_CONFIG (a value out of
  *         range (the bounds are in alsm_config_t), an unknown
  *         arithmetic or rule bit, or a seed other than the library's reservoir seed,
- *         `alsm_reservoir_seed()`; `net` unchanged).
+ *         `alsm_reservoir_seed()`), or ALSM_ERR_NOT_BUILT (the arithmetic, or a rule option
+ *         set, is one the library was built without: see ALSM_FEATURES); `net` unchanged
+ *         on error.
  *
  * # Safety
  * `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;
@@ -658,6 +706,8 @@ alsm_status_t alsm_verify(const struct alsm_t *net);
  * @retval ALSM_ERR_INVALID_ARG  `written` points into `net`.
  * @retval ALSM_ERR_CORRUPT  the state fails `alsm_verify`: its blob would not load (or
  *         would carry a fault into flash), so nothing is written.
+ * @retval ALSM_ERR_NOT_BUILT  the library was built without persistence (ALSM_FEATURES
+ *         lacks ALSM_FEATURE_PERSIST); checked first, nothing is written.
  *
  * # Safety
  * `net` is NULL or points to an `alsm_t` that no other call writes at the same time;
@@ -684,6 +734,9 @@ alsm_status_t alsm_save(const struct alsm_t *net, uint8_t *buf, size_t len, size
  *         ALSM_ERR_BUFFER_TOO_SMALL (len < ALSM_SAVE_PREFIX_SIZE), ALSM_ERR_TRUNCATED,
  *         ALSM_ERR_BAD_MAGIC, ALSM_ERR_FORMAT_VERSION, ALSM_ERR_CRC, ALSM_ERR_INCOMPATIBLE
  *         (including a seed other than `alsm_reservoir_seed()`), or ALSM_ERR_CORRUPT.
+ * @retval ALSM_ERR_NOT_BUILT  the library was built without persistence (checked first),
+ *         or the blob holds an arithmetic or rule options that the library was built
+ *         without (see ALSM_FEATURES); `net` unchanged.
  *
  * # Safety
  * `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;

@@ -30,6 +30,9 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 #![deny(clippy::undocumented_unsafe_blocks)]
 
+#[cfg(not(any(feature = "f32", feature = "fixed")))]
+compile_error!("alsm-ffi needs at least one arithmetic: the feature `f32` or `fixed`");
+
 pub mod config;
 pub mod flash;
 mod float;
@@ -114,6 +117,10 @@ pub const ALSM_ERR_CORRUPT: i32 = -14;
 /// A pointer is not aligned for its type: `alsm_t` needs 8 bytes (ALSM_STATE_ALIGN), float,
 /// int32_t and uint32_t buffers 4, `alsm_config_t` and `alsm_stats_t` 8, `size_t` its size.
 pub const ALSM_ERR_ALIGN: i32 = -16;
+/// The library was built without what the call needs (see ALSM_FEATURES): `alsm_init` or
+/// `alsm_load` of an arithmetic, or of rule options, that the build left out; `alsm_save`
+/// and `alsm_load` in a build without persistence. Nothing was written.
+pub const ALSM_ERR_NOT_BUILT: i32 = -17;
 
 /// The alignment `alsm_t` needs (it is an array of uint64_t).
 pub const ALSM_STATE_ALIGN: usize = 8;
@@ -186,6 +193,22 @@ const _: () = assert!(
 pub const ALSM_STO_MAX: f32 = 10000.0;
 const _: () = assert!(ALSM_STO_MAX == alsm::config::STO_MAX);
 
+/// Feature bit: ALSM_ARITHMETIC_F32 is in the library.
+pub const ALSM_FEATURE_F32: u32 = 1 << 0;
+/// Feature bit: ALSM_ARITHMETIC_FIXED is in the library.
+pub const ALSM_FEATURE_FIXED: u32 = 1 << 1;
+/// Feature bit: `alsm_save` and `alsm_load` work (without it they return ALSM_ERR_NOT_BUILT).
+pub const ALSM_FEATURE_PERSIST: u32 = 1 << 2;
+/// Feature bit: the rule options ALSM_RULE_* are in the library (without it a configuration
+/// or blob with a rule bit set is refused with ALSM_ERR_NOT_BUILT).
+pub const ALSM_FEATURE_RULES: u32 = 1 << 3;
+/// The features of the library this header describes, a bitwise OR of ALSM_FEATURE_*, for
+/// `#if`. The header in include/ describes the default build, which has them all; a build
+/// with fewer features (`cargo build --no-default-features --features ...`) writes its own
+/// copy of this header, with this line changed, to `include/alsm.h` beside its libalsm.a.
+/// `alsm_features()` returns what the linked library has.
+pub const ALSM_FEATURES: u32 = 15;
+
 /// `alsm_set_target` object meaning "unknown" (testing).
 pub const ALSM_TARGET_UNKNOWN: i32 = -1;
 
@@ -193,6 +216,43 @@ pub const ALSM_TARGET_UNKNOWN: i32 = -1;
 #[no_mangle]
 pub extern "C" fn alsm_version() -> u32 {
     ALSM_VERSION
+}
+
+/// cbindgen:ignore
+///
+/// The features this crate was built with (ALSM_FEATURE_*): ALSM_FEATURES in a default build.
+pub const BUILT_FEATURES: u32 = (if cfg!(feature = "f32") {
+    ALSM_FEATURE_F32
+} else {
+    0
+}) | (if cfg!(feature = "fixed") {
+    ALSM_FEATURE_FIXED
+} else {
+    0
+}) | (if cfg!(feature = "persist") {
+    ALSM_FEATURE_PERSIST
+} else {
+    0
+}) | (if cfg!(feature = "rules") {
+    ALSM_FEATURE_RULES
+} else {
+    0
+});
+
+// The header's value is every feature: that of the default build.
+const _: () = assert!(
+    ALSM_FEATURES
+        == ALSM_FEATURE_F32 | ALSM_FEATURE_FIXED | ALSM_FEATURE_PERSIST | ALSM_FEATURE_RULES
+);
+
+/// The features the linked library was built with, a bitwise OR of ALSM_FEATURE_*. A
+/// program can check at start that it links the library its header describes:
+/// `alsm_features() == ALSM_FEATURES`.
+///
+/// @return the feature bits.
+#[no_mangle]
+pub extern "C" fn alsm_features() -> u32 {
+    BUILT_FEATURES
 }
 
 /// The seed of the reservoir table compiled into this library: ALSM_RESERVOIR_SEED, unless

@@ -1,11 +1,14 @@
 //! The network's life: init, targets, steps, rewards, and what it reports (outputs,
 //! prediction, statistics, checksum).
 
-use crate::flash::{FlashFixedNetwork, FlashNetwork};
+#[cfg(feature = "fixed")]
+use crate::flash::FlashFixedNetwork;
+#[cfg(feature = "f32")]
+use crate::flash::FlashNetwork;
 use crate::float::Entry;
 use crate::state::{
-    check_object_buffer, out_arg, read_in, rebuild, slice, slice_mut, state_mut, state_pointer,
-    state_ref, with_net, write_out, State,
+    check_object_buffer, known_arithmetic, out_arg, read_in, rebuild, slice, slice_mut, state_mut,
+    state_pointer, state_ref, with_net, write_out, State,
 };
 use crate::status::{alsm_status_t, code, run};
 use crate::*;
@@ -67,10 +70,12 @@ const _: () = assert!(core::mem::size_of::<alsm_stats_t>() == 56, "no padding");
 ///
 /// @param[out] net  the state to initialise, ALSM_STATE_SIZE bytes.
 /// @param[in]  cfg  the configuration.
-/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_CONFIG (a value out of
+/// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_CONFIG (a value out of
 ///         range (the bounds are in alsm_config_t), an unknown
 ///         arithmetic or rule bit, or a seed other than the library's reservoir seed,
-///         `alsm_reservoir_seed()`; `net` unchanged).
+///         `alsm_reservoir_seed()`), or ALSM_ERR_NOT_BUILT (the arithmetic, or a rule option
+///         set, is one the library was built without: see ALSM_FEATURES); `net` unchanged
+///         on error.
 ///
 /// # Safety
 /// `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;
@@ -89,23 +94,40 @@ pub unsafe extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) 
         if config.seed != crate::flash::SEED {
             return Err(ALSM_ERR_CONFIG);
         }
+        if !known_arithmetic(raw.arithmetic) {
+            return Err(ALSM_ERR_CONFIG);
+        }
+        built_rule(config.rule.0)?;
         // The config is validated, so init cannot fail; the state is built in place.
         match raw.arithmetic {
+            #[cfg(feature = "f32")]
             // SAFETY: `net` is non-null and writable, no other call uses it (the contract).
             ALSM_ARITHMETIC_F32 => unsafe {
                 rebuild(net, |n: &mut FlashNetwork| {
                     n.enter_init(&config).map_err(code)
                 })
             },
+            #[cfg(feature = "fixed")]
             // SAFETY: as for the f32 network.
             ALSM_ARITHMETIC_FIXED => unsafe {
                 rebuild(net, |n: &mut FlashFixedNetwork| {
                     n.enter_init(&config).map_err(code)
                 })
             },
-            _ => Err(ALSM_ERR_CONFIG),
+            // A known arithmetic that this build left out.
+            _ => Err(ALSM_ERR_NOT_BUILT),
         }
     })
+}
+
+/// Refuses (ALSM_ERR_NOT_BUILT) rule bits, already known to be valid, in a build without the
+/// rule options (the feature `rules`).
+pub(crate) fn built_rule(rule: u32) -> Result<(), alsm_status_t> {
+    if rule != 0 && !cfg!(feature = "rules") {
+        Err(ALSM_ERR_NOT_BUILT)
+    } else {
+        Ok(())
+    }
 }
 
 /// Sets the correct object during learning, or ALSM_TARGET_UNKNOWN (-1) for testing, which

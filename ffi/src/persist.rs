@@ -1,9 +1,10 @@
 //! Saving and restoring the state: `alsm_save` and `alsm_load` over the core's blobs.
 
 use crate::flash::{FlashFixedNetwork, FlashNetwork};
+use crate::network::built_rule;
 use crate::state::{
-    aligned, apart, overlaps, rebuild, slice, slice_mut, state_pointer, state_ref, with_net,
-    write_out, Held,
+    aligned, apart, built_arithmetic, by_tag, known_arithmetic, overlaps, rebuild, slice,
+    slice_mut, state_pointer, state_ref, with_net, write_out, Held,
 };
 use crate::status::{alsm_status_t, persist_code, run};
 use crate::*;
@@ -21,6 +22,10 @@ const _: () = assert!(
 const _: () = assert!(ALSM_SAVE_PREFIX_SIZE == persist::PREFIX_SIZE);
 const _: () = assert!(ALSM_SAVE_FORMAT_VERSION == persist::FORMAT_VERSION);
 
+/// Where a blob holds its rule options (`rule::bits`), after the prefix, the arithmetic, the
+/// four sizes, the seed and three settings (alsm::persist's layout table).
+const RULE_OFFSET: usize = 52;
+
 /// Saves everything learning and stepping changed (not the fixed reservoir, which is rebuilt
 /// from the seed) as a little-endian blob ending in a CRC-32. Store it in flash with the
 /// two-slot pattern of docs/reliability.md: write the inactive slot, verify it, then switch.
@@ -37,6 +42,8 @@ const _: () = assert!(ALSM_SAVE_FORMAT_VERSION == persist::FORMAT_VERSION);
 /// @retval ALSM_ERR_INVALID_ARG  `written` points into `net`.
 /// @retval ALSM_ERR_CORRUPT  the state fails `alsm_verify`: its blob would not load (or
 ///         would carry a fault into flash), so nothing is written.
+/// @retval ALSM_ERR_NOT_BUILT  the library was built without persistence (ALSM_FEATURES
+///         lacks ALSM_FEATURE_PERSIST); checked first, nothing is written.
 ///
 /// # Safety
 /// `net` is NULL or points to an `alsm_t` that no other call writes at the same time;
@@ -50,6 +57,9 @@ pub unsafe extern "C" fn alsm_save(
     written: *mut usize,
 ) -> alsm_status_t {
     run(|| {
+        if !cfg!(feature = "persist") {
+            return Err(ALSM_ERR_NOT_BUILT);
+        }
         // SAFETY: `net` is NULL or a state nothing writes (the contract).
         let s = unsafe { state_ref(net) }?;
         if buf.is_null() || written.is_null() {
@@ -82,6 +92,9 @@ pub unsafe extern "C" fn alsm_save(
 /// `blob`.
 unsafe fn restore<L: Held>(net: *mut alsm_t, blob: &[u8]) -> Result<(), alsm_status_t> {
     L::verify(blob).map_err(persist_code)?;
+    // A valid blob holds its rule word at this offset (the layout in alsm::persist).
+    let rule = blob.get(RULE_OFFSET..).and_then(|b| b.first_chunk::<4>());
+    built_rule(rule.map_or(0, |b| u32::from_le_bytes(*b)))?;
     // The blob was verified, so the load cannot fail.
     // SAFETY: the contract of `restore` is `rebuild`'s.
     unsafe { rebuild(net, |n: &mut L| n.load(blob).map_err(persist_code)) }
@@ -104,6 +117,9 @@ unsafe fn restore<L: Held>(net: *mut alsm_t, blob: &[u8]) -> Result<(), alsm_sta
 ///         ALSM_ERR_BUFFER_TOO_SMALL (len < ALSM_SAVE_PREFIX_SIZE), ALSM_ERR_TRUNCATED,
 ///         ALSM_ERR_BAD_MAGIC, ALSM_ERR_FORMAT_VERSION, ALSM_ERR_CRC, ALSM_ERR_INCOMPATIBLE
 ///         (including a seed other than `alsm_reservoir_seed()`), or ALSM_ERR_CORRUPT.
+/// @retval ALSM_ERR_NOT_BUILT  the library was built without persistence (checked first),
+///         or the blob holds an arithmetic or rule options that the library was built
+///         without (see ALSM_FEATURES); `net` unchanged.
 ///
 /// # Safety
 /// `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;
@@ -111,6 +127,9 @@ unsafe fn restore<L: Held>(net: *mut alsm_t, blob: &[u8]) -> Result<(), alsm_sta
 #[no_mangle]
 pub unsafe extern "C" fn alsm_load(net: *mut alsm_t, buf: *const u8, len: usize) -> alsm_status_t {
     run(|| {
+        if !cfg!(feature = "persist") {
+            return Err(ALSM_ERR_NOT_BUILT);
+        }
         state_pointer(net)?;
         if buf.is_null() {
             return Err(ALSM_ERR_NULL);
@@ -123,14 +142,21 @@ pub unsafe extern "C" fn alsm_load(net: *mut alsm_t, buf: *const u8, len: usize)
         // SAFETY: `buf` is non-null and points to `len` readable bytes by the contract,
         // len <= isize::MAX, and the bytes do not overlap the state written below.
         let blob = unsafe { slice(buf, len) };
-        // The arithmetic word only picks the reader; each reader checks it again.
-        if persist::stored_arithmetic(blob) == Some(ALSM_ARITHMETIC_FIXED) {
+        // The arithmetic word only picks the reader; each reader checks it again. A blob (its
+        // magic word) of an arithmetic this build left out is refused here; any other
+        // buffer gets the answer of a reader of this build.
+        let stored = persist::stored_arithmetic(blob).unwrap_or(ALSM_ARITHMETIC_F32);
+        let is_blob = blob.first_chunk::<4>() == Some(&persist::MAGIC.to_le_bytes());
+        if is_blob && known_arithmetic(stored) && !built_arithmetic(stored) {
+            return Err(ALSM_ERR_NOT_BUILT);
+        }
+        by_tag!(
+            stored,
             // SAFETY: `net` is non-null and writable, no other call uses it (the contract),
             // and it lies apart from the blob (checked above).
+            unsafe { restore::<FlashNetwork>(net, blob) },
+            // SAFETY: as for the f32 network.
             unsafe { restore::<FlashFixedNetwork>(net, blob) }
-        } else {
-            // SAFETY: as for the fixed-point network.
-            unsafe { restore::<FlashNetwork>(net, blob) }
-        }
+        )
     })
 }

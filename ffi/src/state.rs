@@ -59,9 +59,18 @@ pub const fn state_bytes_used() -> usize {
 
 /// The network behind a state, of either arithmetic: `F` and `Q` are references (shared or
 /// exclusive) to the f32 and the fixed-point network.
+/// A build without one arithmetic (the `f32` or `fixed` feature) has only the other variant,
+/// so that no entry point links the left-out network's code.
 pub(crate) enum Net<F, Q> {
+    #[cfg(feature = "f32")]
     Float(F),
+    #[cfg(feature = "fixed")]
     Fixed(Q),
+    /// Never made (it holds `Infallible`, so no match names it): it keeps both type
+    /// parameters in use when one arithmetic is left out.
+    #[cfg(not(all(feature = "f32", feature = "fixed")))]
+    #[allow(dead_code)]
+    Absent(core::convert::Infallible, core::marker::PhantomData<(F, Q)>),
 }
 
 /// `$body` with `$n` bound to the network of a [`Net`], whichever arithmetic it is: the one
@@ -70,12 +79,52 @@ pub(crate) enum Net<F, Q> {
 macro_rules! with_net {
     ($net:expr, $n:ident => $body:expr) => {
         match $net {
+            #[cfg(feature = "f32")]
             $crate::state::Net::Float($n) => $body,
+            #[cfg(feature = "fixed")]
             $crate::state::Net::Fixed($n) => $body,
         }
     };
 }
 pub(crate) use with_net;
+
+/// `$float` or `$fixed` by the arithmetic tag `$tag`; in a build with one arithmetic, that
+/// one's expression (the other is not compiled, so its network's code is not linked).
+#[cfg(all(feature = "f32", feature = "fixed"))]
+macro_rules! by_tag {
+    ($tag:expr, $float:expr, $fixed:expr) => {
+        if $tag == ALSM_ARITHMETIC_FIXED {
+            $fixed
+        } else {
+            $float
+        }
+    };
+}
+#[cfg(not(feature = "fixed"))]
+macro_rules! by_tag {
+    ($tag:expr, $float:expr, $fixed:expr) => {
+        $float
+    };
+}
+#[cfg(not(feature = "f32"))]
+macro_rules! by_tag {
+    ($tag:expr, $float:expr, $fixed:expr) => {
+        $fixed
+    };
+}
+
+pub(crate) use by_tag;
+
+/// Whether `tag` is an `ALSM_ARITHMETIC_*` value.
+pub(crate) fn known_arithmetic(tag: u32) -> bool {
+    tag == ALSM_ARITHMETIC_F32 || tag == ALSM_ARITHMETIC_FIXED
+}
+
+/// Whether the arithmetic `tag` is in this build (the features `f32` and `fixed`).
+pub(crate) fn built_arithmetic(tag: u32) -> bool {
+    (cfg!(feature = "f32") && tag == ALSM_ARITHMETIC_F32)
+        || (cfg!(feature = "fixed") && tag == ALSM_ARITHMETIC_FIXED)
+}
 
 /// A network a state can hold: its arithmetic tag and its place in the body.
 pub(crate) trait Held: crate::float::Entry {
@@ -103,26 +152,29 @@ impl Held for FlashFixedNetwork {
 }
 
 impl State {
-    /// The network, read-only.
+    /// The network, read-only. `check` has accepted the tag: it is one of this build's.
     pub(crate) fn net(&self) -> Net<&FlashNetwork, &FlashFixedNetwork> {
-        if self.arithmetic == ALSM_ARITHMETIC_FIXED {
-            // SAFETY: every bit pattern is a valid FixedNetwork (plain integers), and the body
-            // is large enough and aligned for it (it is a union member).
-            Net::Fixed(unsafe { &self.body.fixed })
-        } else {
-            // SAFETY: as above, for FlashNetwork (plain integers and floats).
-            Net::Float(unsafe { &self.body.float })
+        // SAFETY: every bit pattern is a valid network of either arithmetic (plain integers
+        // and floats; the tables type is zero-sized), and the body is large enough and
+        // aligned for both (they are union members).
+        unsafe {
+            by_tag!(
+                self.arithmetic,
+                Net::Float(&self.body.float),
+                Net::Fixed(&self.body.fixed)
+            )
         }
     }
 
     /// The network, mutable.
     pub(crate) fn net_mut(&mut self) -> Net<&mut FlashNetwork, &mut FlashFixedNetwork> {
-        if self.arithmetic == ALSM_ARITHMETIC_FIXED {
-            // SAFETY: as in `net`; the exclusive borrow of self makes this one exclusive.
-            Net::Fixed(unsafe { &mut self.body.fixed })
-        } else {
-            // SAFETY: as in `net`; the exclusive borrow of self makes this one exclusive.
-            Net::Float(unsafe { &mut self.body.float })
+        // SAFETY: as in `net`; the exclusive borrow of self makes this one exclusive.
+        unsafe {
+            by_tag!(
+                self.arithmetic,
+                Net::Float(&mut self.body.float),
+                Net::Fixed(&mut self.body.fixed)
+            )
         }
     }
 
@@ -131,10 +183,11 @@ impl State {
         with_net!(self.net(), n => n.n_objects())
     }
 
-    /// The checks of every call before it uses the state: a known arithmetic tag and the
-    /// network's `check_shape` (object count, target, configuration). A few dozen compares.
+    /// The checks of every call before it uses the state: an arithmetic tag of this build
+    /// (init and load build no other, so another is a fault) and the network's `check_shape`
+    /// (object count, target, configuration). A few dozen compares.
     fn check(&self) -> Result<(), alsm_status_t> {
-        if self.arithmetic != ALSM_ARITHMETIC_F32 && self.arithmetic != ALSM_ARITHMETIC_FIXED {
+        if !built_arithmetic(self.arithmetic) {
             return Err(ALSM_ERR_CORRUPT);
         }
         with_net!(self.net(), n => n.check_shape()).map_err(|_| ALSM_ERR_CORRUPT)
@@ -376,7 +429,9 @@ impl alsm_t {
     /// `Network::check_invariants`. None for an uninitialised or fixed-arithmetic state.
     pub fn network(&self) -> Option<&FlashNetwork> {
         match self.state()?.net() {
+            #[cfg(feature = "f32")]
             Net::Float(n) => Some(n),
+            #[cfg(feature = "fixed")]
             Net::Fixed(_) => None,
         }
     }
@@ -386,7 +441,9 @@ impl alsm_t {
     /// `FixedNetwork::check_invariants`. None for an uninitialised or f32 state.
     pub fn fixed_network(&self) -> Option<&FlashFixedNetwork> {
         match self.state()?.net() {
+            #[cfg(feature = "fixed")]
             Net::Fixed(n) => Some(n),
+            #[cfg(feature = "f32")]
             Net::Float(_) => None,
         }
     }

@@ -41,7 +41,7 @@ const fn then_blob_codes<const H: usize, const N: usize>(
 /// Every status code the C API returns, `ALSM_OK` first: for Rust tests and fuzzers, which
 /// check each return code against it (not part of the C header; ffi/tests/header.rs checks that
 /// it holds exactly the header's codes).
-pub const ALSM_STATUS_CODES: [alsm_status_t; 16] = then_blob_codes([
+pub const ALSM_STATUS_CODES: [alsm_status_t; 17] = then_blob_codes([
     ALSM_OK,
     ALSM_ERR_NULL,
     ALSM_ERR_INVALID_ARG,
@@ -51,6 +51,7 @@ pub const ALSM_STATUS_CODES: [alsm_status_t; 16] = then_blob_codes([
     ALSM_ERR_OBJECT_RANGE,
     ALSM_ERR_CONFIG,
     ALSM_ERR_ALIGN,
+    ALSM_ERR_NOT_BUILT,
 ]);
 
 /// cbindgen:ignore
@@ -68,8 +69,13 @@ pub const ALSM_STATE_CODES: [alsm_status_t; 4] = [
 ///
 /// The codes `alsm_load` returns, as its documentation lists them (Rust only, as
 /// `ALSM_STATUS_CODES`).
-pub const ALSM_LOAD_CODES: [alsm_status_t; 11] =
-    then_blob_codes([ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_INVALID_ARG, ALSM_ERR_ALIGN]);
+pub const ALSM_LOAD_CODES: [alsm_status_t; 12] = then_blob_codes([
+    ALSM_OK,
+    ALSM_ERR_NULL,
+    ALSM_ERR_INVALID_ARG,
+    ALSM_ERR_ALIGN,
+    ALSM_ERR_NOT_BUILT,
+]);
 
 /// What `alsm_strerror` says of a code the library does not return.
 const UNKNOWN_STATUS: &core::ffi::CStr = c"unknown status";
@@ -100,6 +106,7 @@ pub extern "C" fn alsm_strerror(status: alsm_status_t) -> *const c_char {
         ALSM_ERR_INCOMPATIBLE => c"the saved state is of a configuration this library cannot take",
         ALSM_ERR_CORRUPT => c"the state or saved state is inconsistent or out of bounds",
         ALSM_ERR_ALIGN => c"a pointer is not aligned for its type",
+        ALSM_ERR_NOT_BUILT => c"the library was built without what this call needs",
         _ => UNKNOWN_STATUS,
     };
     text.as_ptr()
@@ -154,7 +161,7 @@ mod tests {
         // ALSM_OK and then every error from -1 down, without a gap but the retired -15.
         let mut sorted = ALSM_STATUS_CODES;
         sorted.sort_unstable_by(|a, b| b.cmp(a));
-        let expected: heapless::Vec<i32, 16> = (0..=16).map(|i| -i).filter(|&c| c != -15).collect();
+        let expected: heapless::Vec<i32, 17> = (0..=17).map(|i| -i).filter(|&c| c != -15).collect();
         assert_eq!(sorted[..], expected[..]);
         assert!(ALSM_LOAD_CODES
             .iter()
@@ -163,13 +170,13 @@ mod tests {
 
     #[test]
     fn every_code_has_its_own_text_and_unknown_codes_one_fixed_text() {
-        let texts: heapless::Vec<&str, 16> = ALSM_STATUS_CODES.iter().map(|&c| text(c)).collect();
+        let texts: heapless::Vec<&str, 17> = ALSM_STATUS_CODES.iter().map(|&c| text(c)).collect();
         for (i, t) in texts.iter().enumerate() {
             assert!(!t.is_empty() && *t != "unknown status", "{t}");
             assert!(!texts[..i].contains(t), "{t} twice");
         }
         assert_eq!(text(ALSM_OK), "ok");
-        for c in [1, -15, -17, i32::MIN, i32::MAX] {
+        for c in [1, -15, -18, i32::MIN, i32::MAX] {
             assert_eq!(text(c), "unknown status");
             assert_eq!(
                 alsm_strerror(c),

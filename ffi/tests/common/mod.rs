@@ -22,7 +22,23 @@ pub fn build_staticlib(target: Option<&str>) -> PathBuf {
 
 /// As `build_staticlib`, in the release profile or (`release` false) the debug one.
 pub fn build_staticlib_profile(target: Option<&str>, release: bool) -> PathBuf {
-    let target_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("capi");
+    cargo_build_capi(target, release, None, "capi")
+}
+
+/// As `build_staticlib`, with only `features` (`--no-default-features --features
+/// features`), in the target directory `dir` under the tests' temporary directory. The
+/// build writes its own header to `include/alsm.h` beside the library (capi/build.rs).
+pub fn build_staticlib_features(target: Option<&str>, features: &str, dir: &str) -> PathBuf {
+    cargo_build_capi(target, true, Some(features), dir)
+}
+
+fn cargo_build_capi(
+    target: Option<&str>,
+    release: bool,
+    features: Option<&str>,
+    dir: &str,
+) -> PathBuf {
+    let target_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(dir);
     let mut cmd = Command::new(env!("CARGO"));
     cmd.current_dir(root())
         .args(["build", "--quiet", "--manifest-path", "capi/Cargo.toml"])
@@ -33,6 +49,9 @@ pub fn build_staticlib_profile(target: Option<&str>, release: bool) -> PathBuf {
     }
     if let Some(t) = target {
         cmd.args(["--target", t]);
+    }
+    if let Some(f) = features {
+        cmd.args(["--no-default-features", "--features", f]);
     }
     let status = cmd.status().expect("run cargo build for capi/");
     assert!(status.success(), "building libalsm.a failed");
