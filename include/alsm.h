@@ -521,8 +521,8 @@ alsm_status_t alsm_config_default(struct alsm_config_t *cfg);
  *         range (the bounds are in alsm_config_t), an unknown
  *         arithmetic or rule bit, or a seed other than the library's reservoir seed,
  *         `alsm_reservoir_seed()`), or ALSM_ERR_NOT_BUILT (the arithmetic, or a rule option
- *         set, is one the library was built without: see ALSM_FEATURES); `net` unchanged
- *         on error.
+ *         set, is one the library was built without: see ALSM_FEATURES; the rule bits are
+ *         checked before the other values); `net` unchanged on error.
  *
  * # Safety
  * `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;

@@ -53,6 +53,10 @@ pub mod bits {
         | NORMALISED_UPDATE
         | CENTRED_READOUT
         | REACH_AMBIGUITY;
+    /// The options this build holds: every option, or none without the crate's `rules`
+    /// feature (on by default), which a firmware build leaves out so that the step and the
+    /// reward carry no option's code. `Config::validate` refuses the others.
+    pub const BUILT: u32 = if cfg!(feature = "rules") { ALL } else { 0 };
 }
 
 /// Charge lost per step per unit of CL under `bits::DECAY_LEAK`: 0.1 % per unit.
@@ -82,9 +86,10 @@ impl Rule {
         self.0 & bit != 0
     }
 
-    /// True when only known bits are set.
+    /// True when only bits of options this build holds are set (`bits::BUILT`: every known
+    /// bit, unless the `rules` feature is off).
     pub fn is_valid(self) -> bool {
-        self.0 & !bits::ALL == 0
+        self.0 & !bits::BUILT == 0
     }
 }
 

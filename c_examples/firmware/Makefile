@@ -18,6 +18,9 @@ CARGO       ?= cargo
 CARGO_TARGET_DIR ?= $(abspath $(ROOT)/target)
 TRACE       ?= $(BUILD)/trace.h
 TRACE_SEED  ?= 7
+# cargo flags of the library's features, e.g. "--no-default-features --features fixed"
+# (docs/c-api.md); empty: the default build, which has them all.
+CAPI_FEATURES ?=
 
 # Per core: the Rust target of libalsm.a, and the matching gcc flags.
 M4F_RUST    := thumbv7em-none-eabihf
@@ -48,7 +51,8 @@ $(BUILD)/trace.h: synthetic_trace.rs $(ROOT)/examples/firmware_trace.rs | $(BUIL
 # libalsm.a for each core (cargo decides whether it is up to date).
 $(LIB_M4F) $(LIB_M0): FORCE
 	$(CARGO) build --quiet --manifest-path $(ROOT)/capi/Cargo.toml --release \
-	  --target $(if $(findstring $(M0_RUST),$@),$(M0_RUST),$(M4F_RUST)) --target-dir $(CARGO_TARGET_DIR)
+	  --target $(if $(findstring $(M0_RUST),$@),$(M0_RUST),$(M4F_RUST)) --target-dir $(CARGO_TARGET_DIR) \
+	  $(CAPI_FEATURES)
 
 # Cortex-M4F, f32 step. SysTick runs at 25 MHz: 40 instructions per tick under -icount 0.
 $(BUILD)/mps2-an386-f32.elf: $(SOURCES) $(TRACE) $(LIB_M4F) mps2-an386.ld sections.ld | $(BUILD)

@@ -188,7 +188,7 @@ int main(void)
                              ALSM_ERR_OBJECT_RANGE, ALSM_ERR_CONFIG, ALSM_ERR_BUFFER_TOO_SMALL,
                              ALSM_ERR_TRUNCATED, ALSM_ERR_BAD_MAGIC, ALSM_ERR_FORMAT_VERSION,
                              ALSM_ERR_CRC, ALSM_ERR_INCOMPATIBLE, ALSM_ERR_CORRUPT,
-                             ALSM_ERR_ALIGN};
+                             ALSM_ERR_ALIGN, ALSM_ERR_NOT_BUILT};
     const char *unknown = alsm_strerror(-1000);
     for (size_t i = 0; i < sizeof codes / sizeof codes[0]; i++) {
         const char *text = alsm_strerror(codes[i]);

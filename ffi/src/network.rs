@@ -74,8 +74,8 @@ const _: () = assert!(core::mem::size_of::<alsm_stats_t>() == 56, "no padding");
 ///         range (the bounds are in alsm_config_t), an unknown
 ///         arithmetic or rule bit, or a seed other than the library's reservoir seed,
 ///         `alsm_reservoir_seed()`), or ALSM_ERR_NOT_BUILT (the arithmetic, or a rule option
-///         set, is one the library was built without: see ALSM_FEATURES); `net` unchanged
-///         on error.
+///         set, is one the library was built without: see ALSM_FEATURES; the rule bits are
+///         checked before the other values); `net` unchanged on error.
 ///
 /// # Safety
 /// `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;
@@ -88,6 +88,9 @@ pub unsafe extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) 
         // integers and floats, valid for any bit pattern. It is copied before the state is
         // written, so it may lie anywhere.
         let raw = unsafe { read_in(cfg) }?;
+        // Before the validation, which in a build without the rule options refuses their
+        // bits as unknown ones.
+        built_rule(raw.rule)?;
         let config = raw.to_config().map_err(code)?;
         // Both arithmetics run on the flash tables, which are those of one seed: refuse
         // another before the state is touched.
@@ -97,7 +100,6 @@ pub unsafe extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) 
         if !known_arithmetic(raw.arithmetic) {
             return Err(ALSM_ERR_CONFIG);
         }
-        built_rule(config.rule.0)?;
         // The config is validated, so init cannot fail; the state is built in place.
         match raw.arithmetic {
             #[cfg(feature = "f32")]
@@ -120,10 +122,10 @@ pub unsafe extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) 
     })
 }
 
-/// Refuses (ALSM_ERR_NOT_BUILT) rule bits, already known to be valid, in a build without the
-/// rule options (the feature `rules`).
+/// Refuses (ALSM_ERR_NOT_BUILT) known rule bits in a build without the rule options (the
+/// feature `rules`); unknown bits are left to the validation (ALSM_ERR_CONFIG).
 pub(crate) fn built_rule(rule: u32) -> Result<(), alsm_status_t> {
-    if rule != 0 && !cfg!(feature = "rules") {
+    if rule != 0 && rule & !alsm::rule::bits::ALL == 0 && !cfg!(feature = "rules") {
         Err(ALSM_ERR_NOT_BUILT)
     } else {
         Ok(())

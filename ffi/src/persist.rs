@@ -8,7 +8,7 @@ use crate::state::{
 };
 use crate::status::{alsm_status_t, persist_code, run};
 use crate::*;
-use alsm::persist;
+use alsm::persist::{self, PersistError};
 
 const _: () = assert!(
     ALSM_SAVE_MAX_SIZE == FlashFixedNetwork::SAVE_MAX_SIZE
@@ -91,10 +91,14 @@ pub unsafe extern "C" fn alsm_save(
 /// `net` is non-null and points to a writable `alsm_t` that no other call uses, apart from
 /// `blob`.
 unsafe fn restore<L: Held>(net: *mut alsm_t, blob: &[u8]) -> Result<(), alsm_status_t> {
-    L::verify(blob).map_err(persist_code)?;
-    // A valid blob holds its rule word at this offset (the layout in alsm::persist).
-    let rule = blob.get(RULE_OFFSET..).and_then(|b| b.first_chunk::<4>());
-    built_rule(rule.map_or(0, |b| u32::from_le_bytes(*b)))?;
+    if let Err(e) = L::verify(blob) {
+        // A build without the rule options finds a blob with one incompatible: say why.
+        if e == PersistError::Incompatible {
+            let rule = blob.get(RULE_OFFSET..).and_then(|b| b.first_chunk::<4>());
+            built_rule(rule.map_or(0, |b| u32::from_le_bytes(*b)))?;
+        }
+        return Err(persist_code(e));
+    }
     // The blob was verified, so the load cannot fail.
     // SAFETY: the contract of `restore` is `rebuild`'s.
     unsafe { rebuild(net, |n: &mut L| n.load(blob).map_err(persist_code)) }

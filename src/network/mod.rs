@@ -352,7 +352,9 @@ impl<C: Copy + Default> Shell<C> {
     }
 
     pub(crate) fn rule(&self) -> Rule {
-        Rule(self.config.rule)
+        // The mask is a constant: without the `rules` feature every option test is false at
+        // compile time and the options' code is left out (validate refuses their bits).
+        Rule(self.config.rule & crate::rule::bits::BUILT)
     }
 
     /// Sets the correct object, one of the `n` in use, or None.
