@@ -43,5 +43,15 @@ fn main() {
         .expect("OUT_DIR is inside the target dir");
     let dir = lib_dir.join("include");
     std::fs::create_dir_all(&dir).expect("create the header directory");
-    std::fs::write(dir.join("alsm.h"), header).expect("write the build's alsm.h");
+    let path = dir.join("alsm.h");
+    // Written only when it differs, so that an unchanged header does not make cargo run
+    // this script again on every build (see below).
+    if std::fs::read_to_string(&path).ok().as_deref() != Some(header.as_str()) {
+        std::fs::write(&path, &header).expect("write the build's alsm.h");
+    }
+    // Builds with other features share this path. cargo keeps each feature set's script
+    // run, so without this a switch back to features built before would keep the header of
+    // the last other build; with it, a header written since this run makes cargo run the
+    // script again.
+    println!("cargo:rerun-if-changed={}", path.display());
 }

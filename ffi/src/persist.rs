@@ -164,3 +164,28 @@ pub unsafe extern "C" fn alsm_load(net: *mut alsm_t, buf: *const u8, len: usize)
         )
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use alsm::rule::{bits, Rule};
+    use alsm::{Config, Learner};
+
+    /// `RULE_OFFSET` is where blobs of both arithmetics hold their rule options.
+    fn rule_word<L: Learner>() -> u32 {
+        let cfg = Config {
+            seed: crate::flash::SEED,
+            rule: Rule(bits::ALL),
+            ..Config::default()
+        };
+        let mut buf = [0u8; ALSM_SAVE_MAX_SIZE];
+        L::new(&cfg).unwrap().save(&mut buf).unwrap();
+        u32::from_le_bytes(*buf[RULE_OFFSET..].first_chunk::<4>().unwrap())
+    }
+
+    #[test]
+    fn the_rule_word_is_at_its_offset() {
+        assert_eq!(rule_word::<FlashNetwork>(), bits::ALL);
+        assert_eq!(rule_word::<FlashFixedNetwork>(), bits::ALL);
+    }
+}
