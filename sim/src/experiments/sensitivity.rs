@@ -9,7 +9,8 @@ use super::shard::{self, Shard, ShardInfo};
 use super::sweep::{analyse, grid, Analysis, SweepSpec};
 use super::Experiment;
 use crate::choices::{Levels, FACTORS};
-use crate::protocol::{run_any, RunResult, RunSpec};
+use crate::metrics::{Difference, EnvReading};
+use crate::protocol::{run_any, RunResult, RunSpec, Setting};
 use crate::setup::fnv1a64;
 use serde::{Deserialize, Serialize};
 
@@ -197,6 +198,80 @@ pub fn analyse_all(spec: &SensitivitySpec, results: &[RunResult]) -> Vec<Combina
         .collect()
 }
 
+/// A factor's effect on a setting's Env − !Env gain: the gain with the factor at its
+/// alternative level minus the gain at its default, averaged over the other factors' levels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Effect {
+    /// The factor's index in `FACTORS`.
+    pub factor: usize,
+    pub setting: Setting,
+    pub reading: EnvReading,
+    /// In points, with its 95% bootstrap interval and permutation p-value.
+    pub diff: Difference,
+}
+
+/// Every varied factor's effect on every setting's gain under both readings, from the rows
+/// of `jobs` in job order.
+///
+/// Every combination runs the same grid on the same seeds, so position i of one
+/// combination's grid and position i of another's differ only in the choices. Each
+/// position's success is averaged over the combinations at each of the factor's levels and
+/// the default's average taken from the alternative's; the effect is the Env − !Env
+/// difference of these per-position contrasts. Its interval and test are then those of a
+/// gain (`Difference::of`), over the positions, i.e. over seeds: they describe the seed
+/// noise of the effect, with the other factors averaged out rather than held fixed.
+pub fn effects(spec: &SensitivitySpec, results: &[RunResult]) -> Vec<Effect> {
+    let per = grid(&spec.sweep).len().max(1);
+    let combos: Vec<(Levels, &[RunResult])> = spec
+        .combinations()
+        .into_iter()
+        .zip(results.chunks(per))
+        .collect();
+    let Some((_, first)) = combos.first() else {
+        return Vec::new();
+    };
+    let contrast = |factor: usize, i: usize| {
+        let mean_at = |alt: bool| {
+            let (sum, n) = combos
+                .iter()
+                .filter(|(levels, _)| levels.alternative(factor) == alt)
+                .fold((0.0, 0usize), |(s, n), (_, runs)| {
+                    (s + 100.0 * runs[i].success, n + 1)
+                });
+            sum / n as f64
+        };
+        mean_at(true) - mean_at(false)
+    };
+    let mut out = Vec::new();
+    for &factor in &spec.factors {
+        for setting in Setting::ALL {
+            if !first.iter().any(|r| r.setting == setting) {
+                continue;
+            }
+            for reading in EnvReading::ALL {
+                let (mut env, mut not_env) = (Vec::new(), Vec::new());
+                for (i, r) in first.iter().enumerate() {
+                    if r.setting != setting {
+                        continue;
+                    }
+                    match reading.group(r.lr, r.cl) {
+                        Some(true) => env.push(contrast(factor, i)),
+                        Some(false) => not_env.push(contrast(factor, i)),
+                        None => {}
+                    }
+                }
+                out.push(Effect {
+                    factor,
+                    setting,
+                    reading,
+                    diff: Difference::of(&env, &not_env),
+                });
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -250,5 +325,52 @@ mod tests {
         let last = &jobs[3 * grid.len()];
         assert_eq!(last.run.seed, grid[0].seed);
         assert_ne!(last.run, grid[0]);
+    }
+
+    #[test]
+    fn an_effect_is_the_change_of_the_gain_with_its_factor() {
+        let s = spec(vec![1, 3]);
+        let jobs = s.jobs();
+        // One real run's record, copied to every job's coordinates (the analysis reads
+        // only these and the success), with success made up so that FACTORS[1] at its alternative adds 20 points to the Env
+        // runs under "either" only (so +20 to that gain), and FACTORS[3] adds 10 points
+        // to every run (so nothing to any gain).
+        let template = s.run(&jobs[0]).unwrap();
+        let mut results = vec![template; jobs.len()];
+        for (job, r) in jobs.iter().zip(&mut results) {
+            (r.setting, r.lr, r.cl, r.rep, r.seed) = (
+                job.run.setting,
+                job.run.lr,
+                job.run.cl,
+                job.run.rep,
+                job.run.seed,
+            );
+            let env = EnvReading::Either.group(r.lr, r.cl) == Some(true);
+            let mut success = 0.3 + 0.01 * (r.seed % 7) as f64;
+            if job.levels.alternative(1) && env {
+                success += 0.2;
+            }
+            if job.levels.alternative(3) {
+                success += 0.1;
+            }
+            r.success = success;
+        }
+        let fx = effects(&s, &results);
+        assert_eq!(fx.len(), 2 * 2, "two factors, one setting, two readings");
+        let of = |factor, reading| {
+            fx.iter()
+                .find(|e| e.factor == factor && e.reading == reading)
+                .unwrap()
+                .diff
+        };
+        let big = of(1, EnvReading::Either);
+        assert!((big.mean - 20.0).abs() < 1e-9, "{big:?}");
+        assert!(big.low <= 20.0 + 1e-9 && big.high >= 20.0 - 1e-9 && big.significant());
+        // Under "both", Env is R5/R6 with L5/L6: those cells are Env under "either" too.
+        assert!((of(1, EnvReading::Both).mean - 20.0).abs() < 1e-9);
+        for reading in EnvReading::ALL {
+            let none = of(3, reading);
+            assert!(none.mean.abs() < 1e-9 && !none.significant(), "{none:?}");
+        }
     }
 }

@@ -6,7 +6,7 @@ use super::plot::Success;
 use crate::choices::{Levels, FACTORS};
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::Row;
-use crate::experiments::sensitivity::{Combination, Job, LabelledRun, SensitivitySpec};
+use crate::experiments::sensitivity::{Combination, Effect, Job, LabelledRun, SensitivitySpec};
 use crate::experiments::sweep::{Analysis, SweepSpec};
 use crate::metrics::{Difference, EnvReading};
 use crate::protocol::{RunResult, Setting};
@@ -485,4 +485,34 @@ pub fn sensitivity(spec: &SensitivitySpec, combos: &[Combination]) -> Result<Vec
         })
     });
     with_sweep(&spec.sweep, "sensitivity.csv", &header, rows)
+}
+
+/// sensitivity_effects.csv: one row per varied factor, setting and reading: the factor's
+/// effect on the Env − !Env gain (`sensitivity::effects`) with its interval and
+/// permutation p-value, then what produced the sweep.
+pub fn sensitivity_effects(spec: &SensitivitySpec, effects: &[Effect]) -> Result<Vec<u8>, String> {
+    let header = [
+        "factor",
+        "alternative",
+        "setting",
+        "reading",
+        "effect_pts",
+        "ci95_low",
+        "ci95_high",
+        "permutation_p",
+    ];
+    let rows = effects.iter().map(|e| {
+        let f = &FACTORS[e.factor];
+        [
+            f.name.to_string(),
+            f.levels[1].to_string(),
+            e.setting.name().to_string(),
+            e.reading.name().to_string(),
+            num(e.diff.mean),
+            num(e.diff.low),
+            num(e.diff.high),
+            num(e.diff.p),
+        ]
+    });
+    with_sweep(&spec.sweep, "sensitivity_effects.csv", &header, rows)
 }

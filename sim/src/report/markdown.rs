@@ -4,7 +4,7 @@
 use crate::choices::FACTORS;
 use crate::experiments::compare::{estimate, CompareSpec, Row, CONTENDERS, IMPROVED};
 use crate::experiments::fixed::Pair;
-use crate::experiments::sensitivity::{Combination, SensitivitySpec};
+use crate::experiments::sensitivity::{Combination, Effect, SensitivitySpec};
 use crate::experiments::sweep::{lowest, Analysis, EnvRow, SettingSummary, SweepSpec};
 use crate::metrics::{Difference, EnvReading, Estimate};
 use crate::protocol::Setting;
@@ -259,6 +259,10 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
         m,
         "Files: runs.csv (one row per run, with every diagnostic, its Wilson interval and what produced it), summary.csv (per setting and per cell, 95% intervals), env.csv (both readings of Env, the gains' intervals and permutation p-values)."
     );
+    let _ = writeln!(
+        m,
+        "\n## The paper's open choices\n\nThe gains above rest on readings of choices the paper leaves open (docs/paper-notes.md). `alsm-sim sensitivity` runs this sweep under every combination of two levels of six of them, measures each one's effect on the gains with its interval, and ranks the combinations by how near their gains come to the paper's; with `--out` set to this directory's `sensitivity/`, its findings are in [sensitivity/SENSITIVITY.md](sensitivity/SENSITIVITY.md)."
+    );
     m
 }
 
@@ -392,7 +396,11 @@ fn marked_gain(d: &Difference) -> String {
 
 /// SENSITIVITY.md: what was varied, the gain of every combination and setting under both
 /// readings beside the paper's, and each factor's mean effect on the gain.
-pub fn sensitivity_md(spec: &SensitivitySpec, combos: &[Combination]) -> String {
+pub fn sensitivity_md(
+    spec: &SensitivitySpec,
+    combos: &[Combination],
+    effects: &[Effect],
+) -> String {
     let mut m = String::new();
     let _ = writeln!(
         m,
@@ -471,39 +479,134 @@ pub fn sensitivity_md(spec: &SensitivitySpec, combos: &[Combination]) -> String 
         let _ = writeln!(m);
     }
     if !spec.factors.is_empty() {
-        let _ = writeln!(
-            m,
-            "## Mean effect of each factor on the gain (\"either\")\n"
-        );
-        let _ = writeln!(
-            m,
-            "The mean gain over the combinations with the factor at its alternative level minus the mean over those at its default (points; the other factors balanced), a summary of the table above and not a test.\n"
-        );
-        let mut head = vec!["factor".to_string()];
-        head.extend(settings.iter().map(|s| s.name().to_string()));
-        let _ = writeln!(m, "| {} |", head.join(" | "));
-        let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
-        for &i in &spec.factors {
-            let mut row = vec![format!("{} = {}", FACTORS[i].name, FACTORS[i].levels[1])];
-            for &s in &settings {
-                let mean_at = |alt: bool| {
-                    let g: Vec<f64> = combos
-                        .iter()
-                        .filter(|c| c.levels.alternative(i) == alt)
-                        .filter_map(|c| c.analysis.env_of(s, EnvReading::Either))
-                        .map(|e| e.gain())
-                        .collect();
-                    g.iter().sum::<f64>() / g.len() as f64
-                };
-                let d = mean_at(true) - mean_at(false);
-                row.push(if d.is_finite() {
-                    format!("{d:+.1}")
-                } else {
-                    "-".into()
-                });
-            }
+        effects_section(&mut m, &settings, effects);
+    }
+    nearest_section(&mut m, spec, combos, &settings);
+    m
+}
+
+/// SENSITIVITY.md's table of each factor's effect on the gain, with its interval, and the
+/// sentence on which effects the test finds.
+fn effects_section(m: &mut String, settings: &[Setting], effects: &[Effect]) {
+    let _ = writeln!(m, "## Effect of each factor on the gain\n");
+    let _ = writeln!(
+        m,
+        "The gain with the factor at its alternative level minus the gain at its default, averaged over the other factors' levels, in points: the combinations share their seeds, so the interval and the permutation test are over the grid's positions (seeds), as for a gain; * marks p < 0.05. sensitivity_effects.csv has the p-values.\n"
+    );
+    let mut head = vec!["factor".to_string(), "reading".to_string()];
+    head.extend(settings.iter().map(|s| s.name().to_string()));
+    let _ = writeln!(m, "| {} |", head.join(" | "));
+    let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
+    let mut factors: Vec<usize> = effects.iter().map(|e| e.factor).collect();
+    factors.dedup();
+    for &f in &factors {
+        for reading in EnvReading::ALL {
+            let mut row = vec![
+                format!("{} = {}", FACTORS[f].name, FACTORS[f].levels[1]),
+                reading.name().to_string(),
+            ];
+            row.extend(settings.iter().map(|&s| {
+                effects
+                    .iter()
+                    .find(|e| e.factor == f && e.setting == s && e.reading == reading)
+                    .map_or("-".into(), |e| marked_gain(&e.diff))
+            }));
             let _ = writeln!(m, "| {} |", row.join(" | "));
         }
     }
-    m
+    let found: Vec<String> = effects
+        .iter()
+        .filter(|e| e.diff.significant())
+        .map(|e| {
+            format!(
+                "{} = {} in {} (\"{}\", {:+.1} points, p = {:.3})",
+                FACTORS[e.factor].name,
+                FACTORS[e.factor].levels[1],
+                e.setting.name(),
+                e.reading.name(),
+                e.diff.mean,
+                e.diff.p
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        m,
+        "\n{}\n",
+        if found.is_empty() {
+            "The test finds no factor's effect on any gain.".to_string()
+        } else {
+            format!(
+                "The test finds {} of the {} effects (at 5 % about {:.1} would be found by chance alone): {}.",
+                found.len(),
+                effects.len(),
+                0.05 * effects.len() as f64,
+                found.join("; ")
+            )
+        }
+    );
+}
+
+/// SENSITIVITY.md's ranking of the combinations by how near their gains come to the
+/// paper's: first by the number of settings whose gain interval holds the paper's gain,
+/// then by the root-mean-square distance of the gains from the paper's.
+fn nearest_section(
+    m: &mut String,
+    spec: &SensitivitySpec,
+    combos: &[Combination],
+    settings: &[Setting],
+) {
+    const SHOWN: usize = 3;
+    let _ = writeln!(m, "## The combinations nearest the paper's gains\n");
+    let _ = writeln!(
+        m,
+        "Ranked by the number of settings whose gain interval holds the paper's gain, then by the root-mean-square distance of the gains from the paper's (points). Combination 0 is the default.\n"
+    );
+    let _ = writeln!(
+        m,
+        "| reading | rank | # | levels | settings held | RMS distance |"
+    );
+    let _ = writeln!(m, "|---|---|---|---|---|---|");
+    for reading in EnvReading::ALL {
+        let mut scored: Vec<(usize, usize, f64)> = combos
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let (mut held, mut sq, mut n) = (0, 0.0, 0);
+                for &s in settings {
+                    if let Some(e) = c.analysis.env_of(s, reading) {
+                        let paper = s.paper_env_gain();
+                        held += usize::from(e.diff.low <= paper && paper <= e.diff.high);
+                        sq += (e.gain() - paper).powi(2);
+                        n += 1;
+                    }
+                }
+                (k, held, (sq / n.max(1) as f64).sqrt())
+            })
+            .collect();
+        scored.sort_by(|a, b| b.1.cmp(&a.1).then(a.2.total_cmp(&b.2)));
+        let default_rank = scored.iter().position(|&(k, _, _)| k == 0);
+        for (rank, &(k, held, rms)) in scored.iter().enumerate() {
+            if rank >= SHOWN && Some(rank) != default_rank {
+                continue;
+            }
+            let levels: Vec<String> = spec
+                .factors
+                .iter()
+                .filter(|&&i| combos[k].levels.alternative(i))
+                .map(|&i| format!("{}={}", FACTORS[i].name, FACTORS[i].levels[1]))
+                .collect();
+            let levels = if levels.is_empty() {
+                "default".to_string()
+            } else {
+                levels.join(", ")
+            };
+            let _ = writeln!(
+                m,
+                "| {} | {} | {k} | {levels} | {held} of {} | {rms:.1} |",
+                reading.name(),
+                rank + 1,
+                settings.len()
+            );
+        }
+    }
 }

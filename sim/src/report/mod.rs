@@ -11,7 +11,7 @@ pub mod typeset;
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::{CompareSpec, Row};
 use crate::experiments::sensitivity::{
-    analyse_all, Combination, Job, LabelledRun, SensitivityShard, SensitivitySpec,
+    analyse_all, effects, Combination, Job, LabelledRun, SensitivityShard, SensitivitySpec,
 };
 use crate::experiments::shard::ShardInfo;
 use crate::experiments::sweep::{analyse, Analysis, SweepSpec};
@@ -160,11 +160,16 @@ pub fn write_sensitivity(
     results: &[RunResult],
 ) -> Result<Vec<Combination>, String> {
     let combos = analyse_all(spec, results);
+    let effects = effects(spec, results);
     out.write("sensitivity.csv", &csv::sensitivity(spec, &combos)?)?;
+    out.write(
+        "sensitivity_effects.csv",
+        &csv::sensitivity_effects(spec, &effects)?,
+    )?;
     out.write(SENSITIVITY_RUNS, &csv::sensitivity_runs(jobs, results)?)?;
     out.write(
         "SENSITIVITY.md",
-        markdown::sensitivity_md(spec, &combos).as_bytes(),
+        markdown::sensitivity_md(spec, &combos, &effects).as_bytes(),
     )?;
     plot_both(
         out,
