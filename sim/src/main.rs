@@ -523,17 +523,23 @@ fn check_tested<'a>(results: impl IntoIterator<Item = &'a RunResult>) {
     warn_untested(untested, runs);
 }
 
-/// What a command prints after running its `part` (the jobs `range` of `total`), started
-/// at `start` on `runner`, into `dir`.
-fn shard_text(
+/// Commits the files of a shard in `out` (made from `results`, its `part` of `total`
+/// jobs, started at `start` on `runner`); returns the text to print, which says `what` was
+/// run, and the JSON, with the shard's record `info`.
+fn committed_shard(
+    out: OutDir,
     what: &str,
+    info: &impl Serialize,
+    results: &[RunResult],
     part: Shard,
-    range: &std::ops::Range<usize>,
     total: usize,
     (start, runner): (Instant, &Runner),
-    dir: &std::path::Path,
-) -> String {
-    format!(
+) -> Result<(String, serde_json::Value), Failure> {
+    let dir = out.dir().to_path_buf();
+    let files = out.commit()?;
+    check_tested(results);
+    let range = part.range(total);
+    let text = format!(
         "{what} {}/{}: runs {}..{} of {total} in {:.1} s on {} thread(s), written to {}\n",
         part.index,
         part.count,
@@ -542,7 +548,9 @@ fn shard_text(
         start.elapsed().as_secs_f64(),
         runner.threads(),
         dir.display()
-    )
+    );
+    let value = serde_json::json!({ "shard": info, "runs": results, "files": &files });
+    Ok((text, value))
 }
 
 /// What `merge` prints of how the runs were made.
@@ -565,13 +573,11 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     if let Some(part) = a.shard {
         let info = ShardInfo::new(&spec, part);
         let jobs = grid(&spec);
-        let range = part.range(jobs.len());
-        let results = runner.map(&jobs[range.clone()], |j| spec.run(j))?;
+        let results = runner.map(&jobs[part.range(jobs.len())], |j| spec.run(j))?;
         report::write_shard(&mut out, &info, &results)?;
-        let files = out.commit()?;
-        check_tested(&results);
-        let text = shard_text("shard", part, &range, jobs.len(), (start, &runner), &a.out);
-        let value = serde_json::json!({ "shard": &info, "runs": &results, "files": &files });
+        let clock = (start, &runner);
+        let (text, value) =
+            committed_shard(out, "shard", &info, &results, part, jobs.len(), clock)?;
         return a.print.show(&text, value);
     }
     let results = execute(&spec, &runner)?;
@@ -581,20 +587,20 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
         start.elapsed().as_secs_f64(),
         runner.threads()
     );
-    let (text, value) = finish_sweep(out, &a.out, &spec, &results, &how)?;
+    let (text, value) = finish_sweep(out, &spec, &results, &how)?;
     a.print
         .show(&(a.experiment.line() + &text), a.experiment.record(value))
 }
 
-/// Commits the files of a whole run in `out` (made from `results`) into `dir`; returns
-/// their names and the text to print: `table`, then `how` the runs were made, and where.
+/// Commits the files of a whole run in `out` (made from `results`); returns their names
+/// and the text to print: `table`, then `how` the runs were made, and where.
 fn committed(
     out: OutDir,
-    dir: &std::path::Path,
     results: &[RunResult],
     table: String,
     how: &str,
 ) -> Result<(String, Vec<PathBuf>), Failure> {
+    let dir = out.dir().to_path_buf();
     let files = out.commit()?;
     check_tested(results);
     let text = format!("{table}{how}; {} files in {}\n", files.len(), dir.display());
@@ -605,13 +611,12 @@ fn committed(
 /// the text to print (the per-setting table, then `how` the runs were made) and the JSON.
 fn finish_sweep(
     mut out: OutDir,
-    dir: &std::path::Path,
     spec: &SweepSpec,
     results: &[RunResult],
     how: &str,
 ) -> Result<(String, serde_json::Value), Failure> {
     let analysis = report::write_sweep(&mut out, spec, results)?;
-    let (text, files) = committed(out, dir, results, terminal::sweep_table(&analysis), how)?;
+    let (text, files) = committed(out, results, terminal::sweep_table(&analysis), how)?;
     let value = serde_json::json!({ "analysis": &analysis, "runs": results, "files": &files });
     Ok((text, value))
 }
@@ -633,7 +638,7 @@ fn merge(a: &MergeArgs) -> Result<(), Failure> {
     }
     let (spec, results) = shard::merge(read_parts(&a.shards, report::read_shard)?)?;
     let how = merged(results.len(), a.shards.len());
-    let (text, value) = finish_sweep(out, &a.out, &spec, &results, &how)?;
+    let (text, value) = finish_sweep(out, &spec, &results, &how)?;
     a.print.show(&text, value)
 }
 
@@ -651,7 +656,7 @@ fn merge_sensitivity(a: &MergeArgs, out: OutDir) -> Result<(), Failure> {
     let parts = read_parts(&a.shards, report::read_sensitivity_shard)?;
     let (spec, results) = sensitivity::merge(parts)?;
     let how = merged(results.len(), a.shards.len());
-    let (text, value) = finish_sensitivity(out, &a.out, &spec, &results, &how)?;
+    let (text, value) = finish_sensitivity(out, &spec, &results, &how)?;
     a.print.show(&text, value)
 }
 
@@ -673,21 +678,12 @@ fn sensitivity(a: &SensitivityArgs) -> Result<(), Failure> {
     let jobs = spec.jobs();
     if let Some(part) = a.shard {
         let info = spec.shard_info(part);
-        let range = part.range(jobs.len());
-        let mine = &jobs[range.clone()];
+        let mine = &jobs[part.range(jobs.len())];
         let results = runner.map(mine, |j| spec.run(j))?;
         report::write_sensitivity_shard(&mut out, &info, mine, &results)?;
-        let files = out.commit()?;
-        check_tested(&results);
-        let text = shard_text(
-            "sensitivity shard",
-            part,
-            &range,
-            jobs.len(),
-            (start, &runner),
-            &a.out,
-        );
-        let value = serde_json::json!({ "shard": &info, "runs": &results, "files": &files });
+        let what = "sensitivity shard";
+        let clock = (start, &runner);
+        let (text, value) = committed_shard(out, what, &info, &results, part, jobs.len(), clock)?;
         return a.batch.print.show(&text, value);
     }
     let results = runner.map(&jobs, |j| spec.run(j))?;
@@ -698,7 +694,7 @@ fn sensitivity(a: &SensitivityArgs) -> Result<(), Failure> {
         start.elapsed().as_secs_f64(),
         runner.threads()
     );
-    let (text, value) = finish_sensitivity(out, &a.out, &spec, &results, &how)?;
+    let (text, value) = finish_sensitivity(out, &spec, &results, &how)?;
     a.batch.print.show(&text, value)
 }
 
@@ -706,7 +702,6 @@ fn sensitivity(a: &SensitivityArgs) -> Result<(), Failure> {
 /// them; returns the text to print and the JSON.
 fn finish_sensitivity(
     mut out: OutDir,
-    dir: &std::path::Path,
     spec: &SensitivitySpec,
     results: &[RunResult],
     how: &str,
@@ -714,7 +709,7 @@ fn finish_sensitivity(
     let jobs = spec.jobs();
     let combos = report::write_sensitivity(&mut out, spec, &jobs, results)?;
     let table = terminal::sensitivity_table(&combos);
-    let (text, files) = committed(out, dir, results, table, how)?;
+    let (text, files) = committed(out, results, table, how)?;
     let value = serde_json::json!({ "files": &files, "combinations": combos.len() });
     Ok((text, value))
 }
