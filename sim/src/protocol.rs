@@ -396,6 +396,8 @@ impl Picker {
 struct Sim<'o, const N: usize, O: Observer<SimNetwork<N>>> {
     net: SimNetwork<N>,
     motion: Motion,
+    /// `Choices::jump_home`: the hand jumps home after a reach instead of moving back.
+    jump_home: bool,
     sto: Sto,
     buf: [f32; MAX_OBJECTS],
     visible: [Option<Point>; MAX_OBJECTS],
@@ -460,8 +462,9 @@ impl<const N: usize, O: Observer<SimNetwork<N>>> Sim<'_, N, O> {
     /// The next reach, from the hand's pose `q` at rest to `goal`, after `pause` steps at
     /// rest, both only if they fit in the phase: `(phase, elapsed, length)` says which
     /// phase it is, how many of its steps have been taken and how many it has. The pause is
-    /// stepped here; the reach is returned for the caller to step, or None (no path, or no
-    /// time left) and nothing is stepped.
+    /// stepped here; the reach is returned for the caller to step. Else (no path, or no
+    /// time left) the phase is over: None, once the hand has stayed at `q` for the rest of
+    /// it.
     fn pause_then_reach(
         &mut self,
         arm: &Arm,
@@ -471,35 +474,36 @@ impl<const N: usize, O: Observer<SimNetwork<N>>> Sim<'_, N, O> {
         pause: u32,
         (phase, elapsed, length): (Phase, u32, u32),
     ) -> Result<Option<Movement>, alsm::Error> {
-        let Some(reach) = Movement::to_point(arm, rng, q, goal, &self.motion) else {
+        let reach = Movement::to_point(arm, rng, q, goal, &self.motion)
+            .filter(|reach| elapsed + pause + reach.steps <= length);
+        let Some(reach) = reach else {
+            for _ in elapsed..length {
+                self.advance(arm, q, phase, Stage::Rest)?;
+            }
             return Ok(None);
         };
-        if elapsed + pause + reach.steps > length {
-            return Ok(None);
-        }
         for _ in 0..pause {
             self.advance(arm, q, phase, Stage::Rest)?;
         }
         Ok(Some(reach))
     }
 
-    /// The hand's return from `from` to a fresh rest pose after a reach, cut short after
-    /// `budget` steps (what is left of the phase), or with `jump` the hand put at rest at
-    /// once. Returns the pose reached and the steps taken.
+    /// The hand's return from where `reach` ended to a fresh rest pose, cut short after
+    /// `budget` steps (what is left of the phase), or with `jump_home` the hand put at rest
+    /// at once. Returns the pose reached and the steps taken.
     fn return_to_rest(
         &mut self,
         arm: &Arm,
         rng: &mut SimRng,
-        from: Joints,
+        reach: &Movement,
         phase: Phase,
         budget: u32,
-        jump: bool,
     ) -> Result<(Joints, u32), alsm::Error> {
         let m = self.motion;
         let rest = noisy_rest(arm, rng, m.rest_noise_px);
-        let back = Movement::between(rng, from, rest, m.return_ms, &m);
+        let back = Movement::between(rng, reach.at(reach.steps), rest, m.return_ms, &m);
         let steps = back.steps.min(budget);
-        if jump {
+        if self.jump_home {
             // The same draws and the same time as the movement, so that every later reach
             // is the default run's; the hand waits at rest, and STO takes no derivative
             // across the jump.
@@ -563,6 +567,7 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
     let mut sim = Sim {
         net: SimNetwork::<N>::new(&spec.config())?,
         motion: world.motion,
+        jump_home: choices.jump_home,
         sto: Sto::new(),
         buf: [0.0; MAX_OBJECTS],
         visible: [None; MAX_OBJECTS],
@@ -606,6 +611,7 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
         let goal = learn_objs[obj].pos;
         let phase = (Phase::Learn, elapsed, spec.learn_steps);
         let Some(reach) = sim.pause_then_reach(&robot, &mut rng, q, goal, pause, phase)? else {
+            // No reach fits: the phase has ended at rest.
             break;
         };
         elapsed += pause;
@@ -634,20 +640,9 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
         }
         learn_reaches += 1;
         let budget = spec.learn_steps - elapsed;
-        let (rest, steps) = sim.return_to_rest(
-            &robot,
-            &mut rng,
-            reach.at(reach.steps),
-            Phase::Learn,
-            budget,
-            choices.jump_home,
-        )?;
+        let (rest, steps) = sim.return_to_rest(&robot, &mut rng, &reach, Phase::Learn, budget)?;
         elapsed += steps;
         q = rest;
-    }
-    while elapsed < spec.learn_steps {
-        sim.advance(&robot, q, Phase::Learn, Stage::Rest)?;
-        elapsed += 1;
     }
     let final_lr = sim.net.learning_rate();
     let final_cl = sim.net.leak();
@@ -675,6 +670,7 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
         let goal = test_objs[obj].pos;
         let phase = (Phase::Test, elapsed, spec.test_steps);
         let Some(reach) = sim.pause_then_reach(&exp, &mut rng, q, goal, PAUSE_MS, phase)? else {
+            // No reach fits: the phase has ended at rest.
             break;
         };
         elapsed += PAUSE_MS;
@@ -707,20 +703,9 @@ fn run_sized<const N: usize, O: Observer<SimNetwork<N>>>(
         sim.obs.test_reach(&r, &sim.net);
         reaches.push(r);
         let budget = spec.test_steps - elapsed;
-        let (rest, steps) = sim.return_to_rest(
-            &exp,
-            &mut rng,
-            reach.at(reach.steps),
-            Phase::Test,
-            budget,
-            choices.jump_home,
-        )?;
+        let (rest, steps) = sim.return_to_rest(&exp, &mut rng, &reach, Phase::Test, budget)?;
         elapsed += steps;
         q = rest;
-    }
-    while elapsed < spec.test_steps {
-        sim.advance(&exp, q, Phase::Test, Stage::Rest)?;
-        elapsed += 1;
     }
 
     // ---- Metrics.
