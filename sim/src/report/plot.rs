@@ -10,6 +10,7 @@ use crate::output::OutDir;
 use crate::protocol::Setting;
 use crate::table1;
 use alsm::{ClSetting, LrSetting};
+use plotters::chart::MeshStyle;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -232,6 +233,29 @@ type Bars<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoord
 const HEADER: u32 = 62;
 const FOOTER: u32 = 78;
 
+/// A number's label on an axis: to the nearest whole number.
+fn whole(v: &f64) -> String {
+    format!("{v:.0}")
+}
+
+/// Draws `mesh` with the style the charts share: no light lines, `y_labels` whole-number
+/// labels on the y axis, described by `y_desc`, and label text of `size` with the axis
+/// descriptions a size larger.
+fn draw_mesh<DB: DrawingBackend>(
+    mesh: &mut MeshStyle<'_, '_, RangedCoordf64, RangedCoordf64, DB>,
+    y_labels: usize,
+    y_desc: &str,
+    size: u32,
+) -> DrawResult<DB> {
+    mesh.light_line_style(TRANSPARENT)
+        .y_labels(y_labels)
+        .y_label_formatter(&whole)
+        .y_desc(y_desc)
+        .label_style((SANS, size))
+        .axis_desc_style((SANS, size + 1))
+        .draw()
+}
+
 /// A bar chart's frame: the title and `legend` above, `notes` (one line each) below,
 /// and between them success % from 0 to 100 over `groups` groups side by side, each
 /// group named under the axis.
@@ -252,17 +276,9 @@ fn bar_chart<'a, DB: DrawingBackend>(
         .margin_bottom(FOOTER)
         .y_label_area_size(52)
         .build_cartesian_2d(0.0..groups.len().max(1) as f64, 0.0..100.0)?;
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .disable_x_axis()
-        .light_line_style(TRANSPARENT)
-        .y_labels(6)
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .y_desc("success %")
-        .label_style((SANS, 14))
-        .axis_desc_style((SANS, 15))
-        .draw()?;
+    let mut mesh = chart.configure_mesh();
+    mesh.disable_x_mesh().disable_x_axis();
+    draw_mesh(&mut mesh, 6, "success %", 14)?;
     // The x axis itself, without ticks.
     let (left, bottom) = chart.backend_coord(&(0.0, 0.0));
     let (right, _) = chart.backend_coord(&(groups.len() as f64, 0.0));
@@ -598,18 +614,11 @@ impl Picture for SensitivityChart<'_> {
                 .y_label_area_size(52)
                 .caption(format!("setting {}", s.name()), (SANS, 15))
                 .build_cartesian_2d(-0.5..n - 0.5, -100.0..100.0)?;
-            chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .light_line_style(TRANSPARENT)
+            let mut mesh = chart.configure_mesh();
+            mesh.disable_x_mesh()
                 .x_labels(self.0.len().min(33))
-                .x_label_formatter(&|v| format!("{v:.0}"))
-                .y_labels(5)
-                .y_label_formatter(&|v| format!("{v:.0}"))
-                .y_desc("gain, points")
-                .label_style((SANS, 12))
-                .axis_desc_style((SANS, 13))
-                .draw()?;
+                .x_label_formatter(&whole);
+            draw_mesh(&mut mesh, 5, "gain, points", 12)?;
             chart.draw_series(std::iter::once(PathElement::new(
                 vec![(-0.5, 0.0), (n - 0.5, 0.0)],
                 BLACK.stroke_width(1),
