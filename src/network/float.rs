@@ -346,6 +346,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::network::tests::bell;
     use crate::rule::Rule;
     use crate::schedule::{ClSetting, LrSetting};
 
@@ -360,12 +361,6 @@ mod tests {
             ..Config::default()
         })
         .unwrap()
-    }
-
-    /// Closing speed of a 1 s reach at step s: a bell peaking at 300 px/s.
-    fn bell(s: usize) -> f32 {
-        let x = s as f32 / 1000.0;
-        300.0 * 16.0 * x * x * (1.0 - x) * (1.0 - x)
     }
 
     #[test]

@@ -491,6 +491,13 @@ mod tests {
     use super::*;
     use crate::learner::Learner;
 
+    /// Closing speed of a 1 s reach at step s: a bell peaking at 300 px/s (the input of
+    /// both networks' tests).
+    pub(super) fn bell(s: usize) -> f32 {
+        let x = s as f32 / 1000.0;
+        300.0 * 16.0 * x * x * (1.0 - x) * (1.0 - x)
+    }
+
     // Both networks are constants before init, as firmware places them in a `static`.
     static F32: Network<24, 2, 4, 4> = Network::zeroed();
     static FIXED: FixedNetwork<24, 2, 4, 4> = FixedNetwork::zeroed();
