@@ -89,6 +89,7 @@ fn the_reduced_factorial() {
             "sensitivity.csv",
             "sensitivity.png",
             "sensitivity.svg",
+            "sensitivity_effects.csv",
             "sensitivity_runs.csv"
         ]
     );
@@ -165,12 +166,40 @@ fn the_reduced_factorial() {
     );
     let md = fs::read_to_string(full.join("SENSITIVITY.md")).unwrap();
     assert!(md.contains("| 3 | per-reach | jump |"), "{md}");
+    // Each factor's effect on B's gain under both readings: a difference of two gains, so
+    // inside [-200, 200].
+    let fx = full.join("sensitivity_effects.csv");
+    let (fh, effects) = read(&fx);
+    assert_eq!(effects.len(), 2 * 2);
+    let factors: Vec<&str> = effects
+        .iter()
+        .map(|r| r[col(&fh, "factor")].as_str())
+        .collect();
+    assert_eq!(factors, ["placement", "placement", "return", "return"]);
+    within(
+        &fx,
+        &["effect_pts", "ci95_low", "ci95_high"],
+        (-200.0, 200.0),
+    );
+    within(&fx, &["permutation_p"], (0.0, 1.0));
 
-    // Combination 0 (every factor at its default) is the ordinary sweep, run for run.
+    // Combination 0 (every factor at its default) is the ordinary sweep, run for run; and
+    // the sweep's REPORT.md gives the effects of a sensitivity run around it, found in its
+    // directory's sensitivity/.
     let sweep = root.join("sweep");
+    fs::create_dir_all(sweep.join("sensitivity")).unwrap();
+    fs::copy(&fx, sweep.join("sensitivity/sensitivity_effects.csv")).unwrap();
     let mut args = vec!["reproduce", "--seed", "4", "--out", sweep.to_str().unwrap()];
     args.extend(SHORT);
     ok(&args);
+    let report = fs::read_to_string(sweep.join("REPORT.md")).unwrap();
+    for row in [
+        "| gap | either |",
+        "| return (jump) | either |",
+        "| placement (per-reach) | both |",
+    ] {
+        assert!(report.contains(row), "{row}: {report}");
+    }
     let (sh, plain) = read(&sweep.join("runs.csv"));
     let k = col(&rh, "seed") - col(&sh, "seed");
     assert_eq!(&rh[k..], &sh[..]);

@@ -516,3 +516,43 @@ pub fn sensitivity_effects(spec: &SensitivitySpec, effects: &[Effect]) -> Result
     });
     with_sweep(&spec.sweep, "sensitivity_effects.csv", &header, rows)
 }
+
+/// A row of sensitivity_effects.csv as REPORT.md reads it back: the effect and the sweep it
+/// was measured on.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+pub struct EffectRecord {
+    pub factor: String,
+    pub alternative: String,
+    pub setting: String,
+    pub reading: String,
+    pub effect_pts: Option<f64>,
+    pub ci95_low: Option<f64>,
+    pub ci95_high: Option<f64>,
+    pub permutation_p: Option<f64>,
+    pub rule: u32,
+    pub learn_steps: u32,
+    pub test_steps: u32,
+    pub reps: usize,
+    pub sweep_seed: String,
+    pub commit: String,
+}
+
+impl EffectRecord {
+    /// Whether the effect was measured around the sweep `spec` (the same rule, durations,
+    /// repetitions and seed, hence the same default combination).
+    pub fn is_of(&self, spec: &SweepSpec) -> bool {
+        self.rule == spec.rule.0
+            && self.learn_steps == spec.steps.learn
+            && self.test_steps == spec.steps.test
+            && self.reps == spec.reps
+            && self.sweep_seed == spec.seed.to_string()
+    }
+}
+
+/// Reads sensitivity_effects.csv back.
+pub fn read_sensitivity_effects(bytes: &[u8]) -> Result<Vec<EffectRecord>, String> {
+    csv::Reader::from_reader(bytes)
+        .deserialize()
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("sensitivity_effects.csv: {e}"))
+}

@@ -1,6 +1,7 @@
 //! The markdown the simulator writes: REPORT.md for the sweep, COMPARE.md for `compare`, and
 //! the table `fixed` prints.
 
+use super::csv::EffectRecord;
 use crate::choices::FACTORS;
 use crate::experiments::compare::{estimate, CompareSpec, Row, CONTENDERS, IMPROVED};
 use crate::experiments::fixed::Pair;
@@ -112,7 +113,7 @@ fn sweep_sentence(spec: &SweepSpec) -> String {
 }
 
 /// REPORT.md: the sweep's tables, with one sentence per setting on each finding.
-pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
+pub fn report_md(spec: &SweepSpec, a: &Analysis, effects: Option<&[EffectRecord]>) -> String {
     let mut m = String::new();
     let _ = writeln!(m, "# alsm-sim: reproduction of Fig. 9 and Fig. 10\n");
     let _ = writeln!(m, "{}", sweep_sentence(spec));
@@ -259,10 +260,7 @@ pub fn report_md(spec: &SweepSpec, a: &Analysis) -> String {
         m,
         "Files: runs.csv (one row per run, with every diagnostic, its Wilson interval and what produced it), summary.csv (per setting and per cell, 95% intervals), env.csv (both readings of Env, the gains' intervals and permutation p-values)."
     );
-    let _ = writeln!(
-        m,
-        "\n## The paper's open choices\n\nThe gains above rest on readings of choices the paper leaves open (docs/paper-notes.md). `alsm-sim sensitivity` runs this sweep under every combination of two levels of six of them, measures each one's effect on the gains with its interval, and ranks the combinations by how near their gains come to the paper's; with `--out` set to this directory's `sensitivity/`, its findings are in [sensitivity/SENSITIVITY.md](sensitivity/SENSITIVITY.md)."
-    );
+    open_choices_section(&mut m, a, effects);
     m
 }
 
@@ -609,4 +607,102 @@ fn nearest_section(
             );
         }
     }
+}
+
+/// REPORT.md's last section: how far each open choice moves the gains, from the effects of
+/// a sensitivity run around this sweep when there is one beside it.
+fn open_choices_section(m: &mut String, a: &Analysis, effects: Option<&[EffectRecord]>) {
+    let _ = writeln!(
+        m,
+        "\n## The paper's open choices\n\nThe gains above rest on readings of choices the paper leaves open (docs/paper-notes.md). `alsm-sim sensitivity` runs this sweep under every combination of two levels of six of them and measures each one's effect on the gains."
+    );
+    let Some(effects) = effects else {
+        let _ = writeln!(
+            m,
+            "Run with `--out` set to this directory's `{}/`, it writes its files there and this section gives the effects.",
+            super::SENSITIVITY_BESIDE
+        );
+        return;
+    };
+    let commit = effects.first().map_or("", |e| e.commit.as_str());
+    let _ = writeln!(
+        m,
+        "From [{0}/SENSITIVITY.md]({0}/SENSITIVITY.md) (its runs at commit {commit}): the effect of each choice on the gain, in points, is the gain with the choice at its alternative minus the gain at the default, averaged over the other choices, with its 95% interval over seeds; * marks a permutation p < 0.05. \"gap\" is the paper's gain minus ours here: an effect the size of the gap would account for all of it.\n",
+        super::SENSITIVITY_BESIDE
+    );
+    let settings: Vec<Setting> = a.settings.iter().map(|s| s.setting).collect();
+    let mut head = vec!["choice (alternative)".to_string(), "reading".to_string()];
+    head.extend(settings.iter().map(|s| s.name().to_string()));
+    let _ = writeln!(m, "| {} |", head.join(" | "));
+    let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
+    for reading in EnvReading::ALL {
+        let mut row = vec!["gap".to_string(), reading.name().to_string()];
+        row.extend(settings.iter().map(|&s| {
+            a.env_of(s, reading).map_or("-".into(), |e| {
+                format!("{:+.1}", s.paper_env_gain() - e.gain())
+            })
+        }));
+        let _ = writeln!(m, "| {} |", row.join(" | "));
+    }
+    let mut choices: Vec<(&str, &str)> = effects
+        .iter()
+        .map(|e| (e.factor.as_str(), e.alternative.as_str()))
+        .collect();
+    choices.dedup();
+    for (factor, alternative) in choices {
+        for reading in EnvReading::ALL {
+            let mut row = vec![
+                format!("{factor} ({alternative})"),
+                reading.name().to_string(),
+            ];
+            row.extend(settings.iter().map(|s| {
+                effects
+                    .iter()
+                    .find(|e| {
+                        e.factor == factor && e.setting == s.name() && e.reading == reading.name()
+                    })
+                    .and_then(|e| {
+                        Some((e.effect_pts?, e.ci95_low?, e.ci95_high?, e.permutation_p?))
+                    })
+                    .map_or("-".into(), |(d, lo, hi, p)| {
+                        let star = if p < 0.05 { "*" } else { "" };
+                        format!("{d:+.1} ({lo:+.1} to {hi:+.1}){star}")
+                    })
+            }));
+            let _ = writeln!(m, "| {} |", row.join(" | "));
+        }
+    }
+    let found: Vec<String> = effects
+        .iter()
+        .filter(|e| e.permutation_p.is_some_and(|p| p < 0.05))
+        .filter_map(|e| {
+            let s = settings.iter().find(|s| s.name() == e.setting)?;
+            let reading = EnvReading::ALL
+                .into_iter()
+                .find(|r| r.name() == e.reading)?;
+            let gap = s.paper_env_gain() - a.env_of(*s, reading)?.gain();
+            Some(format!(
+                "{} ({}) in {}, \"{}\": {:+.1} points of a {:+.1}-point gap",
+                e.factor, e.alternative, e.setting, e.reading, e.effect_pts?, gap
+            ))
+        })
+        .collect();
+    let _ = writeln!(
+        m,
+        "\n{}",
+        if found.is_empty() {
+            format!(
+                "No choice's effect on any gain is told from zero by the permutation test ({} effects).",
+                effects.len()
+            )
+        } else {
+            format!(
+                "The permutation test tells {} of the {} effects from zero (about {:.1} would be by chance at 5 %): {}.",
+                found.len(),
+                effects.len(),
+                0.05 * effects.len() as f64,
+                found.join("; ")
+            )
+        }
+    );
 }

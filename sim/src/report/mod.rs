@@ -41,12 +41,35 @@ pub fn write_sweep(
     out.write("runs.csv", &csv::runs(results)?)?;
     out.write("summary.csv", &csv::summary(spec, &a)?)?;
     out.write("env.csv", &csv::env(spec, &a)?)?;
-    out.write("REPORT.md", markdown::report_md(spec, &a).as_bytes())?;
+    let effects = sensitivity_effects_beside(out.dir(), spec)?;
+    out.write(
+        "REPORT.md",
+        markdown::report_md(spec, &a, effects.as_deref()).as_bytes(),
+    )?;
     if let Some(f) = &spec.file {
         out.write(EXPERIMENT_COPY, f.text.as_bytes())?;
     }
     plot_sweep(out, &a)?;
     Ok(a)
+}
+
+/// Where REPORT.md looks for the open choices' effects: the files of
+/// `sensitivity --out DIR/sensitivity`, beside the sweep's in DIR.
+pub const SENSITIVITY_BESIDE: &str = "sensitivity";
+
+/// The effects of a sensitivity run in `dir`'s `sensitivity/` around this very sweep, for
+/// REPORT.md; None when there is none, or when it was run around another sweep (other
+/// durations, repetitions, seed or rule), whose effects would not be this sweep's.
+fn sensitivity_effects_beside(
+    dir: &Path,
+    spec: &SweepSpec,
+) -> Result<Option<Vec<csv::EffectRecord>>, String> {
+    let path = dir.join(SENSITIVITY_BESIDE).join("sensitivity_effects.csv");
+    if !path.exists() {
+        return Ok(None);
+    }
+    let rows = csv::read_sensitivity_effects(&read_file(&path)?)?;
+    Ok((!rows.is_empty() && rows.iter().all(|r| r.is_of(spec))).then_some(rows))
 }
 
 /// The sweep's pictures: a heat map per setting and Fig. 10.
