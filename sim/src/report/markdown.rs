@@ -489,7 +489,7 @@ fn effects_section(m: &mut String, settings: &[Setting], effects: &[Effect]) {
     let _ = writeln!(m, "## Effect of each factor on the gain\n");
     let _ = writeln!(
         m,
-        "The gain with the factor at its alternative level minus the gain at its default, averaged over the other factors' levels, in points: the combinations share their seeds, so the interval and the permutation test are over the grid's positions (seeds), as for a gain; * marks p < 0.05. sensitivity_effects.csv has the p-values.\n"
+        "The gain with the factor at its alternative level minus the gain at its default, averaged over the other factors' levels, in points: the combinations share their seeds, so the interval and the permutation test are over the grid's positions (seeds), as for a gain; * marks p < 0.05 (the bootstrap interval and the permutation test are separate procedures, and near the 5 % edge one can exclude 0 while the other does not). A factor that a setting does not use (placement outside B and D, layout_a outside A) has an effect of exactly 0. sensitivity_effects.csv has the p-values.\n"
     );
     let mut head = vec!["factor".to_string(), "reading".to_string()];
     head.extend(settings.iter().map(|s| s.name().to_string()));
@@ -627,7 +627,7 @@ fn open_choices_section(m: &mut String, a: &Analysis, effects: Option<&[EffectRe
     let commit = effects.first().map_or("", |e| e.commit.as_str());
     let _ = writeln!(
         m,
-        "From [{0}/SENSITIVITY.md]({0}/SENSITIVITY.md) (its runs at commit {commit}): the effect of each choice on the gain, in points, is the gain with the choice at its alternative minus the gain at the default, averaged over the other choices, with its 95% interval over seeds; * marks a permutation p < 0.05. \"gap\" is the paper's gain minus ours here: an effect the size of the gap would account for all of it.\n",
+        "From [{0}/SENSITIVITY.md]({0}/SENSITIVITY.md) (its runs at commit {commit}): the effect of each choice on the gain, in points, is the gain with the choice at its alternative minus the gain at the default, averaged over the other choices, with its 95% bootstrap interval over seeds; * marks a permutation p < 0.05 (two procedures, which can disagree near the 5 % edge). \"gap\" is the paper's gain minus ours here: an effect the size of the gap would account for all of it.\n",
         super::SENSITIVITY_BESIDE
     );
     let settings: Vec<Setting> = a.settings.iter().map(|s| s.setting).collect();
