@@ -614,7 +614,7 @@ fn nearest_section(
 fn open_choices_section(m: &mut String, a: &Analysis, effects: Option<&[EffectRecord]>) {
     let _ = writeln!(
         m,
-        "\n## The paper's open choices\n\nThe gains above rest on readings of choices the paper leaves open (docs/paper-notes.md). `alsm-sim sensitivity` runs this sweep under every combination of two levels of six of them and measures each one's effect on the gains."
+        "\n## The paper's open choices\n\nThe gains above rest on readings of choices the paper leaves open (docs/paper-notes.md). `alsm-sim sensitivity` runs this sweep under every combination of two levels of six of them and measures each one's effect on the gains.\n"
     );
     let Some(effects) = effects else {
         let _ = writeln!(
@@ -627,7 +627,7 @@ fn open_choices_section(m: &mut String, a: &Analysis, effects: Option<&[EffectRe
     let commit = effects.first().map_or("", |e| e.commit.as_str());
     let _ = writeln!(
         m,
-        "From [{0}/SENSITIVITY.md]({0}/SENSITIVITY.md) (its runs at commit {commit}): the effect of each choice on the gain, in points, is the gain with the choice at its alternative minus the gain at the default, averaged over the other choices, with its 95% bootstrap interval over seeds; * marks a permutation p < 0.05 (two procedures, which can disagree near the 5 % edge). \"gap\" is the paper's gain minus ours here: an effect the size of the gap would account for all of it.\n",
+        "From [{0}/SENSITIVITY.md]({0}/SENSITIVITY.md) (analysed at commit {commit}; each run's own commit is in its sensitivity_runs.csv): the effect of each choice on the gain, in points, is the gain with the choice at its alternative minus the gain at the default, averaged over the other choices, with its 95% bootstrap interval over seeds; * marks a permutation p < 0.05 (two procedures, which can disagree near the 5 % edge). \"gap\" is the paper's gain minus ours here: an effect the size of the gap would account for all of it.\n",
         super::SENSITIVITY_BESIDE
     );
     let settings: Vec<Setting> = a.settings.iter().map(|s| s.setting).collect();
