@@ -34,6 +34,9 @@ for target in thumbv7em-none-eabihf thumbv6m-none-eabi; do
   cargo build --release --manifest-path capi/Cargo.toml --target "$target"
 done
 
+echo "== the Cortex-M guard: footprint and instructions of each build against bench/embedded.baseline"
+bash scripts/test-embedded.sh
+
 echo "== the C packages: CMake, pkg-config, the Cortex-M toolchain files"
 bash scripts/test-packaging.sh
 

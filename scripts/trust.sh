@@ -18,8 +18,8 @@ for crate in alsm alsm-ffi; do
   fi
 done
 
-echo "== fuzz: each target for ${FUZZ_SECONDS:-60} s"
-bash bench/fuzz.sh "${FUZZ_SECONDS:-60}"
+echo "== fuzz: each target for ${FUZZ_SECONDS:-60} s, side by side"
+FUZZ_PARALLEL=1 bash bench/fuzz.sh "${FUZZ_SECONDS:-60}"
 
 echo "== soak: 10^7 steps in release"
 cargo test --release --test soak -- --ignored soak_ten --nocapture
