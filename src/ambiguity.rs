@@ -47,8 +47,11 @@ pub(crate) fn omega(values: &[f32], correct: usize) -> f32 {
 
 /// Omega (eq. 5-6) of fixed-point values, in Q16.16, with the edge cases of
 /// `ambiguity::omega` (O_i <= 0: 100; no other value: 0; others <= 0: 0; capped at 100).
-pub(crate) fn omega_q16(values: &[i64], correct: usize) -> u32 {
-    let Some(&o_i) = values.get(correct) else {
+/// No multiply or division wider than 32 bits (the step computes it): both values are
+/// halved together until they fit 31 bits, the ratio is taken to 24 bits by shift and
+/// subtract, and 100 times it (< 1.7e9) fits u32.
+pub(crate) fn omega_q16<T: Copy + Into<i64>>(values: &[T], correct: usize) -> u32 {
+    let Some(o_i) = values.get(correct).map(|&o| o.into()) else {
         return OMEGA_MAX_Q;
     };
     if o_i <= 0 {
@@ -56,6 +59,7 @@ pub(crate) fn omega_q16(values: &[i64], correct: usize) -> u32 {
     }
     let mut max_other: Option<i64> = None;
     for (n, &o) in values.iter().enumerate() {
+        let o = o.into();
         if n != correct && max_other.is_none_or(|m| o > m) {
             max_other = Some(o);
         }
@@ -71,11 +75,22 @@ pub(crate) fn omega_q16(values: &[i64], correct: usize) -> u32 {
     }
     // 0 < max_other < o_i: Omega = 100 * max_other / o_i < 100.
     let (mut a, mut b) = (max_other as u64, o_i as u64);
-    while b >= 1 << 40 {
+    while b >= 1 << 31 {
         a >>= 1;
         b >>= 1;
     }
-    ((a * OMEGA_MAX_Q as u64) / b) as u32
+    let (a, b) = (a as u32, b as u32);
+    // floor(a 2^24 / b), a <= b < 2^31: the remainder stays below b, so doubling it fits.
+    let (mut rem, mut ratio) = (a, 0u32);
+    for _ in 0..24 {
+        rem <<= 1;
+        ratio <<= 1;
+        if rem >= b {
+            rem -= b;
+            ratio |= 1;
+        }
+    }
+    (ratio * 100 + (1 << 7)) >> 8
 }
 
 /// Index of the largest value (the first one on ties); None for an empty slice.

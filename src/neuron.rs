@@ -17,14 +17,18 @@
 //! clamped, so that any finite input leaves a finite state. Normal dynamics never reach them.
 //!
 //! The integer twin ([`izhikevich_q`], [`advance_q`]) runs the same scheme in Q16.16 (see
-//! `crate::q`) for cores without an FPU. What it gives up against f32 (all far outside
-//! normal dynamics): v saturates at +-32768 mV inside the step, and the quadratic term uses v
-//! clamped to +-2048 mV ([`V_QUAD_MAX`]), where f32 can reach ~1e6 under absurd currents
-//! before the spike reset; the u update then differs. Normal v is -80..+40 mV.
+//! `crate::q`) for cores without an FPU, with 32-bit products only: the quadratic as the
+//! square (0.2 (v + 62.5))^2 - 16.25, and a, b, 0.2 with 16 significant bits. What it gives
+//! up against f32 (all far outside normal dynamics, -80..+40 mV): v saturates at +-32768 mV
+//! inside the step, and the quadratic uses v clamped to [-574.5, 449.5] mV ([`Y_MAX`]),
+//! where f32 can reach ~1e6 under absurd currents before the spike reset; the u update then
+//! differs.
 
 use crate::charge::{greater, saturate, Update};
 use crate::config::{bounds, NeuronParams, EXCITATORY, INHIBITORY, V_PEAK, V_REST};
-use crate::q::{q32, sat_i32, to_fixed, CURRENT_Q, U_Q, V_FLOOR_Q, V_FRAC, V_PEAK_Q};
+use crate::q::{
+    coef, mul_shr, round_shr, square_q16, to_fixed, CURRENT_Q, U_Q, V_FLOOR_Q, V_FRAC, V_PEAK_Q,
+};
 
 /// v and u of N neurons.
 #[derive(Clone, Debug, PartialEq)]
@@ -340,19 +344,20 @@ pub(crate) fn settle(v: f32, u: f32, p: &NeuronParams) -> (bool, f32, f32) {
 
 // ---- The integer twin: Q16.16 ----
 
-/// Izhikevich parameters in fixed point: a, b in Q0.32; c, d in Q16.16.
+/// Izhikevich parameters in fixed point: a and b as 16-bit coefficients (`q::coef`: mantissa
+/// and shift, a relative error below 7.6e-6), c and d in Q16.16.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct FixedParams {
-    pub(crate) a: i64,
-    pub(crate) b: i64,
+    pub(crate) a: (u32, u32),
+    pub(crate) b: (u32, u32),
     pub(crate) c: i32,
     pub(crate) d: i32,
 }
 
 const fn fixed_params(p: &NeuronParams) -> FixedParams {
     FixedParams {
-        a: q32(p.a),
-        b: q32(p.b),
+        a: coef(p.a),
+        b: coef(p.b),
         c: (p.c * 65536.0) as i32,
         d: (p.d * 65536.0) as i32,
     }
@@ -362,38 +367,58 @@ const fn fixed_params(p: &NeuronParams) -> FixedParams {
 pub(crate) const EXCITATORY_Q: FixedParams = fixed_params(&EXCITATORY);
 pub(crate) const INHIBITORY_Q: FixedParams = fixed_params(&INHIBITORY);
 
-/// |v| at which the quadratic term of the Izhikevich equation saturates (mV): beyond it
-/// the neuron is far past its 30 mV peak, and v^2 would overflow the i64 product.
-pub(crate) const V_QUAD_MAX: i64 = 2048;
-/// 0.2 in Q0.32: 0.04 v^2 is formed as (0.2 v)^2, with 0.2 v in Q.20.
-const K02: i64 = q32(0.2);
-/// 140 mV/ms of the Izhikevich equation, in Q16.16.
-const C140: i64 = 140 << V_FRAC;
+/// The quadratic of the Izhikevich equation, completed to a square:
+/// 0.04 v^2 + 5 v + 140 = (0.2 y)^2 - 16.25 with y = v + 62.5, so that a half-step has one
+/// square and one product by 0.2 (no 5 v): y + 62.5 mV in Q16.16 (exact).
+const Y_OFFSET: i32 = 4_096_000;
+const _: () = assert!(Y_OFFSET == (62.5 * 65536.0) as i32);
+/// 16.25 mV/ms in Q16.16 (exact).
+const C1625: i32 = 1_064_960;
+const _: () = assert!(C1625 == (16.25 * 65536.0) as i32);
+/// 0.2 with 16 significant bits (52429 / 2^18, 3.8e-6 high).
+const K02: (u32, u32) = coef(0.2);
+/// |y| at which the square saturates (mV): y is clamped to +-Y_MAX, v to [-574.5, 449.5] mV,
+/// far past the 30 mV peak and the -80 mV of normal dynamics. It bounds the half-step's sum
+/// in i32: (0.2 Y_MAX)^2 < 10,486 mV/ms, and with |u|, |I| <= 1e4 and 16.25 the sum is below
+/// 30,503 mV/ms, 2.0e9 in Q16.16, within i32 with 7 % to spare (asserted below).
+pub(crate) const Y_MAX: i32 = 512 << V_FRAC;
+const _: () = assert!(
+    (0.2 * 512.0) * (0.2 * 512.0) + 2.0 * 1.0e4 + 16.25 < 32768.0 * 0.95
+        && bounds::U == 1.0e4
+        && bounds::CURRENT == 1.0e4,
+    "a half-step's sum fits i32 Q16.16"
+);
 
-/// One half-step (0.5 ms) of v: v + 0.5 (0.04 v^2 + 5 v + 140 - u + I), in Q16.16.
+/// One half-step (0.5 ms) of v: v + 0.5 ((0.2 y)^2 - 16.25 - u + I), in Q16.16, with u and I
+/// within their bounds. Products: 0.2 y ([`mul_shr`], two 16 x 16-bit products; |0.2 y| <=
+/// 102.4 mV, below 2^23) and its square ([`square_q16`], three; below 2^30).
 #[inline(always)]
 fn half_step(v: i32, u: i32, i: i32) -> i32 {
-    let v64 = v as i64;
-    let vc = v64.clamp(-V_QUAD_MAX << V_FRAC, V_QUAD_MAX << V_FRAC);
-    let w = (vc * K02 + (1 << 27)) >> 28; // 0.2 v in Q.20, |w| < 2^29
-    let quad = (w * w + (1 << 23)) >> 24; // 0.04 v^2 in Q16.16
-    let dv = quad + 5 * v64 + C140 - u as i64 + i as i64;
-    sat_i32(v64 + ((dv + 1) >> 1))
+    let y = v.clamp(-Y_MAX - Y_OFFSET, Y_MAX - Y_OFFSET) + Y_OFFSET;
+    let z = mul_shr(y, K02.0, K02.1);
+    let quad = square_q16(z.unsigned_abs()) as i32;
+    let dv = quad - C1625 - u + i;
+    v.saturating_add(round_shr(dv, 1))
 }
 
 /// One step of one neuron in fixed point: returns (fired, v, u); see `neuron::izhikevich`.
+/// u's update a (b v - u) has two products by 16-bit coefficients: |b v| <= 0.2 * 32768 mV
+/// and |u| <= 1e4 keep b v - u within +-16,554 mV, 1.1e9 in Q16.16.
 #[inline]
 pub(crate) fn izhikevich_q(v: i32, u: i32, current: i32, p: &FixedParams) -> (bool, i32, i32) {
     let i = current.clamp(-CURRENT_Q, CURRENT_Q);
+    // u is within its bound in any valid state; the clamp keeps a corrupted one from
+    // overflowing the half-step's sum.
+    let u = u.clamp(-U_Q, U_Q);
     let mut v = half_step(v, u, i);
     v = half_step(v, u, i);
-    let bv = (v as i64 * p.b + (1 << 31)) >> 32;
-    let du = ((bv - u as i64) * p.a + (1 << 31)) >> 32;
-    let mut u = sat_i32(u as i64 + du);
+    let bv = mul_shr(v, p.b.0, p.b.1);
+    let du = mul_shr(bv - u, p.a.0, p.a.1);
+    let mut u = u + du;
     let fired = v >= V_PEAK_Q;
     if fired {
         v = p.c;
-        u = u.saturating_add(p.d);
+        u += p.d;
     }
     (fired, v.max(V_FLOOR_Q), u.clamp(-U_Q, U_Q))
 }

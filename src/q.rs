@@ -13,11 +13,25 @@
 //! | Omega | u32 Q16.16 | 0..100 | 1.5e-5 |
 //! | LR | u64 Q0.32 | 0..1 | 2.3e-10 |
 //! | eta * LR * Cr | mantissa (< 2^31) and binary exponent ([`Mag`]) | any | 31 significant bits |
-//! | recurrent / input scale | mantissa (< 2^30) and binary exponent ([`Scale`]), exact from the f32 | | 24 bits |
+//! | the step's coefficients: a, b, 0.2, the recurrent and input scales, 0.001 CL | 16-bit mantissa and shift ([`Coef`]), from the f32 | any | 16 significant bits (relative 7.6e-6) |
 //! | STO summed since the last reward (`REACH_AMBIGUITY`) | i32 Q23.8, all halved when one leaves +-2^30 | ratios | 30 bits |
 //!
-//! Products are formed in i64 and shifted back, rounding to nearest (ties up); the
-//! constants of the model are its f32 values (`crate::config`) in these formats. The
+//! # Products in 32 bits
+//!
+//! The step is written for cores whose only multiply is 32 x 32 -> 32 bits (Cortex-M0's
+//! `MULS`; an i64 product there is a call to a 37-instruction routine). Every product of the
+//! step is therefore one of a 32-bit value by a 16-bit factor, formed from two 16 x 16-bit
+//! products that each fit 32 bits ([`mul16`]): a state value keeps its 32 bits and a
+//! coefficient keeps 16 significant bits, about what the f32 model resolves of its own
+//! coefficients' effect (f32 keeps 24, but the 16-bit error of, say, a = 0.02 changes u's
+//! step by 1.5e-7 mV at rest, far below v's 1.5e-5 mV resolution). Squares use three such
+//! products ([`square_q16`]). The few wide products (OUT under `LEAKY_OUTPUT`, 64-bit)
+//! are built from 16 x 16-bit products as well ([`mul_q32_u64`]); the reward's eq. 4 stays
+//! in 64 bits (it is not the step). Each kernel's doc states its operands' ranges and why
+//! each product fits, and const assertions check the bounds the headroom rests on.
+//!
+//! Products are shifted back rounding to nearest (ties up, or away from zero where said);
+//! the constants of the model are its f32 values (`crate::config`) in these formats. The
 //! integer kernels sit beside their f32 twins in the layer files, with the suffix `_q`.
 
 use crate::config::{bounds, V_PEAK};
@@ -42,11 +56,13 @@ pub(crate) const V_FLOOR_Q: i32 = (bounds::V_FLOOR as i32) << V_FRAC;
 pub(crate) const U_Q: i32 = (bounds::U as i32) << V_FRAC;
 pub(crate) const CURRENT_Q: i32 = (bounds::CURRENT as i32) << V_FRAC;
 pub(crate) const INPUT_Q: i32 = (bounds::INPUT as i32) << STO_FRAC;
-/// `config::STO_MAX` in Q23.8: the step saturates STO here.
-pub(crate) const STO_MAX_Q: i64 = (crate::config::STO_MAX as i64) << STO_FRAC;
-const _: () = assert!(STO_MAX_Q <= INPUT_Q as i64);
+/// `config::STO_MAX` in Q23.8: the step saturates STO here (below 2^22).
+pub(crate) const STO_MAX_Q: i32 = (crate::config::STO_MAX as i32) << STO_FRAC;
+const _: () = assert!(STO_MAX_Q <= INPUT_Q && STO_MAX_Q < 1 << 22);
 pub(crate) const CHARGE_Q: u32 = (bounds::CHARGE as u32) << CHARGE_FRAC;
 pub(crate) const READOUT_Q: i64 = (bounds::READOUT as i64) << W_FRAC;
+/// `invariant::LEAK_MAX` in Q24.8.
+pub(crate) const LEAK_MAX_Q: u32 = (crate::invariant::LEAK_MAX as u32) << CHARGE_FRAC;
 
 const _: () = assert!(
     bounds::CHARGE * 256.0 < 4.294_967e9,
@@ -122,7 +138,8 @@ pub(crate) fn to_fixed(x: f32, frac: u32, limit: i64) -> Option<i64> {
     let (m, e) = decompose(x)?;
     let s = e + frac as i32;
     let v = if s >= 0 {
-        if s > 40 {
+        if s > 39 {
+            // |m| < 2^24: m << s fits i64 up to s = 39.
             if m == 0 {
                 0
             } else {
@@ -137,9 +154,35 @@ pub(crate) fn to_fixed(x: f32, frac: u32, limit: i64) -> Option<i64> {
     Some(v.clamp(-limit, limit))
 }
 
-/// A scale factor, value = m * 2^-shift, m signed with |m| < 2^31. `shift` is a u64 so
-/// that the struct has no padding: every byte of a state that holds one is initialised,
-/// and `alsm_t::as_bytes` may read them all.
+/// [`to_fixed`] in 32-bit operations only, for a limit below 2^31 (the step's STO): the
+/// same value for every input.
+#[inline]
+pub(crate) fn to_fixed32(x: f32, frac: u32, limit: i32) -> Option<i32> {
+    let (m, e) = decompose(x)?;
+    let (negative, m) = (m < 0, m.unsigned_abs() as u32); // |m| < 2^24
+    let s = e + frac as i32;
+    let v = if m == 0 {
+        0
+    } else if s >= 0 {
+        // m << s, saturated: m < 2^24, so a shift of 7 or less fits.
+        if s > 7 || m > limit as u32 >> s {
+            limit as u32
+        } else {
+            m << s
+        }
+    } else if s < -24 {
+        0 // below half a unit: |m| / 2^25 < 0.5
+    } else {
+        let k = (-s) as u32;
+        (m + (1 << (k - 1))) >> k // ties away from zero, as `shr_round`
+    };
+    let v = v.min(limit as u32) as i32;
+    Some(if negative { -v } else { v })
+}
+
+/// A scale factor of the reward (eta), value = m * 2^-shift, m signed with |m| < 2^31.
+/// `shift` is a u64 so that the struct has no padding: every byte of a state that holds one
+/// is initialised, and `alsm_t::as_bytes` may read them all.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(C)]
 pub(crate) struct Scale {
@@ -171,12 +214,6 @@ impl Scale {
             Scale { m, shift: s as u64 }
         }
     }
-
-    /// x * value, rounded to nearest.
-    #[inline]
-    pub(crate) fn apply(self, x: i64) -> i64 {
-        shr_round(x.saturating_mul(self.m), self.shift as u32)
-    }
 }
 
 /// A positive magnitude with a binary exponent: value = m * 2^-e, m < 2^31.
@@ -197,6 +234,177 @@ impl Mag {
     pub(crate) fn mul(self, o: Mag) -> Mag {
         Mag::norm(self.m * o.m, self.e + o.e)
     }
+}
+
+/// x * m as floor(x * m / 2^16) and the 16 bits below it, for any x and m < 2^16, from two
+/// 16 x 16-bit products: with x = xh 2^16 + xl (xh = x >> 16 in [-2^15, 2^15), xl < 2^16),
+/// |xh m| < 2^31 and xl m < 2^32, and their sum xh m + (xl m >> 16) lies within i32
+/// (|x m / 2^16| < 2^31). Exact: x m = p 2^16 + r.
+#[inline(always)]
+pub(crate) fn mul16(x: i32, m: u32) -> (i32, u32) {
+    debug_assert!(m < 1 << 16);
+    let hi = (x >> 16) * m as i32;
+    let lo = (x as u32 & 0xffff) * m;
+    (hi + (lo >> 16) as i32, lo & 0xffff)
+}
+
+/// [`mul16`] for an unsigned x: floor(x m / 2^16) (< 2^32) and the 16 bits below it.
+#[inline(always)]
+pub(crate) fn mul16_u(x: u32, m: u32) -> (u32, u32) {
+    debug_assert!(m < 1 << 16);
+    let hi = (x >> 16) * m;
+    let lo = (x & 0xffff) * m;
+    (hi + (lo >> 16), lo & 0xffff)
+}
+
+/// round(p / 2^k) (ties up) for 1 <= k <= 31, without the overflow of p + 2^(k-1): the
+/// bit below the cut decides.
+#[inline(always)]
+pub(crate) fn round_shr(p: i32, k: u32) -> i32 {
+    (p >> k) + ((p >> (k - 1)) & 1)
+}
+
+/// [`round_shr`] for an unsigned value.
+#[inline(always)]
+pub(crate) fn round_shr_u(p: u32, k: u32) -> u32 {
+    (p >> k) + ((p >> (k - 1)) & 1)
+}
+
+/// round(x m / 2^s) (ties up) for a factor m 2^-s with m < 2^16 and 17 <= s <= 47: exact,
+/// as from the 48-bit product (see [`mul16`]). For the model's constant coefficients.
+#[inline(always)]
+pub(crate) fn mul_shr(x: i32, m: u32, s: u32) -> i32 {
+    round_shr(mul16(x, m).0, s - 16)
+}
+
+/// round(a^2 / 2^16) for a < 2^24 (so the result is < 2^32), from three 16 x 16-bit
+/// products: a = ah 2^16 + al with ah < 2^8, and a^2 / 2^16 = ah^2 2^16 + 2 ah al
+/// + al^2 / 2^16, each term within u32. Exact.
+#[inline(always)]
+pub(crate) fn square_q16(a: u32) -> u32 {
+    debug_assert!(a < 1 << 24);
+    let (ah, al) = (a >> 16, a & 0xffff);
+    let low = al * al;
+    ((ah * ah) << 16) + 2 * ah * al + (low >> 16) + ((low >> 15) & 1)
+}
+
+/// round(x k / 2^32) (ties up) for any x < 2^64 and k < 2^32, from eight 16 x 16-bit
+/// products (no 64-bit multiply): the 96-bit product's columns are summed in u64, each
+/// below 2^64 since the result is below x.
+pub(crate) fn mul_q32_u64(x: u64, k: u32) -> u64 {
+    let limb = |i: u32| (x >> (16 * i)) as u32 & 0xffff;
+    let (k0, k1) = (k & 0xffff, k >> 16);
+    let (x0, x1, x2, x3) = (limb(0), limb(1), limb(2), limb(3));
+    let p = |a: u32, b: u32| (a * b) as u64;
+    let low = p(x0, k0) + ((p(x0, k1) + p(x1, k0)) << 16);
+    let high = p(x1, k1) + p(x2, k0) + ((p(x2, k1) + p(x3, k0)) << 16) + (p(x3, k1) << 32);
+    high + (low >> 32) + ((low >> 31) & 1)
+}
+
+/// round(a b / 2^32) (ties up) for a, b < 2^32, from four 16 x 16-bit products: exact.
+pub(crate) fn mul_hi(a: u32, b: u32) -> u32 {
+    let (a1, a0, b1, b0) = (a >> 16, a & 0xffff, b >> 16, b & 0xffff);
+    let mid = (a1 * b0) as u64 + (a0 * b1) as u64 + ((a0 * b0) >> 16) as u64;
+    a1 * b1 + ((mid + (1 << 15)) >> 16) as u32
+}
+
+/// A factor of the step with 16 significant bits: value = (-1 if `negative`) m 2^-shift,
+/// m < 2^16. Applied to a 32-bit value with two 16 x 16-bit products ([`mul16`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Coef {
+    pub(crate) m: u32,
+    pub(crate) shift: u32,
+    pub(crate) negative: bool,
+}
+
+/// The mantissa and shift of x > 0 with m in [2^15, 2^16), m = round(x 2^shift), at
+/// compile time (for the model's constants).
+pub(crate) const fn coef(x: f32) -> (u32, u32) {
+    let mut s = 0;
+    let mut y = x as f64;
+    while y < 32768.0 {
+        y *= 2.0;
+        s += 1;
+    }
+    (((y + 0.5) as u32), s)
+}
+
+impl Coef {
+    /// The factor 0.
+    pub(crate) const ZERO: Coef = Coef {
+        m: 0,
+        shift: 0,
+        negative: false,
+    };
+
+    /// x * 2^frac with 16 significant bits (rounded), read from the f32's bits with integer
+    /// operations only; 0 for NaN and the infinities. A factor too large for a shift >= 0
+    /// saturates (m = 2^16 - 1, shift 0): the results it scales are clamped.
+    pub(crate) fn of(x: f32, frac: u32) -> Coef {
+        let Some((m, e)) = decompose(x) else {
+            return Coef::ZERO;
+        };
+        let negative = m < 0;
+        let mut m = m.unsigned_abs();
+        if m == 0 {
+            return Coef::ZERO;
+        }
+        // Normalise to 24 bits (subnormals), then round to 16.
+        let mut e = e;
+        while m < 1 << 23 {
+            m <<= 1;
+            e -= 1;
+        }
+        let mut m16 = ((m + (1 << 7)) >> 8) as u32;
+        let mut e = e + 8;
+        if m16 >= 1 << 16 {
+            m16 >>= 1;
+            e += 1;
+        }
+        let shift = -(e + frac as i32);
+        if shift < 0 {
+            return Coef {
+                m: 0xffff,
+                shift: 0,
+                negative,
+            };
+        }
+        Coef {
+            m: m16,
+            shift: shift as u32,
+            negative,
+        }
+    }
+
+    /// round(x * value) (ties up in magnitude, the sign applied after), saturated to i32.
+    /// A shift below 16 (a factor of 1 or more in this format) takes the wider branch.
+    #[inline]
+    pub(crate) fn apply(self, x: i32) -> i32 {
+        let (p, r) = mul16(x, self.m);
+        let y = match self.shift {
+            17..=47 => round_shr(p, self.shift - 16),
+            16 => p + (r >> 15) as i32,
+            0..=15 => widen(p, r, self.shift),
+            _ => 0,
+        };
+        if self.negative {
+            y.saturating_neg()
+        } else {
+            y
+        }
+    }
+}
+
+/// (p 2^16 + r) / 2^s for s < 16, rounded and saturated to i32: the case of a factor of 1
+/// or more (see [`Coef::apply`]; the recurrent and input scales are such factors).
+#[inline(always)]
+fn widen(p: i32, r: u32, s: u32) -> i32 {
+    let l = 16 - s;
+    if p > i32::MAX >> l || p < i32::MIN >> l {
+        return if p < 0 { i32::MIN } else { i32::MAX };
+    }
+    let low = if s == 0 { r } else { (r + (1 << (s - 1))) >> s };
+    (p << l).saturating_add(low as i32)
 }
 
 #[cfg(test)]
@@ -221,9 +429,101 @@ mod tests {
         assert_eq!(to_fixed(1e9, 8, 1000), Some(1000));
         assert_eq!(to_fixed(f32::NAN, 8, 1000), None);
         assert_eq!(to_fixed(f32::NEG_INFINITY, 8, 1000), None);
-        let s = Scale::of(0.75, 16);
+        // The 32-bit conversion gives the same values.
+        for x in spread() {
+            for f in [
+                f32::from_bits(x),
+                f32::from_bits(x) * 1e-30,
+                (x % 20_000) as f32 - 1e4,
+            ] {
+                let want = to_fixed(f, 8, STO_MAX_Q as i64).map(|v| v as i32);
+                assert_eq!(to_fixed32(f, 8, STO_MAX_Q), want, "{f}");
+            }
+        }
+        assert_eq!(to_fixed32(3.0 / 1024.0, 8, 1000), Some(1));
+        assert_eq!(to_fixed32(-1e9, 8, 1000), Some(-1000));
+        let s = Coef::of(0.75, 16);
         assert_eq!(s.apply(4), 3 << 16);
-        let s = Scale::of(-2.0e-4, 16);
+        let s = Coef::of(-2.0e-4, 16);
         assert_eq!(s.apply(10_000), -(2 << 16));
+        // A factor of 1 or more (shift below 16), and one that saturates.
+        let big = Coef::of(6.5 / 65536.0, 16);
+        assert_eq!(big.shift, 13);
+        assert_eq!(big.apply(4), 26);
+        assert_eq!(big.apply(3), 20, "19.5, ties up");
+        assert_eq!(big.apply(1 << 30), i32::MAX);
+        assert_eq!(big.apply(-(1 << 30)), i32::MIN);
+        assert_eq!(
+            Coef::of(1e30, 16).apply(-5),
+            -5 * 0xffff,
+            "saturated factor"
+        );
+        assert_eq!(Coef::of(f32::NAN, 16), Coef::ZERO);
+        assert_eq!(coef(0.2), (52429, 18));
+    }
+
+    /// A few thousand values spread over the whole range of 32 bits (xorshift).
+    fn spread() -> impl Iterator<Item = u32> {
+        let mut x = 0x9e37_79b9u32;
+        let edges = [0, 1, 0xffff, 0x1_0000, i32::MAX as u32, 1 << 31, u32::MAX];
+        edges.into_iter().chain((0..4000).map(move |_| {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            x >> (x % 31)
+        }))
+    }
+
+    /// round(x m / 2^s), ties up, from the exact 64-bit product: the reference.
+    fn reference(x: i64, m: i64, s: u32) -> i64 {
+        (x * m + (1 << (s - 1))) >> s
+    }
+
+    #[test]
+    fn products_from_16_bit_parts_are_the_exact_ones() {
+        for x in spread() {
+            let m = x.rotate_left(7) & 0xffff;
+            let (p, r) = mul16(x as i32, m);
+            assert_eq!(
+                p as i64 * 65536 + r as i64,
+                x as i32 as i64 * m as i64,
+                "{x} {m}"
+            );
+            let (p, r) = mul16_u(x, m);
+            assert_eq!(p as u64 * 65536 + r as u64, x as u64 * m as u64, "{x} {m}");
+            for s in [17, 18, 21, 29, 40, 47] {
+                assert_eq!(
+                    mul_shr(x as i32, m, s) as i64,
+                    reference(x as i32 as i64, m as i64, s),
+                    "{x} {m} {s}"
+                );
+            }
+            for s in [0, 13, 16, 20] {
+                let c = Coef {
+                    m,
+                    shift: s,
+                    negative: false,
+                };
+                let want = if s == 0 {
+                    x as i32 as i64 * m as i64
+                } else {
+                    reference(x as i32 as i64, m as i64, s)
+                };
+                let want = want.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+                assert_eq!(c.apply(x as i32), want, "{x} {m} {s}");
+            }
+            let a = x & 0xff_ffff;
+            assert_eq!(
+                square_q16(a) as u64,
+                (a as u64 * a as u64 + (1 << 15)) >> 16,
+                "{a}"
+            );
+            let k = x.rotate_left(11);
+            let want = (x as u64 * k as u64 + (1 << 31)) >> 32;
+            assert_eq!(mul_hi(x, k) as u64, want, "{x} {k}");
+            let wide = ((x as u64) << 32 | k as u64).rotate_left(x % 64);
+            let want = (wide as u128 * k as u128 + (1 << 31)) >> 32;
+            assert_eq!(mul_q32_u64(wide, k) as u128, want, "{wide} {k}");
+        }
     }
 }

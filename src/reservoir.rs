@@ -11,7 +11,7 @@
 //! on the order of the additions; the scale to current is applied once per neuron.
 //! Weights leaving an inhibitory neuron are negative (Dale's law).
 
-use crate::q::{sat_i32, shr_round, Scale, CURRENT_Q, STO_FRAC, V_FRAC};
+use crate::q::{mul16, Coef, CURRENT_Q, STO_FRAC, V_FRAC};
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro128PlusPlus;
 
@@ -520,33 +520,63 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// [`currents`](Self::currents) in Q16.16 (the integer twin): the recurrent drive `acc`
     /// (weight levels) times the recurrent scale, then each input channel's STO (Q23.8)
     /// through its synapses, each current saturated at +-`bounds::CURRENT`. The scales are
-    /// the f32 ones read exactly from their bits (`Scale::of`, integer operations only).
-    pub(crate) fn currents_q(&self, acc: &[i32; N], input: &[i64], current: &mut [i32; N]) {
-        // acc (weight levels) * scale -> current in Q16.16.
-        let recurrent_scale = Scale::of(self.recurrent_scale, V_FRAC);
+    /// the f32 ones with 16 significant bits (`Coef::of`, integer operations only), so every
+    /// product is of a 32-bit value by a 16-bit factor (`q::mul16`, two 16 x 16-bit products):
+    /// - recurrent: the drive (|acc| <= in-degree * 65535, below 2^24 for N up to 256) by
+    ///   the current per level in Q16.16 (about 20 / 65535 / raw radius, a factor near 5-10
+    ///   there), saturated to i32 and clamped;
+    /// - input: STO (|s| <= 1e4 px/s, 2.56e6 in Q23.8) by the current per level in Q16.32
+    ///   (0.05 / 65535 per px/s: |per level| <= 7.6e-3, 3.3e7, below 2^25 at the default
+    ///   gain), then each synapse's level q < 2^16 by that: round(q per_level / 2^16), two
+    ///   16 x 16-bit products, exact. A per-level current of 0.5 or more (an input gain some
+    ///   65 times the default at full STO) does not fit Q16.32 in i32; such a channel takes
+    ///   the wide branch, Q16.16 per level, whose products q * per_level saturate.
+    pub(crate) fn currents_q(&self, acc: &[i32; N], input: &[i32], current: &mut [i32; N]) {
+        let recurrent = Coef::of(self.recurrent_scale, V_FRAC);
         // STO (Q23.8) * scale -> current per weight level in Q16.32 (16 extra bits).
-        let input_scale = Scale::of(self.input_scale, V_FRAC + 16 - STO_FRAC);
+        let input_scale = Coef::of(self.input_scale, V_FRAC + 16 - STO_FRAC);
         for (c, &a) in current.iter_mut().zip(acc) {
-            *c = sat_i32(
-                recurrent_scale
-                    .apply(a as i64)
-                    .clamp(-CURRENT_Q as i64, CURRENT_Q as i64),
-            );
+            *c = recurrent.apply(a).clamp(-CURRENT_Q, CURRENT_Q);
         }
-        let per_level_limit = (CURRENT_Q as i64) << 16;
         for ((&s, targets), weights) in input
             .iter()
             .zip(self.tables.input_targets())
             .zip(self.tables.input_weights())
         {
-            let per_level = input_scale
-                .apply(s)
-                .clamp(-per_level_limit, per_level_limit);
+            let per_level = input_scale.apply(s);
+            if per_level == 0 {
+                continue;
+            }
+            if per_level.unsigned_abs() >= i32::MAX as u32 {
+                self.add_wide(s, targets, weights, current);
+                continue;
+            }
             for (&t, &q) in targets.iter().zip(weights) {
                 if let Some(c) = current.get_mut(t as usize) {
-                    let add = shr_round(q as i64 * per_level, 16);
-                    *c = sat_i32(*c as i64 + add);
+                    let (p, r) = mul16(per_level, q as u32);
+                    *c = c.saturating_add(p + (r >> 15) as i32);
                 }
+            }
+        }
+    }
+
+    /// The wide branch of [`currents_q`](Self::currents_q): one channel's synaptic
+    /// currents, q * (STO * scale in Q16.16 per level), each product saturated to i32.
+    #[cold]
+    #[inline(never)]
+    fn add_wide(&self, s: i32, targets: &[u16; FI], weights: &[u16; FI], current: &mut [i32; N]) {
+        let per_level = Coef::of(self.input_scale, V_FRAC - STO_FRAC).apply(s);
+        for (&t, &q) in targets.iter().zip(weights) {
+            if let Some(c) = current.get_mut(t as usize) {
+                let (p, r) = mul16(per_level, q as u32);
+                let add = if (-(1 << 15)..1 << 15).contains(&p) {
+                    (p << 16) + r as i32
+                } else if p < 0 {
+                    i32::MIN
+                } else {
+                    i32::MAX
+                };
+                *c = c.saturating_add(add);
             }
         }
     }

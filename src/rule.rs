@@ -10,14 +10,16 @@
 //!
 //! Each option's kernel is written twice, side by side: in f32 and in the integer formats of
 //! `crate::q` (suffix `_q`), where the options are the same rules in integer arithmetic:
-//! `DECAY_LEAK` takes round(ACh * 0.001 CL) (a Q0.32 factor) instead of CL; `RESET_CHARGE`
-//! zeroes the charges after a reward; `NORMALISED_UPDATE` uses ACh / max(ACh) in Q0.32 (one
+//! `DECAY_LEAK` takes round(ACh * 0.001 CL) (a Q0.24 factor of 16 bits) instead of CL;
+//! `RESET_CHARGE` zeroes the charges after a reward; `NORMALISED_UPDATE` uses ACh / max(ACh) in Q0.32 (one
 //! 64-bit division per charged neuron and reward); `CENTRED_READOUT` subtracts from Cr
 //! (Q0.32) its mean, rounded to 2^-32; `REACH_AMBIGUITY` sums the Q23.8 STO, halving every
 //! sum rather than saturating one (Omega depends only on their ratios); `LEAKY_OUTPUT` takes
-//! round(OUT * 0.005) from OUT each step (a 128-bit product).
+//! round(OUT * 0.005) from OUT each step (a 96-bit product of 16 x 16-bit parts).
 
-use crate::q::{q32, sat_i32, shr_round, CHARGE_FRAC, CHARGE_Q, INPUT_Q, ONE_Q32};
+use crate::q::{
+    mul16_u, mul_q32_u64, q32, round_shr_u, sat_i32, shr_round, CHARGE_Q, INPUT_Q, LEAK_MAX_Q,
+};
 
 /// The options, as bits of `Config::rule` (and `alsm_config_t::rule`).
 pub mod bits {
@@ -110,9 +112,9 @@ pub(crate) fn centre(cr: &mut [f32], n: usize) {
 // ---- The integer twins ----
 
 /// `DECAY_PER_UNIT_LEAK` in Q0.32 (`bits::DECAY_LEAK`).
-const DECAY_PER_UNIT_LEAK_Q32: u64 = q32(DECAY_PER_UNIT_LEAK) as u64;
+const DECAY_PER_UNIT_LEAK_Q32: u32 = q32(DECAY_PER_UNIT_LEAK) as u32;
 /// `OUTPUT_DECAY` in Q0.32 (`bits::LEAKY_OUTPUT`).
-const OUTPUT_DECAY_Q32: i64 = q32(OUTPUT_DECAY);
+const OUTPUT_DECAY_Q32: u32 = q32(OUTPUT_DECAY) as u32;
 /// The reach sums of `bits::REACH_AMBIGUITY` stay within +-SUM_LIMIT (Q23.8).
 pub(crate) const SUM_LIMIT: u64 = 1 << 30;
 
@@ -120,26 +122,34 @@ const _: () = assert!(
     (INPUT_Q as u64) < SUM_LIMIT && SUM_LIMIT <= i32::MAX as u64,
     "one halving brings a reach sum back within SUM_LIMIT, and it fits i32"
 );
+const _: () = assert!(
+    (LEAK_MAX_Q as u64) * (DECAY_PER_UNIT_LEAK_Q32 as u64) < 1 << 32
+        && ((LEAK_MAX_Q as u64 * DECAY_PER_UNIT_LEAK_Q32 as u64) >> 16) < 1 << 16,
+    "CL times the decay rate fits u32, and the decay factor 16 bits"
+);
 
-/// CL * DECAY_PER_UNIT_LEAK in Q0.32 (at most 1), from CL in Q24.8 (`bits::DECAY_LEAK`).
+/// CL * DECAY_PER_UNIT_LEAK in Q0.24 (`bits::DECAY_LEAK`), from CL in Q24.8 (at most
+/// `LEAK_MAX` = 3): at most 0.003, 50,332, so the factor has 16 bits, and its resolution,
+/// 6e-8, is that of f32's 1 - 0.001 CL (the f32 step's factor). CL * rate < 2^32.
 #[inline]
-pub(crate) fn decay_q32(leak_q8: u32) -> u64 {
-    ((leak_q8 as u64 * DECAY_PER_UNIT_LEAK_Q32 + (1 << 7)) >> CHARGE_FRAC).min(ONE_Q32)
+pub(crate) fn decay_q24(leak_q8: u32) -> u32 {
+    (leak_q8.min(LEAK_MAX_Q) * DECAY_PER_UNIT_LEAK_Q32 + (1 << 15)) >> 16
 }
 
-/// The charge a step of `bits::DECAY_LEAK` takes away: charge * decay, rounded (<= charge).
+/// The charge a step of `bits::DECAY_LEAK` takes away: charge * decay, rounded (<= charge):
+/// a u32 charge by the 16-bit factor of [`decay_q24`], two 16 x 16-bit products (`q::mul16_u`).
 #[inline]
-pub(crate) fn decay_loss(charge: u32, decay_q32: u64) -> u32 {
-    ((charge as u64 * decay_q32 + (1 << 31)) >> 32) as u32
+pub(crate) fn decay_loss(charge: u32, decay_q24: u32) -> u32 {
+    round_shr_u(mul16_u(charge, decay_q24).0, 8)
 }
 
-/// [`decay_update`] in Q24.8, with the decay factor of [`decay_q32`]: the charge keeps
+/// [`decay_update`] in Q24.8, with the decay factor of [`decay_q24`]: the charge keeps
 /// (1 - DECAY_PER_UNIT_LEAK * CL) of itself, then gains Cu on a spike; the same floor and
 /// saturation.
 #[inline(always)]
-pub(crate) fn decay_update_q(charge: u32, spiked: bool, charge_unit: u32, decay_q32: u64) -> u32 {
+pub(crate) fn decay_update_q(charge: u32, spiked: bool, charge_unit: u32, decay_q24: u32) -> u32 {
     let gain = if spiked { charge_unit as i64 } else { 0 };
-    (charge as i64 - decay_loss(charge, decay_q32) as i64 + gain).clamp(0, CHARGE_Q as i64) as u32
+    (charge as i64 - decay_loss(charge, decay_q24) as i64 + gain).clamp(0, CHARGE_Q as i64) as u32
 }
 
 /// [`centre`] in Q0.32: subtracts from the first `n` entries of `cr` their mean, rounded to
@@ -159,21 +169,27 @@ pub(crate) fn centre_q32(cr: &mut [i64], n: usize) {
     }
 }
 
-/// OUT after one step of `bits::LEAKY_OUTPUT`: o - o * OUTPUT_DECAY, rounded.
+/// OUT after one step of `bits::LEAKY_OUTPUT`: o - o * OUTPUT_DECAY, rounded (half away
+/// from zero). The i64 OUT by the Q0.32 factor is built from 16 x 16-bit products
+/// (`q::mul_q32_u64`), as the step has no 64-bit multiply.
 #[inline]
 pub(crate) fn leak_output(o: i64) -> i64 {
-    let loss = (o as i128 * OUTPUT_DECAY_Q32 as i128 + (1 << 31)) >> 32;
-    o - loss as i64
+    let loss = mul_q32_u64(o.unsigned_abs(), OUTPUT_DECAY_Q32) as i64;
+    if o < 0 {
+        o + loss
+    } else {
+        o - loss
+    }
 }
 
 /// Adds this step's STO (Q23.8) to the reach sums of `bits::REACH_AMBIGUITY`. Omega(IN)
 /// depends only on the ratios of the sums and their signs, so instead of saturating (where
 /// the f32 sums would go on), every sum is halved, rounded, whenever one would leave
 /// +-SUM_LIMIT: the ratios keep 30 bits, and a sum never changes sign by it.
-pub(crate) fn accumulate_input<const M: usize>(sums: &mut [i32; M], input: &[i64]) {
+pub(crate) fn accumulate_input<const M: usize>(sums: &mut [i32; M], input: &[i32]) {
     let mut next = [0i64; M];
     for ((x, &s), &i) in next.iter_mut().zip(sums.iter()).zip(input) {
-        *x = s as i64 + i;
+        *x = s as i64 + i as i64;
     }
     // |s| <= SUM_LIMIT and |i| <= INPUT_Q < SUM_LIMIT: one halving is enough.
     if next.iter().any(|x| x.unsigned_abs() > SUM_LIMIT) {

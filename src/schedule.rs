@@ -14,7 +14,8 @@
 //! The integer twins ([`lr_q32`], [`cl_q8`]) give LR in Q0.32 and CL in Q24.8 from Omega in
 //! Q16.16; their exponentials come from a table of exp(-0.0001 * 2^i) ([`EXP_BITS`]).
 
-use crate::q::{q32, CHARGE_FRAC, OMEGA_FRAC, ONE_Q32};
+use crate::ambiguity::OMEGA_MAX_Q;
+use crate::q::{coef, mul16_u, mul_hi, q32, round_shr_u, CHARGE_FRAC, OMEGA_FRAC, ONE_Q32};
 
 /// Rate of the exponential schedules of R3, R4, L3 and L4 (Table I).
 const SCHEDULE_RATE: f32 = 0.0001;
@@ -157,16 +158,21 @@ const fn exp_neg(x: f64) -> f64 {
 
 /// exp(-0.0001 k) in Q0.32 (the R3/L3 schedule), from the table of exp(-0.0001 * 2^i): one
 /// product per set bit of k.
+/// r in Q1.31 (at most 1: fits u32) takes each factor as round(r e / 2^32), formed from
+/// 16 x 16-bit products (`q::mul_hi`, exact): the step computes it for L3 and L4.
 pub(crate) fn exp_q32(k: u32) -> u64 {
-    // Q1.31, so that products of two fit u64.
-    let mut r: u64 = 1 << 31;
+    let mut r: u32 = 1 << 31;
     for (i, &e) in EXP_BITS.iter().enumerate() {
         if k & (1 << i) != 0 {
-            r = (r * e as u64 + (1 << 31)) >> 32;
+            r = mul_hi(r, e as u32);
         }
     }
-    r << 1
+    (r as u64) << 1
 }
+
+/// 0.03 / 2^8 with 16 significant bits: 0.03 Omega (Q16.16) in Q24.8, at most 3 << 8
+/// for Omega <= 100.
+const THREE_PERCENT: (u32, u32) = coef(0.03 / 256.0);
 
 /// 0.01 * Omega in Q0.32.
 fn omega_percent_q32(omega: u32) -> u64 {
@@ -187,18 +193,22 @@ pub(crate) fn lr_q32(s: LrSetting, t: u32, tf: u32, omega_in: u32, omega_out: u3
 }
 
 /// CL of Table I in Q24.8 (see `ClSetting::value`).
+/// The step computes it: no division, and 0.03 Omega as Omega (Q16.16, < 2^23) by the
+/// 16-bit coefficient of 0.03 / 2^8 (two 16 x 16-bit products, `q::mul16_u`).
 pub(crate) fn cl_q8(s: ClSetting, t: u32, tf: u32, omega_in: u32, omega_out: u32) -> u32 {
     let from_q32 = |x: u64| ((x + (1 << 23)) >> 24) as u32;
-    // 0.03 Omega = 3 * (0.01 Omega).
-    let three_percent = |o: u32| 3 * omega_percent_q32(o);
+    let three_percent = |o: u32| {
+        let o = o.min(OMEGA_MAX_Q);
+        round_shr_u(mul16_u(o, THREE_PERCENT.0).0, THREE_PERCENT.1 - 16)
+    };
     match s {
         ClSetting::L0 => 0,
         ClSetting::L1 => 1 << CHARGE_FRAC,
         ClSetting::L2 => 3 << CHARGE_FRAC,
         ClSetting::L3 => from_q32(exp_q32(tf.saturating_sub(t))),
         ClSetting::L4 => from_q32(ONE_Q32 - exp_q32(tf.saturating_sub(t))),
-        ClSetting::L5 => from_q32(three_percent(omega_in)),
-        ClSetting::L6 => from_q32((3 * ONE_Q32).saturating_sub(three_percent(omega_out))),
+        ClSetting::L5 => three_percent(omega_in),
+        ClSetting::L6 => (3 << CHARGE_FRAC) - three_percent(omega_out),
     }
 }
 

@@ -86,16 +86,18 @@ fn configs() -> [Config; 4] {
 }
 
 /// (checksum, blob length, FNV-64 of the blob) of each of `configs()`, for the f32 network
-/// and then for the fixed-point one.
+/// and then for the fixed-point one. The fixed-point values were pinned again, on purpose,
+/// when its step moved to 32-bit products (16-bit coefficients, `alsm::q`): the f32 values
+/// and the blob layout did not move.
 const PINNED: [(u32, usize, u64); 8] = [
     (2658850205, 3828, 11122568822938463714),
     (3848820547, 4436, 13009734501951824439),
     (2306900976, 5044, 3606945519112642479),
     (842063265, 7476, 3732858900721149196),
-    (1336300958, 5036, 18401031078342777849),
-    (3263674506, 6248, 10790524911416489608),
-    (689089951, 7460, 5951425638644933605),
-    (299936736, 12308, 6832986626280676826),
+    (1244640134, 5036, 12918060421638682617),
+    (2226401688, 6248, 10541407876097004997),
+    (3345139470, 7460, 6059031756767204595),
+    (289080948, 12308, 4190714978850928639),
 ];
 
 fn pins<L: Learner>() -> Vec<(u32, usize, u64)> {

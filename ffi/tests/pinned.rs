@@ -1,6 +1,7 @@
 //! Pinned C-ABI results: the statistics, prediction and outputs of a seeded run through the
 //! C ABI, in both arithmetics, as the code computed them before the C ABI moved into this
-//! crate (commit ecfd6ab). The core's own pins (checksums and saved blobs) are in the root's
+//! crate (commit ecfd6ab); the fixed-point run pinned again, on purpose, when its step moved
+//! to 32-bit products (`alsm::q`). The core's own pins (checksums and saved blobs) are in the root's
 //! tests/pinned.rs.
 #![cfg(not(miri))] // thousands of steps of a 150-neuron network
 
@@ -75,14 +76,12 @@ fn c_abi_statistics_are_pinned() {
     );
     let fixed_run = (
         2000,
-        1529,
+        1544,
         2000,
-        [0, 5, 1],
-        [
-            1159174800, 1027604480, 1064534982, 0, 1120403456, 1120403456,
-        ],
-        2,
-        [3286728870, 3262030731, 3258751134],
+        [1, 4, 1],
+        [1159544480, 1027604480, 1064534982, 0, 0, 0],
+        1,
+        [3288129678, 1111713253, 3259818665],
     );
     assert_eq!(got, [f32_run, fixed_run]);
 }

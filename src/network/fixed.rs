@@ -12,7 +12,9 @@
 //! (docs/firmware.md reports the success rates).
 //!
 //! The step and the reward use integer operations only: on Cortex-M0 they call no
-//! soft-float routine (ffi/tests/firmware.rs checks the linked firmware's call graph). Init
+//! soft-float routine, and the step no multiply or division wider than 32 bits (every product
+//! is a 32-bit value by a 16-bit factor, see `crate::q`); ffi/tests/firmware.rs checks both in
+//! the linked firmware's call graph. The reward's eq. 4 keeps its 64-bit products. Init
 //! converts the f32 configuration and may use soft float.
 //!
 //! [`Network`]: crate::Network
@@ -22,16 +24,16 @@ use crate::ambiguity::{first_max, omega_q16, OMEGA_MAX_Q};
 use crate::charge::update_q;
 use crate::config::{Config, FAN_OUT, INPUT_FAN_OUT};
 use crate::fields::{at, Digest, Extent, Fields, Scalar, Sum, Visit};
-use crate::invariant::{target_ok, Violation, LEAK_MAX};
+use crate::invariant::{target_ok, Violation};
 use crate::neuron::{advance_q, rest_q};
 use crate::q::{
-    to_fixed, Mag, Scale, CHARGE_FRAC, CHARGE_Q, READOUT_Q, STO_FRAC, STO_MAX_Q, U_Q, V_FLOOR_Q,
-    V_PEAK_Q, W_FRAC,
+    to_fixed, to_fixed32, Mag, Scale, CHARGE_FRAC, CHARGE_Q, LEAK_MAX_Q, READOUT_Q, STO_FRAC,
+    STO_MAX_Q, U_Q, V_FLOOR_Q, V_PEAK_Q, W_FRAC,
 };
 use crate::readout::{add_q, initial_weight, learn_q, Reward};
 use crate::reservoir::{OwnedTables, Reservoir, Tables};
 use crate::rule::{
-    accumulate_input, bits, centre_q32, decay_q32, decay_update_q, leak_output, SUM_LIMIT,
+    accumulate_input, bits, centre_q32, decay_q24, decay_update_q, leak_output, SUM_LIMIT,
 };
 use crate::schedule::{cl_q8, lr_q32};
 use crate::Error;
@@ -63,7 +65,7 @@ pub struct FixedNetwork<
     pub(crate) out: [i64; M],
     pub(crate) shell: Shell<u32>,
     /// The reservoir and its f32 scalars, built as the f32 network builds them. The step reads
-    /// the scales exactly from their bits (`Scale::of`, integer operations only).
+    /// the scales from their bits, to 16 significant bits (`Coef::of`, integer operations).
     pub(crate) reservoir: Reservoir<N, M, F, FI, T>,
     pub(crate) eta: Scale,
     /// Cu in Q24.8.
@@ -77,9 +79,6 @@ pub struct FixedNetwork<
     /// `rule::accumulate_input`).
     pub(crate) input_sum: [i32; M],
 }
-
-/// `invariant::LEAK_MAX` in Q24.8.
-const LEAK_MAX_Q: u32 = (LEAK_MAX as u32) << CHARGE_FRAC;
 
 impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<N, M, F, FI>>
     FixedNetwork<N, M, F, FI, T>
@@ -142,9 +141,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     pub fn step(&mut self, sto: &[f32]) -> Result<(), Error> {
         let n = self.n_objects();
         let target = self.shell.begin_step(sto.len(), n)?;
-        let mut input = [0i64; M];
+        let mut input = [0i32; M];
         for (i, &s) in input.iter_mut().zip(sto) {
-            *i = to_fixed(s, STO_FRAC, STO_MAX_Q).ok_or(Error::NonFinite)?;
+            *i = to_fixed32(s, STO_FRAC, STO_MAX_Q).ok_or(Error::NonFinite)?;
         }
         let input = &input[..n];
 
@@ -156,11 +155,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         if let Some(target) = target {
             self.shell.tick();
             self.omega_in = if reach_ambiguity {
-                let mut sums = [0i64; M];
-                for (s, &x) in sums.iter_mut().zip(&self.input_sum) {
-                    *s = x as i64;
-                }
-                omega_q16(&sums[..n], target)
+                omega_q16(&self.input_sum[..n], target)
             } else {
                 omega_q16(input, target)
             };
@@ -185,7 +180,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
             self.out.iter_mut().for_each(|o| *o = leak_output(*o));
         }
         // bits::DECAY_LEAK: the charge keeps (1 - DECAY_PER_UNIT_LEAK * CL) of itself.
-        let decay = options.has(bits::DECAY_LEAK).then(|| decay_q32(self.leak));
+        let decay = options.has(bits::DECAY_LEAK).then(|| decay_q24(self.leak));
 
         // Neurons, charge (eq. 1) and OUT (eq. 8), neuron by neuron in index order.
         let n_exc = self.reservoir.n_exc as usize;
@@ -481,9 +476,9 @@ mod tests {
     #[cfg_attr(miri, ignore)] // 2 x 20,000 steps: far too long interpreted
     fn decay_leak_is_multiplicative_and_bounds_a_fast_neuron() {
         // CL = 1 keeps 0.999 of the charge: 1000 loses 1; CL = 0 does not decay.
-        assert_eq!(decay_loss(1000 << 8, decay_q32(1 << 8)), 1 << 8);
-        assert_eq!(decay_loss(1000 << 8, decay_q32(0)), 0);
-        assert_eq!(decay_loss(1000 << 8, decay_q32(3 << 8)), 3 << 8);
+        assert_eq!(decay_loss(1000 << 8, decay_q24(1 << 8)), 1 << 8);
+        assert_eq!(decay_loss(1000 << 8, decay_q24(0)), 0);
+        assert_eq!(decay_loss(1000 << 8, decay_q24(3 << 8)), 3 << 8);
         let mut paper = with_rule(0, 2);
         let mut decay = with_rule(bits::DECAY_LEAK, 2);
         for _ in 0..20_000 {
@@ -586,7 +581,7 @@ mod tests {
         assert!(sums[0] > (SUM_LIMIT / 4) as i32 && sums[2] < 0, "{sums:?}");
         let ratio = sums[1] as f64 / sums[0] as f64;
         assert!((ratio - 0.25).abs() < 1e-6, "{ratio}");
-        let omega = omega_q16(&sums.map(|s| s as i64)[..3], 0) as f32 / 65536.0;
+        let omega = omega_q16(&sums[..3], 0) as f32 / 65536.0;
         assert!((omega - 25.0).abs() < 1e-3, "{omega}");
     }
 
