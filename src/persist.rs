@@ -45,7 +45,9 @@
 //! ([`stored_arithmetic`]) and restores whichever arithmetic the blob holds.
 //!
 //! A change of this layout, of the fixed-point formats, or of how the reservoir is generated
-//! from the seed, must bump [`FORMAT_VERSION`]. Version 1 (f32 only, without the arithmetic
+//! from the seed, must bump [`FORMAT_VERSION`]. The rounding of the fixed-point step is not
+//! part of the format: the step's move to 32-bit products kept every stored format, so a
+//! blob saved before it reads as the same state and continues under the new rounding. Version 1 (f32 only, without the arithmetic
 //! word) is no longer read: its blobs are refused with [`PersistError::FormatVersion`].
 
 use crate::config::{bounds, Config, EXCITATORY, INHIBITORY, V_PEAK, V_REST};

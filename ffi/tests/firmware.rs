@@ -5,7 +5,8 @@
 //! compares every output line except the `bench` line with the same trace run through the
 //! library on the host: the Cortex-M4F f32 image with the host f32 network, both
 //! fixed-point images (M4F and M0) with the host fixed-point network. It also checks that
-//! the M0 image's fixed-point step and reward reach no soft-float routine.
+//! the M0 image's fixed-point step and reward reach no soft-float routine, and that its
+//! fixed-point step reaches no 64-bit multiply or division routine.
 //!
 //! Without the ARM tools the test says so and passes, except under CI (`CI` set), where the
 //! tools are installed and their absence is a failure.
@@ -196,6 +197,17 @@ fn is_soft_float(name: &str) -> bool {
     aeabi || libgcc
 }
 
+/// The compiler's routines for multiplies and divisions wider than 32 bits (ARM EABI names
+/// and the libgcc / compiler-builtins ones they call): on Cortex-M0, whose `MULS` is
+/// 32 x 32 -> 32 bits, each i64 product is a call of some 37 instructions.
+fn is_wide_arithmetic(name: &str) -> bool {
+    let n = name.trim_start_matches('_');
+    let routines = "aeabi_lmul aeabi_ldivmod aeabi_uldivmod muldi3 mulodi4 divdi3 udivdi3 \
+        moddi3 umoddi3 udivmoddi4 divmoddi4 multi3 muloti4 divti3 udivti3 modti3 umodti3 \
+        udivmodti4";
+    routines.split_whitespace().any(|r| n == r)
+}
+
 /// Function -> functions it branches to (bl, b, b.w: calls and tail calls), from objdump.
 fn call_graph(elf: &Path) -> BTreeMap<String, BTreeSet<String>> {
     let text = common::tool_output("arm-none-eabi-objdump", &["-d", "--no-show-raw-insn"], elf);
@@ -262,7 +274,7 @@ fn find(graph: &BTreeMap<String, BTreeSet<String>>, parts: &[&str]) -> String {
 /// the f32 network (`FlashNetwork`, the generic `Network` on the flash tables).
 const F32_ENTRY: &str = "8alsm_ffi5float";
 
-fn check_no_soft_float(elf: &Path) {
+fn check_m0_call_graph(elf: &Path) {
     let graph = call_graph(elf);
     // The methods of the generic `FixedNetwork<..>` (legacy mangling: `FixedNetwork$LT$..$GT$`).
     for method in ["$GT$4step", "$GT$6reward"] {
@@ -288,6 +300,25 @@ fn check_no_soft_float(elf: &Path) {
             "{root} (fixed path) reaches soft float: {bad:?}"
         );
     }
+    // The fixed-point step (not the reward, whose eq. 4 stays in 64 bits) has no product or
+    // division wider than 32 bits: its formats are chosen so (`alsm::q`).
+    let step = find(&graph, &["FixedNetwork", "$GT$4step"]);
+    let wide: Vec<_> = reachable(&graph, &step, &|_| false)
+        .into_iter()
+        .filter(|f| is_wide_arithmetic(f))
+        .collect();
+    assert!(
+        wide.is_empty(),
+        "{step} reaches 64-bit arithmetic: {wide:?}"
+    );
+    // The check can see them: the reward in the same image does reach a 64-bit multiply.
+    let reward = find(&graph, &["FixedNetwork", "$GT$6reward"]);
+    assert!(
+        reachable(&graph, &reward, &|_| false)
+            .iter()
+            .any(|f| is_wide_arithmetic(f)),
+        "the fixed-point reward on Cortex-M0 should call a 64-bit multiply"
+    );
     // The check can see soft float: the f32 step in the same image does reach it.
     let f32_step = find(&graph, &[&format!("{F32_ENTRY}4step")]);
     assert!(
@@ -337,7 +368,7 @@ fn firmware_matches_host_bit_for_bit() {
         assert!(got.lines().any(|l| l.starts_with("bench ")), "{got}");
         assert_eq!(&exact_part(&got), expected, "{image} differs from the host");
     }
-    check_no_soft_float(&build.join("microbit-fixed.elf"));
+    check_m0_call_graph(&build.join("microbit-fixed.elf"));
     compile_docs_snippet(&root, &tmp);
 }
 
