@@ -10,10 +10,12 @@
 //! either once it is above ~0.1.
 
 use crate::config::bounds;
-use crate::q::CHARGE_Q;
+use crate::q::{CHARGE_Q, LEAK_MAX_Q};
 
 // The bound must sit far above the ~1e5 seen in 3-minute paper-faithful runs.
 const _: () = assert!(bounds::CHARGE >= 100.0 * 1e5);
+// `update_q` saturates at u32 before it takes the leak away.
+const _: () = assert!(LEAK_MAX_Q < u32::MAX - CHARGE_Q);
 
 /// One neuron's charge update (eq. 1). `spiked` is 0 or 1. (The reference: the step runs
 /// [`Update::apply`].)
@@ -79,10 +81,15 @@ pub(crate) fn saturate(x: f32) -> f32 {
 }
 
 /// [`update`] in Q24.8: the charge, Cu and CL as integers, the same floor and saturation.
+/// In u32 (no 64-bit arithmetic on a 32-bit core): a sum past u32 saturates there and
+/// then at CHARGE_Q, as it would have (CL <= 3 << 8 keeps u32::MAX - CL above CHARGE_Q).
 #[inline(always)]
 pub(crate) fn update_q(charge: u32, spiked: bool, charge_unit: u32, leak: u32) -> u32 {
-    let gain = if spiked { charge_unit as i64 } else { 0 };
-    (charge as i64 + gain - leak as i64).clamp(0, CHARGE_Q as i64) as u32
+    let gain = if spiked { charge_unit } else { 0 };
+    charge
+        .saturating_add(gain)
+        .saturating_sub(leak)
+        .min(CHARGE_Q)
 }
 
 /// The highest of `charges` (+0.0 if none is higher).
@@ -117,7 +124,7 @@ pub(crate) fn greater(x: f32, m: f32) -> f32 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -183,5 +190,74 @@ mod tests {
         // A NaN is never taken, and -0.0 never replaces +0.0.
         assert_eq!(peak(&[f32::NAN, 2.0, f32::NAN]), 2.0);
         assert!(peak(&[-0.0; 9]).is_sign_positive());
+    }
+
+    /// The values where u32 arithmetic could part from the exact sum: 0, the floor, the
+    /// bounds, the saturation of u32 itself, and each side of them.
+    pub(crate) const EDGES: [u32; 18] = [
+        0,
+        1,
+        2,
+        127,
+        128,
+        255,
+        256,
+        767,
+        768,
+        769,
+        30 << 8,
+        CHARGE_Q - 1,
+        CHARGE_Q,
+        CHARGE_Q + 1,
+        u32::MAX - CHARGE_Q,
+        u32::MAX - LEAK_MAX_Q,
+        u32::MAX - 1,
+        u32::MAX,
+    ];
+
+    #[test]
+    fn update_q_is_the_exact_sum_clamped() {
+        // The formula before the step went 32-bit: charge + Cu - CL in i64, clamped.
+        let exact = |c: u32, s: bool, cu: u32, cl: u32| {
+            let gain = if s { cu as i64 } else { 0 };
+            (c as i64 + gain - cl as i64).clamp(0, CHARGE_Q as i64) as u32
+        };
+        let leaks = [0, 1, 255, 256, 512, LEAK_MAX_Q - 1, LEAK_MAX_Q];
+        let check = |c, s, cu, cl| {
+            assert_eq!(
+                update_q(c, s, cu, cl),
+                exact(c, s, cu, cl),
+                "{c} {s} {cu} {cl}"
+            );
+        };
+        for c in EDGES {
+            for cu in EDGES {
+                for cl in leaks {
+                    for s in [false, true] {
+                        check(c, s, cu, cl);
+                        // Each side of where the sum reaches 0 and CHARGE_Q.
+                        let gain = if s { cu } else { 0 };
+                        for d in [0, 1, 2] {
+                            check((cl + d).saturating_sub(gain).saturating_sub(1), s, cu, cl);
+                            let top = (CHARGE_Q + cl).saturating_sub(gain);
+                            check((top + d).saturating_sub(1), s, cu, cl);
+                        }
+                    }
+                }
+            }
+        }
+        // And a spread of values within range (charge and Cu <= CHARGE_Q, CL <= LEAK_MAX_Q).
+        let mut x = 0x9e37_79b9_u32;
+        for _ in 0..100_000 {
+            // xorshift32: any spread will do; only the inputs' range matters.
+            let mut next = || {
+                x ^= x << 13;
+                x ^= x >> 17;
+                x ^= x << 5;
+                x
+            };
+            let (c, cu, cl) = (next() % (CHARGE_Q + 1), next() % (CHARGE_Q + 1), next());
+            check(c, cl & 1 == 1, cu, cl % (LEAK_MAX_Q + 1));
+        }
     }
 }

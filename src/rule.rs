@@ -148,8 +148,11 @@ pub(crate) fn decay_loss(charge: u32, decay_q24: u32) -> u32 {
 /// saturation.
 #[inline(always)]
 pub(crate) fn decay_update_q(charge: u32, spiked: bool, charge_unit: u32, decay_q24: u32) -> u32 {
-    let gain = if spiked { charge_unit as i64 } else { 0 };
-    (charge as i64 - decay_loss(charge, decay_q24) as i64 + gain).clamp(0, CHARGE_Q as i64) as u32
+    // The loss is at most charge / 2^8: no underflow; in u32 as `charge::update_q`.
+    let gain = if spiked { charge_unit } else { 0 };
+    (charge - decay_loss(charge, decay_q24))
+        .saturating_add(gain)
+        .min(CHARGE_Q)
 }
 
 /// [`centre`] in Q0.32: subtracts from the first `n` entries of `cr` their mean, rounded to
@@ -235,5 +238,34 @@ mod tests {
         assert!(Rule(bits::ALL).is_valid());
         assert!(!Rule(1 << 31).is_valid());
         assert!(Rule::PAPER.is_valid() && !Rule::PAPER.has(bits::DECAY_LEAK));
+    }
+
+    #[test]
+    fn decay_update_q_is_the_exact_sum_clamped() {
+        // The formula before the step went 32-bit: charge - loss + Cu in i64, clamped.
+        let exact = |c: u32, s: bool, cu: u32, d: u32| {
+            let gain = if s { cu as i64 } else { 0 };
+            (c as i64 - decay_loss(c, d) as i64 + gain).clamp(0, CHARGE_Q as i64) as u32
+        };
+        let edges = crate::charge::tests::EDGES;
+        for cl in [0, 1, 255, 256, 512, LEAK_MAX_Q - 1, LEAK_MAX_Q] {
+            let d = decay_q24(cl);
+            for c in edges {
+                // The loss never exceeds the charge, so the subtraction cannot wrap.
+                assert!(decay_loss(c, d) <= c, "{c} {d}");
+                for cu in edges {
+                    for s in [false, true] {
+                        let got = decay_update_q(c, s, cu, d);
+                        assert_eq!(got, exact(c, s, cu, d), "{c} {s} {cu} {cl}");
+                    }
+                }
+            }
+        }
+        // Each side of CHARGE_Q for a spiking neuron at the largest decay.
+        let d = decay_q24(LEAK_MAX_Q);
+        for c in CHARGE_Q - 40_000..=CHARGE_Q {
+            let got = decay_update_q(c, true, 30 << 8, d);
+            assert_eq!(got, exact(c, true, 30 << 8, d), "{c}");
+        }
     }
 }

@@ -164,7 +164,7 @@ pub(crate) fn exp_q32(k: u32) -> u64 {
     let mut r: u32 = 1 << 31;
     for (i, &e) in EXP_BITS.iter().enumerate() {
         if k & (1 << i) != 0 {
-            r = mul_hi(r, e as u32);
+            r = mul_hi(r, e);
         }
     }
     (r as u64) << 1
