@@ -6,7 +6,9 @@
 //! library on the host: the Cortex-M4F f32 image with the host f32 network, both
 //! fixed-point images (M4F and M0) with the host fixed-point network. It also checks that
 //! the M0 image's fixed-point step and reward reach no soft-float routine, and that its
-//! fixed-point step reaches no 64-bit multiply or division routine.
+//! fixed-point step reaches no 64-bit multiply or division routine. The real-time images
+//! (`make realtime`: one step per SysTick tick) are held to the same outputs and their
+//! counters to the trace; how long their steps took is bench/realtime.sh's to report.
 //!
 //! Without the ARM tools the test says so and passes, except under CI (`CI` set), where the
 //! tools are installed and their absence is a failure.
@@ -329,47 +331,137 @@ fn check_m0_call_graph(elf: &Path) {
     );
 }
 
-#[test]
-#[cfg_attr(miri, ignore)]
-fn firmware_matches_host_bit_for_bit() {
+/// Builds the make `goal` of `c_examples/firmware` on the default build's trace
+/// (examples/firmware_trace.rs, seed 7) into a directory of its own, and returns the trace
+/// and that directory (None, and nothing built, without the Cortex-M tools). The libraries'
+/// target dir is shared (cargo locks it).
+fn build_firmware(goal: &str) -> Option<(synthetic_trace::Trace, PathBuf)> {
     if !tools_present() {
-        return;
+        return None;
     }
-    let root = common::root();
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("firmware");
-    std::fs::create_dir_all(&tmp).unwrap();
-    // The same trace as the firmware's default build (examples/firmware_trace.rs, seed 7).
+    let build = tmp.join(format!("build-{goal}"));
+    std::fs::create_dir_all(&build).unwrap();
     let trace = synthetic_trace::generate(7, 4, 16, 8, 300);
-    let trace_h = tmp.join("trace.h");
+    let trace_h = build.join("trace.h");
     std::fs::write(&trace_h, synthetic_trace::to_c_header(&trace)).unwrap();
-    let build = tmp.join("build");
     let status = Command::new("make")
         .arg("-C")
-        .arg(root.join("c_examples/firmware"))
+        .arg(common::root().join("c_examples/firmware"))
         .arg(format!("BUILD={}", build.display()))
         .arg(format!("TRACE={}", trace_h.display()))
         .arg(format!("CARGO_TARGET_DIR={}", tmp.join("cargo").display()))
         .arg(format!("CARGO={}", env!("CARGO")))
+        .arg(goal)
         .status()
         .expect("make");
-    assert!(status.success(), "building the firmware failed");
+    assert!(status.success(), "building the firmware ({goal}) failed");
+    Some((trace, build))
+}
 
-    let host_f32 = host_run(&trace, ALSM_ARITHMETIC_F32);
-    let host_fixed = host_run(&trace, ALSM_ARITHMETIC_FIXED);
-    assert!(host_f32.contains("test 23 "), "{host_f32}");
-    let runs = [
-        ("mps2-an386", "mps2-an386-f32.elf", &host_f32),
-        ("mps2-an386", "mps2-an386-fixed.elf", &host_fixed),
-        ("microbit", "microbit-fixed.elf", &host_fixed),
-    ];
-    for (machine, image, expected) in runs {
+#[test]
+#[cfg_attr(miri, ignore)]
+fn firmware_matches_host_bit_for_bit() {
+    let Some((trace, build)) = build_firmware("all") else {
+        return;
+    };
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("firmware");
+
+    let runs = images(&trace, "");
+    assert!(runs[0].2.contains("test 23 "), "{}", runs[0].2);
+    for (machine, image, expected) in &runs {
         let got = run_qemu(machine, &build.join(image));
         println!("{image}:\n{got}");
         assert!(got.lines().any(|l| l.starts_with("bench ")), "{got}");
         assert_eq!(&exact_part(&got), expected, "{image} differs from the host");
     }
     check_m0_call_graph(&build.join("microbit-fixed.elf"));
-    compile_docs_snippet(&root, &tmp);
+    compile_docs_snippet(&common::root(), &tmp);
+}
+
+/// The three firmware images `{prefix}{board}-{arithmetic}.elf`, each with its QEMU machine
+/// and the host's output on `trace` that it must print.
+fn images(trace: &synthetic_trace::Trace, prefix: &str) -> [(&'static str, String, String); 3] {
+    let f32 = host_run(trace, ALSM_ARITHMETIC_F32);
+    let fixed = host_run(trace, ALSM_ARITHMETIC_FIXED);
+    [
+        ("mps2-an386", format!("{prefix}mps2-an386-f32.elf"), f32),
+        (
+            "mps2-an386",
+            format!("{prefix}mps2-an386-fixed.elf"),
+            fixed.clone(),
+        ),
+        ("microbit", format!("{prefix}microbit-fixed.elf"), fixed),
+    ]
+}
+
+/// The `key value` pairs of the output's `bench` lines.
+fn bench_fields(output: &str) -> BTreeMap<String, u64> {
+    let mut fields = BTreeMap::new();
+    for line in output.lines().filter_map(|l| l.strip_prefix("bench ")) {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        for pair in words.chunks(2) {
+            let value = pair[1].parse().unwrap_or_else(|_| panic!("bench {line}"));
+            fields.insert(pair[0].to_string(), value);
+        }
+    }
+    fields
+}
+
+/// The real-time firmware (c_examples/firmware/realtime.c: one step per SysTick tick, the
+/// rewards in the main loop) computes what the host computes, bit for bit, and its counters
+/// agree with the trace and with each other. How long anything took is not checked here
+/// (bench/realtime.sh reports it): the checks hold for a step of any cost.
+#[test]
+#[cfg_attr(miri, ignore)]
+fn realtime_firmware_matches_host_and_counts_agree() {
+    let Some((trace, build)) = build_firmware("realtime") else {
+        return;
+    };
+    let steps: u64 = trace.reaches.iter().map(|r| r.sto.len() as u64).sum();
+    let rewards = trace.reaches.iter().filter(|r| r.learning).count() as u64;
+    for (machine, image, expected) in &images(&trace, "realtime-") {
+        // The stated core clock, and the board's SysTick rate as instructions per count x 2
+        // (mps2-an386 25 MHz, microbit 16 MHz), from the Makefile.
+        let (core_hz, per_count_x2) = match *machine {
+            "microbit" => (48_000_000, 125),
+            _ => (64_000_000, 80),
+        };
+        let got = run_qemu(machine, &build.join(image));
+        println!("{image}:\n{got}");
+        assert_eq!(&exact_part(&got), expected, "{image} differs from the host");
+        let b = bench_fields(&got);
+        let f = |key: &str| *b.get(key).unwrap_or_else(|| panic!("{image}: no {key}"));
+        // Built for the stated clock: a tick is core_hz / 1000 instructions, one SysTick
+        // count 1e9 / (the board's SysTick rate) instructions.
+        assert_eq!(f("core_hz"), core_hz, "{image}");
+        assert_eq!(f("tick_instructions") * 1000, core_hz, "{image}");
+        assert_eq!(f("instructions_per_count_x2"), per_count_x2, "{image}");
+        // Every step and reward of the trace ran, each step released by a tick of its own.
+        assert_eq!(f("steps"), steps, "{image}");
+        assert_eq!(f("rewards"), rewards, "{image}");
+        assert!(f("ticks") >= steps, "{image}: {b:?}");
+        // A late start is an overrun. Released steps wait (a backlog above 1) only behind a
+        // step that overran, and a step starts late only behind one that is still running.
+        assert!(f("late_starts") <= f("overruns"), "{image}: {b:?}");
+        assert!(f("overruns") <= steps, "{image}: {b:?}");
+        assert!(f("backlog_max") >= 1, "{image}: {b:?}");
+        if f("backlog_max") > 1 {
+            assert!(f("overruns") > 0, "{image}: {b:?}");
+        }
+        if f("late_starts") > 0 {
+            assert!(f("backlog_max") > 1, "{image}: {b:?}");
+        }
+        // A worst case is at least the mean, and both were measured.
+        assert!(
+            0 < f("step_mean") && f("step_mean") <= f("step_max"),
+            "{image}: {b:?}"
+        );
+        assert!(
+            0 < f("reward_mean") && f("reward_mean") <= f("reward_max"),
+            "{image}: {b:?}"
+        );
+    }
 }
 
 /// The C snippet of docs/firmware.md ("Using alsm in firmware") compiles for both cores.

@@ -3,10 +3,12 @@
 //! tables from `report`.
 
 use alsm::{ClSetting, LrSetting, Rule};
+use alsm_sim::choices::{parse_factors, Levels, FACTORS};
 use alsm_sim::experiments::baselines::{Baselines, Tuning};
 use alsm_sim::experiments::compare::CompareSpec;
 use alsm_sim::experiments::execute;
 use alsm_sim::experiments::fixed::FixedSpec;
+use alsm_sim::experiments::sensitivity::{self, SensitivitySpec};
 use alsm_sim::experiments::shard::{self, Shard, ShardInfo};
 use alsm_sim::experiments::sweep::{grid, SweepSpec};
 use alsm_sim::experiments::Experiment as _;
@@ -15,7 +17,7 @@ use alsm_sim::protocol::{run_any, RunResult, RunSpec, Setting, LEARN_SECS, TEST_
 use alsm_sim::report::{self, markdown, terminal};
 use alsm_sim::runner::Runner;
 use alsm_sim::setup::ExperimentFile;
-use alsm_sim::spec::{single_run, valid_secs, Profile, Steps, MAX_SECS};
+use alsm_sim::spec::{single_run, valid_secs, with_noise, Noise, Profile, Steps, MAX_SECS};
 use alsm_sim::{render, table1, trace};
 use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
@@ -55,9 +57,56 @@ enum Cmd {
     Fixed(FixedArgs),
     /// Draw the pictures again from the CSVs of a `reproduce` or `compare` output directory.
     Plot(PlotArgs),
-    /// Combine the outputs of `reproduce --shard I/N` (every part, once) into the files of
-    /// the unsharded sweep.
+    /// Combine the outputs of `reproduce --shard I/N` or `sensitivity --shard I/N` (every
+    /// part, once) into the files of the unsharded run.
     Merge(MergeArgs),
+    /// The sweep under every combination of the levels of the paper's open choices, and
+    /// the Env - !Env gain of each (sensitivity.csv, SENSITIVITY.md, sensitivity.svg).
+    Sensitivity(SensitivityArgs),
+}
+
+#[derive(Args)]
+struct SensitivityArgs {
+    /// Repetitions per LR x CL cell, setting and combination.
+    #[arg(long, default_value_t = 3, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    reps: u32,
+    /// Seed of every combination's sweep (the same run seeds in each).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
+    seed: u64,
+    /// Output directory.
+    #[arg(long, default_value = "results/sensitivity")]
+    out: PathBuf,
+    /// The factors to vary, comma-separated, or none (the others stay at their default
+    /// level).
+    #[arg(long, default_value_t = all_factors(), value_parser = parse_factor_list)]
+    factors: FactorList,
+    /// Run only part I of N of all the combinations' runs (0 <= I < N) and write its
+    /// sensitivity_runs.csv and sensitivity-shard.json into --out, for `merge`.
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+    shard: Option<Shard>,
+    #[command(flatten)]
+    batch: Batch,
+}
+
+#[derive(Clone, Debug)]
+struct FactorList(Vec<usize>);
+
+impl std::fmt::Display for FactorList {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let names: Vec<&str> = self.0.iter().map(|&i| FACTORS[i].name).collect();
+        if names.is_empty() {
+            return f.write_str("none");
+        }
+        f.write_str(&names.join(","))
+    }
+}
+
+fn all_factors() -> FactorList {
+    FactorList((0..FACTORS.len()).collect())
+}
+
+fn parse_factor_list(s: &str) -> Result<FactorList, String> {
+    parse_factors(s).map(FactorList)
 }
 
 #[derive(Args)]
@@ -138,6 +187,12 @@ struct ReproduceArgs {
     /// Learning rule: the paper's, or the improved profile's options in every cell.
     #[arg(long, value_enum, default_value_t = Profile::Paper)]
     profile: Profile,
+    /// Background current: none (the paper's reservoir, silent between reaches) or thalamic
+    /// (Izhikevich 2003: Gaussian, sd 5 excitatory / 2 inhibitory, every ms); sets or clears
+    /// rule bit 0x80 (alsm::rule::bits::BACKGROUND_CURRENT) [default: the rule's own bit,
+    /// none for both profiles].
+    #[arg(long, value_enum)]
+    noise: Option<Noise>,
     #[command(flatten)]
     durations: Durations,
     #[command(flatten)]
@@ -201,6 +256,12 @@ struct One {
     /// Rule options as a bit set (alsm::rule::bits), instead of the profile's.
     #[arg(long, allow_negative_numbers = true)]
     rule: Option<u32>,
+    /// Background current: none (the paper's reservoir, silent between reaches) or thalamic
+    /// (Izhikevich 2003: Gaussian, sd 5 excitatory / 2 inhibitory, every ms); sets or clears
+    /// rule bit 0x80 (alsm::rule::bits::BACKGROUND_CURRENT) [default: the rule's own bit,
+    /// none for both profiles].
+    #[arg(long, value_enum)]
+    noise: Option<Noise>,
     /// Sweep seed (the run is the one `reproduce --seed` would run at this cell and rep).
     #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     seed: u64,
@@ -211,6 +272,11 @@ struct One {
     /// from --seed). `trace` defaults to the C library's reservoir seed.
     #[arg(long, allow_negative_numbers = true)]
     network_seed: Option<u64>,
+    /// Open choices at another level than the default, as NAME=LEVEL, comma-separated
+    /// (the factors of `sensitivity`: placement=per-reach, out_reset=reward, return=jump,
+    /// all_neg=init-only, layout_a=flanking).
+    #[arg(long, value_name = "NAME=LEVEL,...", default_value = "default", value_parser = Levels::parse)]
+    choice: Levels,
     #[command(flatten)]
     durations: Durations,
     #[command(flatten)]
@@ -220,17 +286,21 @@ struct One {
 impl One {
     /// The run at the cell of the model asked for: what `reproduce --seed` runs there.
     fn spec(&self) -> RunSpec {
-        let model = self
-            .profile
-            .model_with(self.lr, self.cl, self.rule.map(Rule));
-        single_run(
+        let model = with_noise(
+            self.profile
+                .model_with(self.lr, self.cl, self.rule.map(Rule)),
+            self.noise,
+        );
+        let mut spec = single_run(
             self.seed,
             self.setting,
             &model,
             self.rep as usize,
             self.network_seed,
             self.durations.steps(),
-        )
+        );
+        self.choice.apply(&mut spec);
+        spec
     }
 }
 
@@ -331,6 +401,12 @@ struct FixedArgs {
     /// paper: R6/L6 and the paper's rule; improved: R0/L6 and the improved rule options.
     #[arg(long, value_enum, default_value_t = Profile::Paper)]
     profile: Profile,
+    /// Background current: none (the paper's reservoir, silent between reaches) or thalamic
+    /// (Izhikevich 2003: Gaussian, sd 5 excitatory / 2 inhibitory, every ms); sets or clears
+    /// rule bit 0x80 (alsm::rule::bits::BACKGROUND_CURRENT) [default: the rule's own bit,
+    /// none for both profiles].
+    #[arg(long, value_enum)]
+    noise: Option<Noise>,
     #[command(flatten)]
     batch: Batch,
 }
@@ -447,6 +523,33 @@ fn check_tested<'a>(results: impl IntoIterator<Item = &'a RunResult>) {
     warn_untested(untested, runs);
 }
 
+/// What a command prints after running its `part` (the jobs `range` of `total`), started
+/// at `start` on `runner`, into `dir`.
+fn shard_text(
+    what: &str,
+    part: Shard,
+    range: &std::ops::Range<usize>,
+    total: usize,
+    (start, runner): (Instant, &Runner),
+    dir: &std::path::Path,
+) -> String {
+    format!(
+        "{what} {}/{}: runs {}..{} of {total} in {:.1} s on {} thread(s), written to {}\n",
+        part.index,
+        part.count,
+        range.start,
+        range.end,
+        start.elapsed().as_secs_f64(),
+        runner.threads(),
+        dir.display()
+    )
+}
+
+/// What `merge` prints of how the runs were made.
+fn merged(runs: usize, shards: usize) -> String {
+    format!("{runs} runs merged from {shards} shards")
+}
+
 fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
     let spec = SweepSpec {
@@ -454,7 +557,7 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
         reps: a.reps as usize,
         seed: a.seed,
         steps: a.durations.steps(),
-        rule: a.profile.model().rule,
+        rule: with_noise(a.profile.model(), a.noise).rule,
         file: a.experiment.config.clone(),
     };
     let runner = a.workers.runner()?;
@@ -467,17 +570,7 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
         report::write_shard(&mut out, &info, &results)?;
         let files = out.commit()?;
         check_tested(&results);
-        let text = format!(
-            "shard {}/{}: runs {}..{} of {} in {:.1} s on {} thread(s), written to {}\n",
-            part.index,
-            part.count,
-            range.start,
-            range.end,
-            jobs.len(),
-            start.elapsed().as_secs_f64(),
-            runner.threads(),
-            a.out.display()
-        );
+        let text = shard_text("shard", part, &range, jobs.len(), (start, &runner), &a.out);
         let value = serde_json::json!({ "shard": &info, "runs": &results, "files": &files });
         return a.print.show(&text, value);
     }
@@ -493,6 +586,21 @@ fn reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
         .show(&(a.experiment.line() + &text), a.experiment.record(value))
 }
 
+/// Commits the files of a whole run in `out` (made from `results`) into `dir`; returns
+/// their names and the text to print: `table`, then `how` the runs were made, and where.
+fn committed(
+    out: OutDir,
+    dir: &std::path::Path,
+    results: &[RunResult],
+    table: String,
+    how: &str,
+) -> Result<(String, Vec<PathBuf>), Failure> {
+    let files = out.commit()?;
+    check_tested(results);
+    let text = format!("{table}{how}; {} files in {}\n", files.len(), dir.display());
+    Ok((text, files))
+}
+
 /// A whole sweep's files, from `reproduce` or `merge`: writes and commits them; returns
 /// the text to print (the per-setting table, then `how` the runs were made) and the JSON.
 fn finish_sweep(
@@ -503,33 +611,112 @@ fn finish_sweep(
     how: &str,
 ) -> Result<(String, serde_json::Value), Failure> {
     let analysis = report::write_sweep(&mut out, spec, results)?;
-    let files = out.commit()?;
-    check_tested(results);
-    let text = format!(
-        "{}{how}; {} files in {}\n",
-        terminal::sweep_table(&analysis),
-        files.len(),
-        dir.display()
-    );
+    let (text, files) = committed(out, dir, results, terminal::sweep_table(&analysis), how)?;
     let value = serde_json::json!({ "analysis": &analysis, "runs": results, "files": &files });
     Ok((text, value))
 }
 
 fn merge(a: &MergeArgs) -> Result<(), Failure> {
     let out = OutDir::prepare(&a.out)?;
-    let mut parts = Vec::new();
-    for dir in &a.shards {
-        let (info, runs) = report::read_shard(dir)?;
-        parts.push((dir.display().to_string(), info, runs));
+    let kinds: Vec<bool> = a
+        .shards
+        .iter()
+        .map(|d| report::is_sensitivity_shard(d))
+        .collect();
+    if kinds.iter().any(|&k| k) {
+        if !kinds.iter().all(|&k| k) {
+            return Err("the shards mix parts of a sweep and of a sensitivity run"
+                .to_string()
+                .into());
+        }
+        return merge_sensitivity(a, out);
     }
-    let (spec, results) = shard::merge(parts)?;
-    let how = format!(
-        "{} runs merged from {} shards",
-        results.len(),
-        a.shards.len()
-    );
+    let (spec, results) = shard::merge(read_parts(&a.shards, report::read_shard)?)?;
+    let how = merged(results.len(), a.shards.len());
     let (text, value) = finish_sweep(out, &a.out, &spec, &results, &how)?;
     a.print.show(&text, value)
+}
+
+/// Every part's directory name, record and rows, read by `read`.
+fn read_parts<I, R>(
+    dirs: &[PathBuf],
+    read: fn(&std::path::Path) -> Result<(I, R), String>,
+) -> Result<Vec<(String, I, R)>, String> {
+    dirs.iter()
+        .map(|d| read(d).map(|(info, rows)| (d.display().to_string(), info, rows)))
+        .collect()
+}
+
+fn merge_sensitivity(a: &MergeArgs, out: OutDir) -> Result<(), Failure> {
+    let parts = read_parts(&a.shards, report::read_sensitivity_shard)?;
+    let (spec, results) = sensitivity::merge(parts)?;
+    let how = merged(results.len(), a.shards.len());
+    let (text, value) = finish_sensitivity(out, &a.out, &spec, &results, &how)?;
+    a.print.show(&text, value)
+}
+
+fn sensitivity(a: &SensitivityArgs) -> Result<(), Failure> {
+    let mut out = OutDir::prepare(&a.out)?;
+    let spec = SensitivitySpec {
+        sweep: SweepSpec {
+            settings: a.batch.settings.settings.0.clone(),
+            reps: a.reps as usize,
+            seed: a.seed,
+            steps: a.batch.durations.steps(),
+            rule: Rule::PAPER,
+            file: None,
+        },
+        factors: a.factors.0.clone(),
+    };
+    let runner = a.batch.workers.runner()?;
+    let start = Instant::now();
+    let jobs = spec.jobs();
+    if let Some(part) = a.shard {
+        let info = spec.shard_info(part);
+        let range = part.range(jobs.len());
+        let mine = &jobs[range.clone()];
+        let results = runner.map(mine, |j| spec.run(j))?;
+        report::write_sensitivity_shard(&mut out, &info, mine, &results)?;
+        let files = out.commit()?;
+        check_tested(&results);
+        let text = shard_text(
+            "sensitivity shard",
+            part,
+            &range,
+            jobs.len(),
+            (start, &runner),
+            &a.out,
+        );
+        let value = serde_json::json!({ "shard": &info, "runs": &results, "files": &files });
+        return a.batch.print.show(&text, value);
+    }
+    let results = runner.map(&jobs, |j| spec.run(j))?;
+    let how = format!(
+        "{} combinations, {} runs in {:.1} s on {} thread(s)",
+        spec.combinations().len(),
+        results.len(),
+        start.elapsed().as_secs_f64(),
+        runner.threads()
+    );
+    let (text, value) = finish_sensitivity(out, &a.out, &spec, &results, &how)?;
+    a.batch.print.show(&text, value)
+}
+
+/// A whole sensitivity run's files, from `sensitivity` or `merge`: writes and commits
+/// them; returns the text to print and the JSON.
+fn finish_sensitivity(
+    mut out: OutDir,
+    dir: &std::path::Path,
+    spec: &SensitivitySpec,
+    results: &[RunResult],
+    how: &str,
+) -> Result<(String, serde_json::Value), Failure> {
+    let jobs = spec.jobs();
+    let combos = report::write_sensitivity(&mut out, spec, &jobs, results)?;
+    let table = terminal::sensitivity_table(&combos);
+    let (text, files) = committed(out, dir, results, table, how)?;
+    let value = serde_json::json!({ "files": &files, "combinations": combos.len() });
+    Ok((text, value))
 }
 
 fn run_one(a: &RunArgs) -> Result<(), Failure> {
@@ -643,7 +830,7 @@ fn fixed(a: &FixedArgs) -> Result<(), Failure> {
     let spec = FixedSpec {
         settings: a.batch.settings.settings.0.clone(),
         seeds: a.seeds.0.clone(),
-        model: a.profile.model(),
+        model: with_noise(a.profile.model(), a.noise),
         steps: a.batch.durations.steps(),
     };
     let pairs = execute(&spec, &a.batch.workers.runner()?)?;
@@ -681,6 +868,7 @@ fn main_inner(cli: Cli) -> Result<(), Failure> {
         Cmd::Fixed(a) => fixed(&a),
         Cmd::Plot(a) => replot(&a),
         Cmd::Merge(a) => merge(&a),
+        Cmd::Sensitivity(a) => sensitivity(&a),
     }
 }
 

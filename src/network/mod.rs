@@ -352,7 +352,17 @@ impl<C: Copy + Default> Shell<C> {
     }
 
     pub(crate) fn rule(&self) -> Rule {
-        Rule(self.config.rule)
+        // The mask is a constant: without the `rules` feature every option test is false at
+        // compile time and the options' code is left out (validate refuses their bits).
+        Rule(self.config.rule & crate::rule::bits::BUILT)
+    }
+
+    /// The key of this step's background draws (`rule::background_key`), or None without
+    /// `bits::BACKGROUND_CURRENT`. Read before the step is counted.
+    pub(crate) fn background_key(&self) -> Option<u32> {
+        self.rule()
+            .has(crate::rule::bits::BACKGROUND_CURRENT)
+            .then(|| crate::rule::background_key(self.config.seed, self.stats.steps))
     }
 
     /// Sets the correct object, one of the `n` in use, or None.
