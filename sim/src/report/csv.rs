@@ -6,7 +6,7 @@ use super::plot::Success;
 use crate::choices::{Levels, FACTORS};
 use crate::experiments::baselines::{Score, TuneRow};
 use crate::experiments::compare::Row;
-use crate::experiments::sensitivity::{Combination, Job, LabelledRun, SensitivitySpec};
+use crate::experiments::sensitivity::{Combination, Effect, Job, LabelledRun, SensitivitySpec};
 use crate::experiments::sweep::{Analysis, SweepSpec};
 use crate::metrics::{Difference, EnvReading};
 use crate::protocol::{RunResult, Setting};
@@ -485,4 +485,74 @@ pub fn sensitivity(spec: &SensitivitySpec, combos: &[Combination]) -> Result<Vec
         })
     });
     with_sweep(&spec.sweep, "sensitivity.csv", &header, rows)
+}
+
+/// sensitivity_effects.csv: one row per varied factor, setting and reading: the factor's
+/// effect on the Env − !Env gain (`sensitivity::effects`) with its interval and
+/// permutation p-value, then what produced the sweep.
+pub fn sensitivity_effects(spec: &SensitivitySpec, effects: &[Effect]) -> Result<Vec<u8>, String> {
+    let header = [
+        "factor",
+        "alternative",
+        "setting",
+        "reading",
+        "effect_pts",
+        "ci95_low",
+        "ci95_high",
+        "permutation_p",
+    ];
+    let rows = effects.iter().map(|e| {
+        let f = &FACTORS[e.factor];
+        [
+            f.name.to_string(),
+            f.levels[1].to_string(),
+            e.setting.name().to_string(),
+            e.reading.name().to_string(),
+            num(e.diff.mean),
+            num(e.diff.low),
+            num(e.diff.high),
+            num(e.diff.p),
+        ]
+    });
+    with_sweep(&spec.sweep, "sensitivity_effects.csv", &header, rows)
+}
+
+/// A row of sensitivity_effects.csv as REPORT.md reads it back: the effect and the sweep it
+/// was measured on.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+pub struct EffectRecord {
+    pub factor: String,
+    pub alternative: String,
+    pub setting: String,
+    pub reading: String,
+    pub effect_pts: Option<f64>,
+    pub ci95_low: Option<f64>,
+    pub ci95_high: Option<f64>,
+    pub permutation_p: Option<f64>,
+    pub rule: u32,
+    pub learn_steps: u32,
+    pub test_steps: u32,
+    pub reps: usize,
+    pub sweep_seed: String,
+    pub commit: String,
+}
+
+impl EffectRecord {
+    /// Whether the effect was measured around the sweep `spec` (the same rule, durations,
+    /// repetitions and seed, hence the same default combination).
+    pub fn is_of(&self, spec: &SweepSpec) -> bool {
+        self.rule == spec.rule.0
+            && self.learn_steps == spec.steps.learn
+            && self.test_steps == spec.steps.test
+            && self.reps == spec.reps
+            && self.sweep_seed == spec.seed.to_string()
+    }
+}
+
+/// Reads sensitivity_effects.csv back.
+pub fn read_sensitivity_effects(bytes: &[u8]) -> Result<Vec<EffectRecord>, String> {
+    csv::Reader::from_reader(bytes)
+        .deserialize()
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("sensitivity_effects.csv: {e}"))
 }
