@@ -216,6 +216,7 @@ pub(crate) mod tests {
     ];
 
     #[test]
+    #[cfg_attr(miri, ignore)] // 100,000 random charges: minutes interpreted
     fn update_q_is_the_exact_sum_clamped() {
         // The formula before the step went 32-bit: charge + Cu - CL in i64, clamped.
         let exact = |c: u32, s: bool, cu: u32, cl: u32| {

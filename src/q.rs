@@ -480,6 +480,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // thousands of products per format: minutes interpreted
     fn products_from_16_bit_parts_are_the_exact_ones() {
         for x in spread() {
             let m = x.rotate_left(7) & 0xffff;

@@ -415,6 +415,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // 40,000 charges by every edge: minutes interpreted
     fn decay_update_q_is_the_exact_sum_clamped() {
         // The formula before the step went 32-bit: charge - loss + Cu in i64, clamped.
         let exact = |c: u32, s: bool, cu: u32, d: u32| {
