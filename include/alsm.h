@@ -403,10 +403,12 @@ typedef struct alsm_config_t {
    */
   uint32_t arithmetic;
   /**
-   * Learning-rule options beyond the paper: a bitwise OR of ALSM_RULE_* (default 0, the
-   * paper's rule), in both arithmetics. With ALSM_ARITHMETIC_F32 they are bit-identical to
-   * the Rust `alsm::Network`'s; with ALSM_ARITHMETIC_FIXED they are the same rules in
-   * integer arithmetic. Unknown bits are refused with ALSM_ERR_CONFIG.
+   * Options beyond the paper, a bitwise OR of ALSM_RULE_*: the learning-rule options and
+   * ALSM_RULE_BACKGROUND_CURRENT (default 0: the paper's rule, no background current), in
+   * both arithmetics. With ALSM_ARITHMETIC_F32 they are bit-identical to the Rust
+   * `alsm::Network`'s; with ALSM_ARITHMETIC_FIXED they are the same in integer arithmetic.
+   * Unknown bits are refused with ALSM_ERR_CONFIG; in a build without the `rules` feature
+   * (ALSM_FEATURE_RULES) any bit is, with ALSM_ERR_NOT_BUILT for a known one.
    */
   uint32_t rule;
   /**

@@ -41,10 +41,12 @@ pub struct alsm_config_t {
     pub readout_init: f32,
     /// ALSM_ARITHMETIC_F32 (0, the default) or ALSM_ARITHMETIC_FIXED (1).
     pub arithmetic: u32,
-    /// Learning-rule options beyond the paper: a bitwise OR of ALSM_RULE_* (default 0, the
-    /// paper's rule), in both arithmetics. With ALSM_ARITHMETIC_F32 they are bit-identical to
-    /// the Rust `alsm::Network`'s; with ALSM_ARITHMETIC_FIXED they are the same rules in
-    /// integer arithmetic. Unknown bits are refused with ALSM_ERR_CONFIG.
+    /// Options beyond the paper, a bitwise OR of ALSM_RULE_*: the learning-rule options and
+    /// ALSM_RULE_BACKGROUND_CURRENT (default 0: the paper's rule, no background current), in
+    /// both arithmetics. With ALSM_ARITHMETIC_F32 they are bit-identical to the Rust
+    /// `alsm::Network`'s; with ALSM_ARITHMETIC_FIXED they are the same in integer arithmetic.
+    /// Unknown bits are refused with ALSM_ERR_CONFIG; in a build without the `rules` feature
+    /// (ALSM_FEATURE_RULES) any bit is, with ALSM_ERR_NOT_BUILT for a known one.
     pub rule: u32,
     /// Ignored; `alsm_config_default` sets it to 0. It makes every byte of the struct a
     /// field, so that `alsm_config_default` writes them all (no padding is left as it was).
