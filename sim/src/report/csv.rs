@@ -538,6 +538,16 @@ pub struct EffectRecord {
 }
 
 impl EffectRecord {
+    /// The effect as a [`Difference`], None where the file left it empty (no runs).
+    pub fn diff(&self) -> Option<Difference> {
+        Some(Difference {
+            mean: self.effect_pts?,
+            low: self.ci95_low?,
+            high: self.ci95_high?,
+            p: self.permutation_p?,
+        })
+    }
+
     /// Whether the effect was measured around the sweep `spec` (the same rule, durations,
     /// repetitions and seed, hence the same default combination).
     pub fn is_of(&self, spec: &SweepSpec) -> bool {

@@ -382,6 +382,12 @@ pub fn fixed_table(settings: &[Setting], pairs: &[Pair]) -> String {
     t
 }
 
+/// A markdown table's head row, `head`'s cells, and the separator row under it.
+fn table_head(m: &mut String, head: &[String]) {
+    let _ = writeln!(m, "| {} |", head.join(" | "));
+    let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
+}
+
 /// A gain as SENSITIVITY.md writes it: [`gain_cell`], with "*" when the permutation test
 /// finds it (p < 0.05); "-" when there is none.
 fn marked_gain(d: &Difference) -> String {
@@ -458,8 +464,7 @@ pub fn sensitivity_md(
         let mut head = vec!["#".to_string()];
         head.extend(varied.iter().map(|v| v.to_string()));
         head.extend(settings.iter().map(|s| s.name().to_string()));
-        let _ = writeln!(m, "| {} |", head.join(" | "));
-        let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
+        table_head(&mut m, &head);
         for (k, c) in combos.iter().enumerate() {
             let mut row = vec![k.to_string()];
             row.extend(
@@ -493,8 +498,7 @@ fn effects_section(m: &mut String, settings: &[Setting], effects: &[Effect]) {
     );
     let mut head = vec!["factor".to_string(), "reading".to_string()];
     head.extend(settings.iter().map(|s| s.name().to_string()));
-    let _ = writeln!(m, "| {} |", head.join(" | "));
-    let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
+    table_head(m, &head);
     let mut factors: Vec<usize> = effects.iter().map(|e| e.factor).collect();
     factors.dedup();
     for &f in &factors {
@@ -633,8 +637,7 @@ fn open_choices_section(m: &mut String, a: &Analysis, effects: Option<&[EffectRe
     let settings: Vec<Setting> = a.settings.iter().map(|s| s.setting).collect();
     let mut head = vec!["choice (alternative)".to_string(), "reading".to_string()];
     head.extend(settings.iter().map(|s| s.name().to_string()));
-    let _ = writeln!(m, "| {} |", head.join(" | "));
-    let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
+    table_head(m, &head);
     for reading in EnvReading::ALL {
         let mut row = vec!["gap".to_string(), reading.name().to_string()];
         row.extend(settings.iter().map(|&s| {
@@ -661,20 +664,15 @@ fn open_choices_section(m: &mut String, a: &Analysis, effects: Option<&[EffectRe
                     .find(|e| {
                         e.factor == factor && e.setting == s.name() && e.reading == reading.name()
                     })
-                    .and_then(|e| {
-                        Some((e.effect_pts?, e.ci95_low?, e.ci95_high?, e.permutation_p?))
-                    })
-                    .map_or("-".into(), |(d, lo, hi, p)| {
-                        let star = if p < 0.05 { "*" } else { "" };
-                        format!("{d:+.1} ({lo:+.1} to {hi:+.1}){star}")
-                    })
+                    .and_then(EffectRecord::diff)
+                    .map_or("-".into(), |d| marked_gain(&d))
             }));
             let _ = writeln!(m, "| {} |", row.join(" | "));
         }
     }
     let found: Vec<String> = effects
         .iter()
-        .filter(|e| e.permutation_p.is_some_and(|p| p < 0.05))
+        .filter(|e| e.diff().is_some_and(|d| d.significant()))
         .filter_map(|e| {
             let s = settings.iter().find(|s| s.name() == e.setting)?;
             let reading = EnvReading::ALL
