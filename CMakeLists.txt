@@ -1,6 +1,6 @@
 # Builds libalsm.a with cargo and installs it as a CMake and pkg-config package:
 #
-#   cmake -S . -B build [-DCMAKE_TOOLCHAIN_FILE=cmake/cortex-m4f.cmake]
+#   cmake -S . -B build [-DCMAKE_TOOLCHAIN_FILE=cmake/cortex-m4f.cmake] [-DALSM_FEATURES=fixed]
 #   cmake --build build
 #   cmake --install build --prefix /opt/alsm
 #
@@ -36,6 +36,19 @@ if(DEFINED ENV{CARGO_TARGET_DIR})
 else()
   set(alsm_default_target_dir "${CMAKE_CURRENT_SOURCE_DIR}/capi/target")
 endif()
+# The library's cargo features (f32, fixed, persist, rules; docs/firmware.md): empty for the
+# default build, which has them all; otherwise exactly those listed. A build with other
+# features gets a target directory of its own by default, so that it does not overwrite the
+# default library that a plain cargo build leaves in capi/target.
+set(ALSM_FEATURES "" CACHE STRING
+    "Comma-separated features of libalsm.a (f32,fixed,persist,rules); empty for all of them")
+if(ALSM_FEATURES STREQUAL "")
+  set(alsm_feature_args "")
+else()
+  set(alsm_feature_args --no-default-features --features "${ALSM_FEATURES}")
+  string(REGEX REPLACE "[^a-z0-9]+" "-" alsm_feature_dir "${ALSM_FEATURES}")
+  string(APPEND alsm_default_target_dir "/features-${alsm_feature_dir}")
+endif()
 set(ALSM_CARGO_TARGET_DIR "${alsm_default_target_dir}" CACHE PATH "cargo --target-dir for capi/")
 find_program(CARGO cargo HINTS "$ENV{CARGO_HOME}/bin" "$ENV{HOME}/.cargo/bin")
 if(NOT CARGO)
@@ -44,11 +57,18 @@ endif()
 
 if(ALSM_RUST_TARGET STREQUAL "")
   set(alsm_target_args "")
-  set(alsm_lib "${ALSM_CARGO_TARGET_DIR}/release/libalsm.a")
+  set(alsm_lib_dir "${ALSM_CARGO_TARGET_DIR}/release")
 else()
   set(alsm_target_args --target "${ALSM_RUST_TARGET}")
-  set(alsm_lib "${ALSM_CARGO_TARGET_DIR}/${ALSM_RUST_TARGET}/release/libalsm.a")
+  set(alsm_lib_dir "${ALSM_CARGO_TARGET_DIR}/${ALSM_RUST_TARGET}/release")
 endif()
+set(alsm_lib "${alsm_lib_dir}/libalsm.a")
+# The header of this build, which capi/build.rs writes beside the library: the committed
+# include/alsm.h with ALSM_FEATURES set to the features built. It exists only after the
+# first build; the directory is made now because an imported target's include directory
+# must exist when the project is generated.
+set(alsm_header "${alsm_lib_dir}/include/alsm.h")
+file(MAKE_DIRECTORY "${alsm_lib_dir}/include")
 
 # What a program that links the library needs besides it. A hosted link needs only the C
 # library, which every hosted link has (abort and the mem* functions; the Rust maths is in
@@ -70,8 +90,8 @@ endif()
 # cargo decides what is up to date, so it runs on every build.
 add_custom_target(alsm_cargo ALL
   COMMAND "${CARGO}" build --release --manifest-path "${CMAKE_CURRENT_SOURCE_DIR}/capi/Cargo.toml"
-          ${alsm_target_args} --target-dir "${ALSM_CARGO_TARGET_DIR}"
-  BYPRODUCTS "${alsm_lib}"
+          ${alsm_target_args} ${alsm_feature_args} --target-dir "${ALSM_CARGO_TARGET_DIR}"
+  BYPRODUCTS "${alsm_lib}" "${alsm_header}"
   WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
   COMMENT "cargo build of libalsm.a for ${ALSM_TARGET_LABEL}"
   USES_TERMINAL VERBATIM)
@@ -80,12 +100,12 @@ add_custom_target(alsm_cargo ALL
 add_library(alsm STATIC IMPORTED GLOBAL)
 set_target_properties(alsm PROPERTIES
   IMPORTED_LOCATION "${alsm_lib}"
-  INTERFACE_INCLUDE_DIRECTORIES "${CMAKE_CURRENT_SOURCE_DIR}/include"
+  INTERFACE_INCLUDE_DIRECTORIES "${alsm_lib_dir}/include"
   INTERFACE_LINK_OPTIONS "${ALSM_LINK_OPTIONS}")
 add_dependencies(alsm alsm_cargo)
 add_library(alsm::alsm ALIAS alsm)
 
-install(FILES include/alsm.h DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+install(FILES "${alsm_header}" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 install(FILES "${alsm_lib}" DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 
 set(alsm_cmake_dir "${CMAKE_INSTALL_LIBDIR}/cmake/alsm")

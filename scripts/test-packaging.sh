@@ -2,8 +2,9 @@
 # The C packages: CMake builds libalsm.a through cargo and installs it; a separate project
 # finds it with find_package(alsm) and runs on the host, and so does one that adds the
 # source tree with add_subdirectory; a program builds with
-# `pkg-config --cflags --libs alsm` and runs; the same consumer builds for the Cortex-M4F and
-# the Cortex-M0 with the toolchain files in cmake/. Everything goes to a temporary directory
+# `pkg-config --cflags --libs alsm` and runs; a package of one arithmetic
+# (-DALSM_FEATURES=fixed) installs its own build's header; the same consumer builds for the
+# Cortex-M4F and the Cortex-M0 with the toolchain files in cmake/. Everything goes to a temporary directory
 # except cargo's work, which stays in capi/target (shared with a plain cargo build).
 #
 # Needs cmake, pkg-config (installed here if missing, on Debian), cargo with the
@@ -91,6 +92,21 @@ header_version=$(awk '/#define ALSM_VERSION_(MAJOR|MINOR|PATCH) /{printf "%s%s",
 cc -std=c99 -Wall -Wextra -Wpedantic -Werror c_examples/host/bad_inputs.c \
   $(pkg-config --cflags --libs alsm) -o "$tmp/bad_inputs"
 quiet "$tmp/bad_inputs"
+unset PKG_CONFIG_PATH
+
+step "host: a fixed-point-only package (-DALSM_FEATURES=fixed): its header and library agree"
+install_alsm fixed-only -DALSM_FEATURES=fixed
+grep -qx '#define ALSM_FEATURES 2' "$tmp/fixed-only/include/alsm.h" \
+  || { echo "FAILED: the fixed-only install does not carry its build's header"; exit 1; }
+grep -qx '#define ALSM_FEATURES 15' "$tmp/host/include/alsm.h" \
+  || { echo "FAILED: the default install's header does not name every feature"; exit 1; }
+# ffi/tests/builds.c checks alsm_features() == ALSM_FEATURES and that the left-out
+# arithmetic is refused with ALSM_ERR_NOT_BUILT.
+export PKG_CONFIG_PATH="$tmp/fixed-only/lib/pkgconfig"
+# shellcheck disable=SC2046 # pkg-config's output is meant to be split into arguments
+cc -std=c99 -Wall -Wextra -Werror ffi/tests/builds.c \
+  $(pkg-config --cflags --libs alsm) -o "$tmp/builds-fixed-only"
+quiet "$tmp/builds-fixed-only"
 unset PKG_CONFIG_PATH
 
 # Each Cortex-M package, then the consumer for that core (built, not run: it links newlib's

@@ -1,4 +1,5 @@
-/* A program for a libalsm.a built with fewer features (ffi/tests/builds.rs): it includes the
+/* A program for a libalsm.a built with fewer features (ffi/tests/builds.rs, and
+ * scripts/test-packaging.sh for a CMake package of one arithmetic): it includes the
  * header written beside that library, picks its arithmetic with #if, and checks that what
  * the build left out is refused with ALSM_ERR_NOT_BUILT and leaves the state as it was.
  *
