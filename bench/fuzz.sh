@@ -6,8 +6,9 @@
 #   FUZZ_TOTAL=10000000 FUZZ_SHARES=calls:10,state:20,load:70 FUZZ_PARALLEL=1 bench/fuzz.sh
 #     (the total split by per-cent shares, which must add up to 100, the targets run side by
 #     side: a target's speed differs by a factor of five, so an even split waits on the slowest)
-# Needs nightly and cargo-fuzz (scripts/setup.sh). Exits non-zero if any target found
-# something; the reproducer is then in fuzz/artifacts/TARGET/.
+# Needs nightly and cargo-fuzz (scripts/setup.sh). Exits 1 if any target found something
+# (the reproducer is then in fuzz/artifacts/TARGET/), 3 if a target was interrupted by a
+# signal before its limit without a finding.
 set -euo pipefail
 secs=${1:-${FUZZ_SECONDS:-60}}
 targets=(calls state load)
@@ -37,6 +38,7 @@ cargo +nightly run --quiet --bin make_seeds -- corpus/load
 cargo +nightly fuzz build >/dev/null 2>&1 || cargo +nightly fuzz build
 total_findings=0
 total_execs=0
+interrupted=0
 run_target() { # TARGET LOG: runs one target, its libFuzzer output into LOG, and answers its exit code
   rm -rf "artifacts/$1"
   local status=0
@@ -59,11 +61,18 @@ for target in "${targets[@]}"; do
     execs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
   fi
   findings=$(find "artifacts/$target" -type f 2>/dev/null | wc -l)
+  stopped=""
   if [ "$status" -ne 0 ] && [ "$findings" -eq 0 ]; then
-    findings=1 # a failure without an artifact is still a finding
+    if grep -q 'libFuzzer: run interrupted' "$log"; then
+      # Stopped by a signal (Ctrl-C, a CI timeout): not a finding, but not a whole run.
+      stopped=", interrupted before its limit"
+      interrupted=$((interrupted + 1))
+    else
+      findings=1 # a failure without an artifact is still a finding
+    fi
   fi
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1)
-  echo "fuzz target $target: $(limit_of "$target"), ${execs:-0} executions, $findings findings (${cov:-cov: ?}, exit $status)"
+  echo "fuzz target $target: $(limit_of "$target"), ${execs:-0} executions, $findings findings (${cov:-cov: ?}, exit $status$stopped)"
   if [ "$findings" -ne 0 ]; then
     tail -40 "$log"
   fi
@@ -72,4 +81,8 @@ for target in "${targets[@]}"; do
 done
 rm -rf "$logs"
 echo "fuzz executions total: $total_execs, findings total: $total_findings"
-[ "$total_findings" -eq 0 ]
+[ "$total_findings" -eq 0 ] || exit 1
+if [ "$interrupted" -ne 0 ]; then
+  echo "$interrupted target(s) interrupted: the run is incomplete" >&2
+  exit 3
+fi
