@@ -5,9 +5,10 @@
 use alsm::{ClSetting, LrSetting, Rule};
 use alsm_sim::choices::{parse_factors, Levels, FACTORS};
 use alsm_sim::experiments::baselines::{Baselines, Tuning};
-use alsm_sim::experiments::compare::CompareSpec;
+use alsm_sim::experiments::compare::{CompareSpec, Contender, CONTENDERS};
 use alsm_sim::experiments::execute;
 use alsm_sim::experiments::fixed::FixedSpec;
+use alsm_sim::experiments::select;
 use alsm_sim::experiments::sensitivity::{self, SensitivitySpec};
 use alsm_sim::experiments::shard::{self, Shard, ShardInfo};
 use alsm_sim::experiments::sweep::{grid, SweepSpec};
@@ -50,6 +51,9 @@ enum Cmd {
     /// Beyond the paper: the improved profile, its ablation and the paper-faithful rule on
     /// the same reach streams and seeds.
     Compare(CompareArgs),
+    /// Variants of the improved profile on the same reach streams, ranked by their success
+    /// in one setting: to choose one on validation seeds, then report it on fresh ones.
+    Select(SelectArgs),
     /// Ridge on the reservoir's charges, an echo-state network and chance, on the same
     /// reach streams as `run --seed S` (R6, L6, rep 0).
     Baselines(BaselinesArgs),
@@ -377,6 +381,36 @@ struct CompareArgs {
     #[command(flatten)]
     batch: Batch,
 }
+
+#[derive(Args)]
+struct SelectArgs {
+    /// Sweep seeds, comma-separated or a range a-b (validation: 101-120; fresh: 401-430).
+    #[arg(long, default_value = "101-120", value_parser = parse_seeds)]
+    seeds: SeedList,
+    /// Candidates to run, by name, comma-separated, or all (the table in
+    /// sim/src/experiments/select.rs; an unknown name lists them).
+    #[arg(long, default_value = "all", value_parser = |s: &str| select::parse_candidates(s).map(CandidateList))]
+    candidates: CandidateList,
+    /// The setting whose mean success ranks the candidates.
+    #[arg(long, default_value = "D", value_parser = parse_setting)]
+    rank_by: Setting,
+    /// Also run ridge on the reservoir's charges and the ESN on the same streams (as
+    /// `alsm-sim baselines`), into the table and baselines.csv.
+    #[arg(long)]
+    baselines: bool,
+    /// The seeds are fresh (the report of a chosen candidate), not validation seeds: only
+    /// the title of SELECT.md says so.
+    #[arg(long)]
+    fresh: bool,
+    /// Output directory.
+    #[arg(long, default_value = "results/improved/validation")]
+    out: PathBuf,
+    #[command(flatten)]
+    batch: Batch,
+}
+
+#[derive(Clone, Debug)]
+struct CandidateList(Vec<Contender>);
 
 #[derive(Args)]
 struct BaselinesArgs {
@@ -771,6 +805,7 @@ fn render_one(a: &RenderArgs) -> Result<(), Failure> {
 fn compare(a: &CompareArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
     let spec = CompareSpec {
+        contenders: CONTENDERS.to_vec(),
         settings: a.batch.settings.settings.0.clone(),
         seeds: a.seeds.0.clone(),
         steps: a.batch.durations.steps(),
@@ -788,6 +823,45 @@ fn compare(a: &CompareArgs) -> Result<(), Failure> {
         a.out.display()
     );
     let value = serde_json::json!({ "rows": &rows, "files": &files });
+    a.batch.print.show(&text, value)
+}
+
+fn select_variants(a: &SelectArgs) -> Result<(), Failure> {
+    let mut out = OutDir::prepare(&a.out)?;
+    let spec = CompareSpec {
+        contenders: a.candidates.0.clone(),
+        settings: a.batch.settings.settings.0.clone(),
+        seeds: a.seeds.0.clone(),
+        steps: a.batch.durations.steps(),
+    };
+    let runner = a.batch.workers.runner()?;
+    let start = Instant::now();
+    let rows = execute(&spec, &runner)?;
+    let scores = if a.baselines {
+        let b = Baselines {
+            settings: spec.settings.clone(),
+            seeds: spec.seeds.clone(),
+            steps: spec.steps,
+        };
+        execute(&b, &runner)?.concat()
+    } else {
+        Vec::new()
+    };
+    let what = if a.fresh {
+        "fresh seeds"
+    } else {
+        "validation seeds"
+    };
+    let md = report::write_select(&mut out, &spec, &rows, &scores, a.rank_by, what)?;
+    let files = out.commit()?;
+    check_tested(rows.iter().map(|r| &r.result));
+    let text = format!(
+        "{md}{} runs in {:.1} s; files in {}\n",
+        rows.len(),
+        start.elapsed().as_secs_f64(),
+        a.out.display()
+    );
+    let value = serde_json::json!({ "rows": &rows, "scores": &scores, "files": &files });
     a.batch.print.show(&text, value)
 }
 
@@ -859,6 +933,7 @@ fn main_inner(cli: Cli) -> Result<(), Failure> {
         Cmd::Trace(a) => trace_one(&a),
         Cmd::Render(a) => render_one(&a),
         Cmd::Compare(a) => compare(&a),
+        Cmd::Select(a) => select_variants(&a),
         Cmd::Baselines(a) => baselines(&a),
         Cmd::Fixed(a) => fixed(&a),
         Cmd::Plot(a) => replot(&a),

@@ -264,7 +264,7 @@ fn no_arguments_list_the_commands() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("Usage: alsm-sim <COMMAND>"), "{err}");
-    for cmd in "reproduce run trace render compare baselines fixed plot".split(' ') {
+    for cmd in "reproduce run trace render compare select baselines fixed plot".split(' ') {
         assert!(
             err.lines().any(|l| l.trim_start().starts_with(cmd)),
             "{cmd} missing from {err}"
@@ -559,4 +559,44 @@ fn noise_thalamic_sets_the_background_bit_and_the_reservoir_fires_at_rest() {
     let (rule, hz) = rest("thalamic");
     assert_eq!(rule, Some(bit));
     assert!(hz > 0.0, "--noise thalamic: firing at rest, got {hz} Hz");
+}
+
+#[test]
+fn select_ranks_the_candidates_asked_for_and_keeps_every_run() {
+    let out = scratch("select");
+    let o = bin()
+        .args(["select", "--seeds", "101,102", "--settings", "A,D"])
+        .args(["--candidates", "improved with 2x learning,improved"])
+        .args([
+            "--learn-secs",
+            "4",
+            "--test-secs",
+            "3",
+            "--baselines",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(names(&out), ["SELECT.md", "baselines.csv", "select.csv"]);
+    // Two candidates x two settings x two seeds, in table order (the profile first).
+    let mut r = csv::Reader::from_path(out.join("select.csv")).unwrap();
+    let contender = r.headers().unwrap().iter().position(|h| h == "contender");
+    let learn = r.headers().unwrap().iter().position(|h| h == "learn_steps");
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    assert_eq!(rows.len(), 8);
+    let (contender, learn) = (contender.unwrap(), learn.unwrap());
+    assert_eq!(&rows[0][contender], "improved");
+    assert_eq!(&rows[7][contender], "improved with 2x learning");
+    assert_eq!(
+        rows[7][learn].parse::<u32>().unwrap(),
+        2 * rows[0][learn].parse::<u32>().unwrap()
+    );
+    let md = fs::read_to_string(out.join("SELECT.md")).unwrap();
+    assert!(md.contains("validation seeds") && md.contains("Ranked by the mean success in D"));
+    assert!(md.contains("ESN, 150 tanh units") && md.contains("Highest mean in D"));
+    // An unknown candidate is refused by name, with the list, and writes nothing.
+    let e = usage_error(&["select", "--candidates", "improved,bigger"]);
+    assert!(e.contains("unknown candidate 'bigger'") && e.contains("improved with 4x learning"));
 }

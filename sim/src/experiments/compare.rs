@@ -12,48 +12,69 @@
 
 use super::{setting_seeds, Experiment};
 use crate::metrics::Estimate;
-use crate::protocol::{run, NoObserver, RunResult, Setting};
+use crate::protocol::{run_any, RunResult, RunSpec, Setting};
 use crate::spec::{Coords, Model, Steps};
 use alsm::rule::bits;
 use alsm::Rule;
 use serde::Serialize;
 
-/// A named configuration of the network.
+/// A named configuration of the network: its model, and how long and how large it learns.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contender {
     pub name: &'static str,
     pub model: Model,
+    /// Learning time, as a multiple of the run's (1: the protocol's).
+    pub learning: u32,
+    /// Reservoir neurons (150: the paper's; `setup::SIZES` are compiled in).
+    pub neurons: usize,
+}
+
+impl Contender {
+    /// `model` with the protocol's learning time and the paper's 150 neurons.
+    pub const fn of(name: &'static str, model: Model) -> Contender {
+        Contender {
+            name,
+            model,
+            learning: 1,
+            neurons: 150,
+        }
+    }
+
+    /// The run of this contender at `at`: the model on the coordinates' reach streams, its
+    /// learning `learning` times as long, on its reservoir size.
+    pub fn spec(&self, at: &Coords, steps: Steps) -> RunSpec {
+        let steps = Steps {
+            learn: steps.learn.saturating_mul(self.learning),
+            test: steps.test,
+        };
+        let mut spec = at.spec(&self.model, steps);
+        spec.setup.network.neurons = self.neurons;
+        spec
+    }
 }
 
 /// The improved profile itself.
-pub const IMPROVED: Contender = Contender {
-    name: "improved",
-    model: Model::IMPROVED,
-};
+pub const IMPROVED: Contender = Contender::of("improved", Model::IMPROVED);
 
-const fn without(name: &'static str, bit: u32) -> Contender {
-    Contender {
+/// The improved profile with the rule options `rule` instead of its own.
+pub const fn improved_with(name: &'static str, rule: u32) -> Contender {
+    Contender::of(
         name,
-        model: Model {
-            rule: Rule(Rule::IMPROVED.0 & !bit),
+        Model {
+            rule: Rule(rule),
             ..Model::IMPROVED
         },
-    }
+    )
+}
+
+const fn without(name: &'static str, bit: u32) -> Contender {
+    improved_with(name, Rule::IMPROVED.0 & !bit)
 }
 
 /// Everything `compare` runs, in report order.
 pub const CONTENDERS: [Contender; 7] = [
-    Contender {
-        name: "faithful R6/L6",
-        model: Model::PAPER,
-    },
-    Contender {
-        name: "faithful R0/L6",
-        model: Model {
-            rule: Rule::PAPER,
-            ..Model::IMPROVED
-        },
-    },
+    Contender::of("faithful R6/L6", Model::PAPER),
+    improved_with("faithful R0/L6", Rule::PAPER.0),
     IMPROVED,
     without("improved - decay leak", bits::DECAY_LEAK),
     without("improved - charge reset", bits::RESET_CHARGE),
@@ -73,6 +94,8 @@ pub struct Row {
 
 /// What to compare on.
 pub struct CompareSpec {
+    /// Who runs, in report order: [`CONTENDERS`] for `compare`, candidates for `select`.
+    pub contenders: Vec<Contender>,
     pub settings: Vec<Setting>,
     /// The `--seed` values of `alsm-sim run` whose streams every contender learns on.
     pub seeds: Vec<u64>,
@@ -86,14 +109,14 @@ impl Experiment for CompareSpec {
     /// Every contender, then every setting, then every seed.
     fn jobs(&self) -> Vec<(Contender, Coords)> {
         let on = setting_seeds(&self.settings, &self.seeds);
-        CONTENDERS
+        self.contenders
             .iter()
             .flat_map(|&c| on.iter().map(move |&at| (c, at)))
             .collect()
     }
 
     fn run(&self, (c, at): &(Contender, Coords)) -> Result<Row, alsm::Error> {
-        let result = run(&at.spec(&c.model, self.steps), &mut NoObserver)?;
+        let result = run_any(&c.spec(at, self.steps))?;
         Ok(Row {
             contender: c.name,
             setting: at.setting,
@@ -131,6 +154,7 @@ mod tests {
     #[test]
     fn contenders_share_the_reach_streams() {
         let spec = CompareSpec {
+            contenders: CONTENDERS.to_vec(),
             settings: vec![Setting::B],
             seeds: vec![201],
             steps: Steps {
@@ -140,8 +164,8 @@ mod tests {
         };
         let jobs = spec.jobs();
         assert_eq!(jobs.len(), CONTENDERS.len());
-        let a = jobs[0].1.spec(&jobs[0].0.model, spec.steps);
-        let b = jobs[2].1.spec(&IMPROVED.model, spec.steps);
+        let a = jobs[0].0.spec(&jobs[0].1, spec.steps);
+        let b = IMPROVED.spec(&jobs[2].1, spec.steps);
         assert_eq!(a.seed, b.seed);
         assert_ne!((a.lr, a.rule), (b.lr, b.rule));
     }

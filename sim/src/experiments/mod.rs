@@ -16,6 +16,7 @@
 pub mod baselines;
 pub mod compare;
 pub mod fixed;
+pub mod select;
 pub mod sensitivity;
 pub mod shard;
 pub mod sweep;

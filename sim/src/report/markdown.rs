@@ -3,8 +3,10 @@
 
 use super::csv::EffectRecord;
 use crate::choices::FACTORS;
-use crate::experiments::compare::{estimate, CompareSpec, Row, CONTENDERS, IMPROVED};
+use crate::experiments::baselines::Score;
+use crate::experiments::compare::{estimate, CompareSpec, Row, IMPROVED};
 use crate::experiments::fixed::Pair;
+use crate::experiments::select;
 use crate::experiments::sensitivity::{Combination, Effect, SensitivitySpec};
 use crate::experiments::sweep::{lowest, Analysis, EnvRow, SettingSummary, SweepSpec};
 use crate::metrics::{Difference, EnvReading, Estimate};
@@ -306,7 +308,7 @@ pub fn compare_tables(spec: &CompareSpec, rows: &[Row]) -> String {
         md.push_str(&format!(" {:.1} |", s.paper_success()));
     }
     md.push('\n');
-    for c in &CONTENDERS {
+    for c in &spec.contenders {
         md.push_str(&format!("| {} |", c.name));
         for &s in &spec.settings {
             md.push_str(&format!(
@@ -318,7 +320,7 @@ pub fn compare_tables(spec: &CompareSpec, rows: &[Row]) -> String {
     }
     md.push_str("\n### Success at 50% of the reach\n\n");
     header(&mut md);
-    for c in &CONTENDERS {
+    for c in &spec.contenders {
         md.push_str(&format!("| {} |", c.name));
         for &s in &spec.settings {
             let e = estimate(rows, c.name, s, |r| r.success_at_half);
@@ -352,6 +354,98 @@ pub fn compare_md(tables: &str) -> String {
     format!(
         "# The improved profile against the paper-faithful rule\n\n{tables}\n![success](compare.svg)\n"
     )
+}
+
+/// SELECT.md for `select`: every candidate's success per setting (and, with baselines, the
+/// offline readouts on the same streams), then the candidates ranked by their mean in
+/// `rank_by`. `what` says which seeds these are (validation or fresh).
+pub fn select_md(
+    spec: &CompareSpec,
+    rows: &[Row],
+    scores: &[Score],
+    rank_by: Setting,
+    what: &str,
+) -> String {
+    let seeds: Vec<String> = spec.seeds.iter().map(u64::to_string).collect();
+    let mut m = format!(
+        "# Variants of the improved profile: {what}\n\n\
+         Seeds {} (sweep seeds, as `alsm-sim run --seed`); every candidate of a (setting, seed) \
+         runs on the same reach streams as the others and as the offline baselines. Success %, \
+         mean and 95% interval over the seeds (bootstrap over seeds, widened to the Wilson \
+         interval of the pooled test reaches). Learning is a multiple of the {:.0} s of \
+         learning this command ran with (`--learn-secs`); the baselines learn from the \
+         learning reaches of the paper-faithful run of that length on the same stream.\n\n",
+        seeds.join(", "),
+        f64::from(spec.steps.learn) / 1000.0,
+    );
+    let mut head: Vec<String> = ["candidate", "LR/CL", "rule", "learning", "neurons"]
+        .map(String::from)
+        .to_vec();
+    head.extend(spec.settings.iter().map(|s| s.name().to_string()));
+    table_head(&mut m, &head);
+    let _ = write!(m, "| paper (reported mean) | | | | |");
+    for s in &spec.settings {
+        let _ = write!(m, " {:.1} |", s.paper_success());
+    }
+    m.push('\n');
+    for c in &spec.contenders {
+        let _ = write!(
+            m,
+            "| {} | {}/{} | {:#x} | {}x | {} |",
+            c.name,
+            table1::name(c.model.lr),
+            table1::name(c.model.cl),
+            c.model.rule.0,
+            c.learning,
+            c.neurons
+        );
+        for &s in &spec.settings {
+            let _ = write!(m, " {} |", cell(&estimate(rows, c.name, s, |r| r.success)));
+        }
+        m.push('\n');
+    }
+    for (baseline, label) in [
+        ("ridge_charge", "ridge on the reservoir's charges (offline)"),
+        ("esn", "ESN, 150 tanh units, ridge readout (offline)"),
+    ] {
+        if !scores.iter().any(|x| x.baseline == baseline) {
+            continue;
+        }
+        let _ = write!(m, "| {label} | | | 1x | |");
+        for &s in &spec.settings {
+            let e = Estimate::of_rates(
+                scores
+                    .iter()
+                    .filter(|x| x.setting == s && x.baseline == baseline)
+                    .map(|x| (x.success, x.test_reaches)),
+            );
+            let _ = write!(m, " {} |", cell(&e));
+        }
+        m.push('\n');
+    }
+    if spec.settings.contains(&rank_by) {
+        let _ = writeln!(
+            m,
+            "\n### Ranked by the mean success in {}\n",
+            rank_by.name()
+        );
+        table_head(
+            &mut m,
+            &["rank", "candidate", &format!("{} %", rank_by.name())].map(String::from),
+        );
+        let ranked = select::ranking(&spec.contenders, rows, rank_by);
+        for (i, (name, e)) in ranked.iter().enumerate() {
+            let _ = writeln!(m, "| {} | {name} | {} |", i + 1, cell(e));
+        }
+        if let Some((best, _)) = ranked.first() {
+            let _ = writeln!(
+                m,
+                "\nHighest mean in {} on these seeds: **{best}**.",
+                rank_by.name()
+            );
+        }
+    }
+    m
 }
 
 /// The table `alsm-sim fixed` prints: per setting, the mean success of the f32 and the

@@ -157,6 +157,25 @@ pub fn write_compare(out: &mut OutDir, spec: &CompareSpec, rows: &[Row]) -> Resu
     Ok(tables)
 }
 
+/// `select`'s files: select.csv (every run, as compare.csv), baselines.csv when the
+/// baselines ran, and SELECT.md. Returns SELECT.md's text.
+pub fn write_select(
+    out: &mut OutDir,
+    spec: &CompareSpec,
+    rows: &[Row],
+    scores: &[Score],
+    rank_by: Setting,
+    what: &str,
+) -> Result<String, String> {
+    let md = markdown::select_md(spec, rows, scores, rank_by, what);
+    out.write("select.csv", &csv::compare(rows)?)?;
+    if !scores.is_empty() {
+        out.write("baselines.csv", &csv::baselines(scores)?)?;
+    }
+    out.write("SELECT.md", md.as_bytes())?;
+    Ok(md)
+}
+
 /// `baselines`' file: baselines.csv.
 pub fn write_baselines(out: &mut OutDir, scores: &[Score]) -> Result<(), String> {
     out.write("baselines.csv", &csv::baselines(scores)?)
