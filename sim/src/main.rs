@@ -802,38 +802,43 @@ fn render_one(a: &RenderArgs) -> Result<(), Failure> {
     a.one.print.show(&text, value)
 }
 
+impl Batch {
+    /// `contenders` on `seeds`, in this batch's settings and durations.
+    fn compare_spec(&self, contenders: &[Contender], seeds: &SeedList) -> CompareSpec {
+        CompareSpec {
+            contenders: contenders.to_vec(),
+            settings: self.settings.settings.0.clone(),
+            seeds: seeds.0.clone(),
+            steps: self.durations.steps(),
+        }
+    }
+}
+
+/// What `compare` and `select` print after their report: how many runs, how long, where.
+fn runs_line(runs: usize, start: Instant, out: &std::path::Path) -> String {
+    format!(
+        "{runs} runs in {:.1} s; files in {}\n",
+        start.elapsed().as_secs_f64(),
+        out.display()
+    )
+}
+
 fn compare(a: &CompareArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
-    let spec = CompareSpec {
-        contenders: CONTENDERS.to_vec(),
-        settings: a.batch.settings.settings.0.clone(),
-        seeds: a.seeds.0.clone(),
-        steps: a.batch.durations.steps(),
-    };
-    let runner = a.batch.workers.runner()?;
+    let spec = a.batch.compare_spec(&CONTENDERS, &a.seeds);
     let start = Instant::now();
-    let rows = execute(&spec, &runner)?;
+    let rows = execute(&spec, &a.batch.workers.runner()?)?;
     let tables = report::write_compare(&mut out, &spec, &rows)?;
     let files = out.commit()?;
     check_tested(rows.iter().map(|r| &r.result));
-    let text = format!(
-        "{tables}{} runs in {:.1} s; files in {}\n",
-        rows.len(),
-        start.elapsed().as_secs_f64(),
-        a.out.display()
-    );
+    let text = tables + &runs_line(rows.len(), start, &a.out);
     let value = serde_json::json!({ "rows": &rows, "files": &files });
     a.batch.print.show(&text, value)
 }
 
 fn select_variants(a: &SelectArgs) -> Result<(), Failure> {
     let mut out = OutDir::prepare(&a.out)?;
-    let spec = CompareSpec {
-        contenders: a.candidates.0.clone(),
-        settings: a.batch.settings.settings.0.clone(),
-        seeds: a.seeds.0.clone(),
-        steps: a.batch.durations.steps(),
-    };
+    let spec = a.batch.compare_spec(&a.candidates.0, &a.seeds);
     let runner = a.batch.workers.runner()?;
     let start = Instant::now();
     let rows = execute(&spec, &runner)?;
@@ -855,12 +860,7 @@ fn select_variants(a: &SelectArgs) -> Result<(), Failure> {
     let md = report::write_select(&mut out, &spec, &rows, &scores, a.rank_by, what)?;
     let files = out.commit()?;
     check_tested(rows.iter().map(|r| &r.result));
-    let text = format!(
-        "{md}{} runs in {:.1} s; files in {}\n",
-        rows.len(),
-        start.elapsed().as_secs_f64(),
-        a.out.display()
-    );
+    let text = md + &runs_line(rows.len(), start, &a.out);
     let value = serde_json::json!({ "rows": &rows, "scores": &scores, "files": &files });
     a.batch.print.show(&text, value)
 }

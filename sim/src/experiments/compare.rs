@@ -126,6 +126,22 @@ impl Experiment for CompareSpec {
     }
 }
 
+#[cfg(test)]
+impl CompareSpec {
+    /// `contenders` on one setting and seed, learning 1 s and testing 1 s.
+    pub(crate) fn short(contenders: &[Contender], setting: Setting, seed: u64) -> CompareSpec {
+        CompareSpec {
+            contenders: contenders.to_vec(),
+            settings: vec![setting],
+            seeds: vec![seed],
+            steps: Steps {
+                learn: 1000,
+                test: 1000,
+            },
+        }
+    }
+}
+
 /// Contender `name`'s mean percentage of `f` (a share of the test reaches) over the seeds
 /// of setting `s`: a bootstrap over seeds, held to the pooled reaches' Wilson interval.
 pub fn estimate(rows: &[Row], name: &str, s: Setting, f: impl Fn(&RunResult) -> f64) -> Estimate {
@@ -153,15 +169,7 @@ mod tests {
 
     #[test]
     fn contenders_share_the_reach_streams() {
-        let spec = CompareSpec {
-            contenders: CONTENDERS.to_vec(),
-            settings: vec![Setting::B],
-            seeds: vec![201],
-            steps: Steps {
-                learn: 1000,
-                test: 1000,
-            },
-        };
+        let spec = CompareSpec::short(&CONTENDERS, Setting::B, 201);
         let jobs = spec.jobs();
         assert_eq!(jobs.len(), CONTENDERS.len());
         let a = jobs[0].0.spec(&jobs[0].1, spec.steps);

@@ -124,7 +124,6 @@ mod tests {
     use super::*;
     use crate::experiments::compare::CompareSpec;
     use crate::experiments::Experiment;
-    use crate::spec::Steps;
 
     #[test]
     fn candidates_have_distinct_names_and_differ_from_the_profile_once_each() {
@@ -161,21 +160,13 @@ mod tests {
 
     #[test]
     fn a_candidate_learns_longer_and_larger_on_the_same_streams() {
-        let spec = CompareSpec {
-            contenders: vec![IMPROVED, CANDIDATES[5]],
-            settings: vec![Setting::D],
-            seeds: vec![101],
-            steps: Steps {
-                learn: 1000,
-                test: 500,
-            },
-        };
+        let spec = CompareSpec::short(&[IMPROVED, CANDIDATES[5]], Setting::D, 101);
         let jobs = spec.jobs();
         let base = jobs[0].0.spec(&jobs[0].1, spec.steps);
         let big = jobs[1].0.spec(&jobs[1].1, spec.steps);
         assert_eq!(base.seed, big.seed, "the same world and reaches");
         assert_eq!((base.learn_steps, big.learn_steps), (1000, 4000));
-        assert_eq!((base.test_steps, big.test_steps), (500, 500));
+        assert_eq!((base.test_steps, big.test_steps), (1000, 1000));
         assert_eq!(
             (base.setup.network.neurons, big.setup.network.neurons),
             (150, 300)
