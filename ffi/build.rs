@@ -24,8 +24,9 @@ const FI: usize = 32;
 /// (checked against `Config::inhibitory_count` in src/flash.rs).
 const DEFAULT_N_EXC: usize = 94;
 
-fn table<const W: usize>(name: &str, rows: &[[u16; W]]) -> String {
-    let mut s = format!("pub static {name}: [[u16; {W}]; {}] = [\n", rows.len());
+/// A `static` table of `rows` with elements of type `ty` (each value fits it).
+fn table<const W: usize, X: std::fmt::Display>(name: &str, ty: &str, rows: &[[X; W]]) -> String {
+    let mut s = format!("pub static {name}: [[{ty}; {W}]; {}] = [\n", rows.len());
     for r in rows {
         s.push_str("    [");
         for (i, x) in r.iter().enumerate() {
@@ -113,10 +114,26 @@ fn main() {
     )
     .unwrap();
     writeln!(out, "pub const RNG_AFTER: [u8; 16] = {state:?};").unwrap();
-    out.push_str(&table("TARGETS", &r.tables.targets));
-    out.push_str(&table("WEIGHTS", &r.tables.weights));
-    out.push_str(&table("INPUT_TARGETS", &r.tables.input_targets));
-    out.push_str(&table("INPUT_WEIGHTS", &r.tables.input_weights));
+    // Target neurons in a byte: N <= 256 (checked here and in src/flash.rs), half the
+    // flash of the u16 tables the core draws; the values are the same.
+    let byte = |rows: &[[u16; F]]| -> Vec<[u8; F]> {
+        rows.iter()
+            .map(|r| r.map(|t| u8::try_from(t).expect("a neuron index of N <= 256")))
+            .collect()
+    };
+    let byte_inputs = |rows: &[[u16; FI]]| -> Vec<[u8; FI]> {
+        rows.iter()
+            .map(|r| r.map(|t| u8::try_from(t).expect("a neuron index of N <= 256")))
+            .collect()
+    };
+    out.push_str(&table("TARGETS", "u8", &byte(&r.tables.targets)));
+    out.push_str(&table("WEIGHTS", "u16", &r.tables.weights));
+    out.push_str(&table(
+        "INPUT_TARGETS",
+        "u8",
+        &byte_inputs(&r.tables.input_targets),
+    ));
+    out.push_str(&table("INPUT_WEIGHTS", "u16", &r.tables.input_weights));
     let dir = std::env::var("OUT_DIR").expect("OUT_DIR");
     std::fs::write(format!("{dir}/flash_reservoir.rs"), out).expect("write");
 }

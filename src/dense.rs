@@ -68,6 +68,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Tables<N, 
         sparse: OwnedTables::ZEROED,
         rows: None,
     };
+    type Target = u16;
     fn targets(&self) -> &[[u16; F]; N] {
         self.sparse.targets()
     }

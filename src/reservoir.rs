@@ -24,6 +24,28 @@ const POWER_BURN_IN: usize = if cfg!(miri) { 2 } else { 64 };
 /// Power iterations over which the growth rate is averaged.
 const POWER_ITERATIONS: usize = if cfg!(miri) { 4 } else { 512 };
 
+/// How a table stores a synapse's target neuron: `u16` for any size the core builds, `u8`
+/// where N <= 256 lets an index fit a byte (the C ABI's flash tables: 2.6 KiB less flash at
+/// 150 neurons). The value is the same either way, so the model does not depend on it.
+pub trait Target: Copy + core::fmt::Debug + PartialEq {
+    /// The neuron index.
+    fn index(self) -> usize;
+}
+
+impl Target for u8 {
+    #[inline(always)]
+    fn index(self) -> usize {
+        usize::from(self)
+    }
+}
+
+impl Target for u16 {
+    #[inline(always)]
+    fn index(self) -> usize {
+        usize::from(self)
+    }
+}
+
 /// The four fixed tables of N neurons (F recurrent synapses each) and M input channels (FI
 /// synapses each), wherever they are stored: in the value ([`OwnedTables`], the default) or
 /// in a `static` that the type stands for (the C ABI's `FlashTables`, zero-sized: the state holds
@@ -32,16 +54,18 @@ pub trait Tables<const N: usize, const M: usize, const F: usize, const FI: usize
     /// Tables not yet drawn (every entry 0, for tables stored in the value): a constant, so
     /// that a network can be built in a `static` (`Network::zeroed` is a `const fn`).
     const ZEROED: Self;
+    /// How the target tables store a neuron index ([`Target`]).
+    type Target: Target;
     /// [`Self::ZEROED`].
     fn zeroed() -> Self {
         Self::ZEROED
     }
     /// `targets()[j][k]`: the neuron that synapse k of neuron j projects to.
-    fn targets(&self) -> &[[u16; F]; N];
+    fn targets(&self) -> &[[Self::Target; F]; N];
     /// `weights()[j][k]`: its weight level q (weight q / 65535, negative if j is inhibitory).
     fn weights(&self) -> &[[u16; F]; N];
     /// `input_targets()[i][k]`: the neuron that synapse k of input channel i projects to.
-    fn input_targets(&self) -> &[[u16; FI]; M];
+    fn input_targets(&self) -> &[[Self::Target; FI]; M];
     /// `input_weights()[i][k]`: its weight level.
     fn input_weights(&self) -> &[[u16; FI]; M];
     /// Makes these the tables of `seed`: the draws of `Xoshiro128PlusPlus::seed_from_u64(seed)`
@@ -97,6 +121,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Tables<N, 
     for OneSeed<N, M, F, FI>
 {
     const ZEROED: Self = OneSeed(OwnedTables::ZEROED);
+    type Target = u16;
     fn targets(&self) -> &[[u16; F]; N] {
         &self.0.targets
     }
@@ -159,6 +184,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Tables<N, 
         input_targets: [[0; FI]; M],
         input_weights: [[0; FI]; M],
     };
+    type Target = u16;
     fn targets(&self) -> &[[u16; F]; N] {
         &self.targets
     }
@@ -344,7 +370,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         y.fill(0.0);
         for (j, &xj) in x.iter().enumerate() {
             for (k, &t) in self.tables.targets()[j].iter().enumerate() {
-                if let Some(yt) = y.get_mut(t as usize) {
+                if let Some(yt) = y.get_mut(t.index()) {
                     *yt += self.weight(j, k) * xj;
                 }
             }
@@ -404,7 +430,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         };
         let excitatory = self.is_excitatory(j);
         for (&t, &q) in targets.iter().zip(weights) {
-            if let Some(a) = acc.get_mut(t as usize) {
+            if let Some(a) = acc.get_mut(t.index()) {
                 *a = if excitatory {
                     a.wrapping_add(q as i32)
                 } else {
@@ -497,7 +523,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
                 // Without a vector unit, each product where it is added: the same products
                 // and additions, in the same order, without the array between them.
                 for (&t, &q) in targets.iter().zip(weights) {
-                    if let Some(c) = current.get_mut(t as usize) {
+                    if let Some(c) = current.get_mut(t.index()) {
                         *c += q as f32 * per_level;
                     }
                 }
@@ -510,7 +536,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
                 *x = q as f32 * per_level;
             }
             for (&t, &x) in targets.iter().zip(&add) {
-                if let Some(c) = current.get_mut(t as usize) {
+                if let Some(c) = current.get_mut(t.index()) {
                     *c += x;
                 }
             }
@@ -552,7 +578,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
                 continue;
             }
             for (&t, &q) in targets.iter().zip(weights) {
-                if let Some(c) = current.get_mut(t as usize) {
+                if let Some(c) = current.get_mut(t.index()) {
                     let (p, r) = mul16(per_level, q as u32);
                     *c = c.saturating_add(p + (r >> 15) as i32);
                 }
@@ -564,10 +590,16 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// currents, q * (STO * scale in Q16.16 per level), each product saturated to i32.
     #[cold]
     #[inline(never)]
-    fn add_wide(&self, s: i32, targets: &[u16; FI], weights: &[u16; FI], current: &mut [i32; N]) {
+    fn add_wide(
+        &self,
+        s: i32,
+        targets: &[T::Target; FI],
+        weights: &[u16; FI],
+        current: &mut [i32; N],
+    ) {
         let per_level = Coef::of(self.input_scale, V_FRAC - STO_FRAC).apply(s);
         for (&t, &q) in targets.iter().zip(weights) {
-            if let Some(c) = current.get_mut(t as usize) {
+            if let Some(c) = current.get_mut(t.index()) {
                 let (p, r) = mul16(per_level, q as u32);
                 let add = if (-(1 << 15)..1 << 15).contains(&p) {
                     (p << 16) + r as i32

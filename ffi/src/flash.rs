@@ -4,8 +4,9 @@
 //! weight, plus the input synapses: about 10.6 KiB) inside the network by default. On a
 //! microcontroller those tables never change after init, so the C ABI keeps them in a
 //! `static` (flash, `.rodata`) instead, generated at build time by `build.rs` with the very
-//! code and random stream [`Network::init`] uses, for the seed [`SEED`]. Only the neuron
-//! state, the charges and the learned readout sit in RAM.
+//! code and random stream [`Network::init`] uses, for the seed [`SEED`], and with each target
+//! neuron in a byte (150 < 256): 7,968 bytes of flash instead of 10,624. Only the
+//! neuron state, the charges and the learned readout sit in RAM.
 //!
 //! [`FlashTables`] is the zero-sized [`Tables`] type that stands for those statics (the state
 //! holds no pointer to them), and [`FlashNetwork`] is `Network<150, 8>` on it: the same code,
@@ -52,15 +53,19 @@ impl FlashTables {
     pub const DEFAULT_RAW_SPECTRAL_RADIUS: f32 = f32::from_bits(generated::DEFAULT_RAW_RADIUS_BITS);
 }
 
+// The target tables hold neuron indices in a byte.
+const _: () = assert!(N <= 256);
+
 impl Tables<N, M, F, FI> for FlashTables {
     const ZEROED: Self = FlashTables;
-    fn targets(&self) -> &[[u16; F]; N] {
+    type Target = u8;
+    fn targets(&self) -> &[[u8; F]; N] {
         &TARGETS
     }
     fn weights(&self) -> &[[u16; F]; N] {
         &WEIGHTS
     }
-    fn input_targets(&self) -> &[[u16; FI]; M] {
+    fn input_targets(&self) -> &[[u8; FI]; M] {
         &INPUT_TARGETS
     }
     fn input_weights(&self) -> &[[u16; FI]; M] {
@@ -112,9 +117,13 @@ mod tests {
         let cfg = seed_config();
         let net = DefaultNetwork::new(&cfg).unwrap();
         let r = net.reservoir();
-        assert_eq!(r.tables.targets, TARGETS);
+        // The flash tables hold the targets in a byte, the same values.
+        assert_eq!(r.tables.targets, TARGETS.map(|row| row.map(u16::from)));
         assert_eq!(r.tables.weights, WEIGHTS);
-        assert_eq!(r.tables.input_targets, INPUT_TARGETS);
+        assert_eq!(
+            r.tables.input_targets,
+            INPUT_TARGETS.map(|row| row.map(u16::from))
+        );
         assert_eq!(r.tables.input_weights, INPUT_WEIGHTS);
         assert_eq!(r.n_exc as usize, DEFAULT_N_EXC);
         let flash = FlashNetwork::new(&cfg).unwrap();
