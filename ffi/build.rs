@@ -41,6 +41,13 @@ fn table<const W: usize, X: std::fmt::Display>(name: &str, ty: &str, rows: &[[X;
     s
 }
 
+/// Target tables with each neuron index in a byte.
+fn bytes<const W: usize>(rows: &[[u16; W]]) -> Vec<[u8; W]> {
+    rows.iter()
+        .map(|r| r.map(|t| u8::try_from(t).expect("a neuron index of N <= 256")))
+        .collect()
+}
+
 /// A u64 in decimal, or in hexadecimal with a 0x prefix.
 fn parse_seed(v: &str) -> Option<u64> {
     let v = v.trim();
@@ -114,24 +121,14 @@ fn main() {
     )
     .unwrap();
     writeln!(out, "pub const RNG_AFTER: [u8; 16] = {state:?};").unwrap();
-    // Target neurons in a byte: N <= 256 (checked here and in src/flash.rs), half the
-    // flash of the u16 tables the core draws; the values are the same.
-    let byte = |rows: &[[u16; F]]| -> Vec<[u8; F]> {
-        rows.iter()
-            .map(|r| r.map(|t| u8::try_from(t).expect("a neuron index of N <= 256")))
-            .collect()
-    };
-    let byte_inputs = |rows: &[[u16; FI]]| -> Vec<[u8; FI]> {
-        rows.iter()
-            .map(|r| r.map(|t| u8::try_from(t).expect("a neuron index of N <= 256")))
-            .collect()
-    };
-    out.push_str(&table("TARGETS", "u8", &byte(&r.tables.targets)));
+    // Target neurons in a byte (N <= 256, checked in `bytes` and in src/flash.rs): half the
+    // flash of the u16 tables the core draws, with the same values.
+    out.push_str(&table("TARGETS", "u8", &bytes(&r.tables.targets)));
     out.push_str(&table("WEIGHTS", "u16", &r.tables.weights));
     out.push_str(&table(
         "INPUT_TARGETS",
         "u8",
-        &byte_inputs(&r.tables.input_targets),
+        &bytes(&r.tables.input_targets),
     ));
     out.push_str(&table("INPUT_WEIGHTS", "u16", &r.tables.input_weights));
     let dir = std::env::var("OUT_DIR").expect("OUT_DIR");
