@@ -36,20 +36,23 @@ if(DEFINED ENV{CARGO_TARGET_DIR})
 else()
   set(alsm_default_target_dir "${CMAKE_CURRENT_SOURCE_DIR}/capi/target")
 endif()
+set(ALSM_CARGO_TARGET_DIR "${alsm_default_target_dir}" CACHE PATH "cargo --target-dir for capi/")
 # The library's cargo features (f32, fixed, persist, rules; docs/firmware.md): empty for the
 # default build, which has them all; otherwise exactly those listed. A build with other
-# features gets a target directory of its own by default, so that it does not overwrite the
-# default library that a plain cargo build leaves in capi/target.
+# features works in a subdirectory of the target directory named after them, so that it never
+# overwrites the default library (a plain cargo build's, in capi/target) or another feature
+# set's. The subdirectory is derived at every configure, not cached, so that changing
+# ALSM_FEATURES in an existing build directory moves the library too.
 set(ALSM_FEATURES "" CACHE STRING
     "Comma-separated features of libalsm.a (f32,fixed,persist,rules); empty for all of them")
 if(ALSM_FEATURES STREQUAL "")
   set(alsm_feature_args "")
+  set(alsm_cargo_dir "${ALSM_CARGO_TARGET_DIR}")
 else()
   set(alsm_feature_args --no-default-features --features "${ALSM_FEATURES}")
   string(REGEX REPLACE "[^a-z0-9]+" "-" alsm_feature_dir "${ALSM_FEATURES}")
-  string(APPEND alsm_default_target_dir "/features-${alsm_feature_dir}")
+  set(alsm_cargo_dir "${ALSM_CARGO_TARGET_DIR}/features-${alsm_feature_dir}")
 endif()
-set(ALSM_CARGO_TARGET_DIR "${alsm_default_target_dir}" CACHE PATH "cargo --target-dir for capi/")
 find_program(CARGO cargo HINTS "$ENV{CARGO_HOME}/bin" "$ENV{HOME}/.cargo/bin")
 if(NOT CARGO)
   message(FATAL_ERROR "cargo not found (install Rust with rustup, or set -DCARGO=/path/to/cargo)")
@@ -57,10 +60,10 @@ endif()
 
 if(ALSM_RUST_TARGET STREQUAL "")
   set(alsm_target_args "")
-  set(alsm_lib_dir "${ALSM_CARGO_TARGET_DIR}/release")
+  set(alsm_lib_dir "${alsm_cargo_dir}/release")
 else()
   set(alsm_target_args --target "${ALSM_RUST_TARGET}")
-  set(alsm_lib_dir "${ALSM_CARGO_TARGET_DIR}/${ALSM_RUST_TARGET}/release")
+  set(alsm_lib_dir "${alsm_cargo_dir}/${ALSM_RUST_TARGET}/release")
 endif()
 set(alsm_lib "${alsm_lib_dir}/libalsm.a")
 # The header of this build, which capi/build.rs writes beside the library: the committed
@@ -90,7 +93,7 @@ endif()
 # cargo decides what is up to date, so it runs on every build.
 add_custom_target(alsm_cargo ALL
   COMMAND "${CARGO}" build --release --manifest-path "${CMAKE_CURRENT_SOURCE_DIR}/capi/Cargo.toml"
-          ${alsm_target_args} ${alsm_feature_args} --target-dir "${ALSM_CARGO_TARGET_DIR}"
+          ${alsm_target_args} ${alsm_feature_args} --target-dir "${alsm_cargo_dir}"
   BYPRODUCTS "${alsm_lib}" "${alsm_header}"
   WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
   COMMENT "cargo build of libalsm.a for ${ALSM_TARGET_LABEL}"

@@ -108,6 +108,15 @@ cc -std=c99 -Wall -Wextra -Werror ffi/tests/builds.c \
   $(pkg-config --cflags --libs alsm) -o "$tmp/builds-fixed-only"
 quiet "$tmp/builds-fixed-only"
 unset PKG_CONFIG_PATH
+step "host: the default build directory reconfigured with -DALSM_FEATURES=fixed leaves the default library alone"
+quiet cmake -S "$root" -B "$tmp/build-host" -DALSM_FEATURES=fixed
+quiet cmake --build "$tmp/build-host"
+quiet cmake --install "$tmp/build-host" --prefix "$tmp/host-refeatured"
+cargo_dir=$(sed -n 's/^ALSM_CARGO_TARGET_DIR:PATH=//p' "$tmp/build-host/CMakeCache.txt")
+grep -qx '#define ALSM_FEATURES 2' "$tmp/host-refeatured/include/alsm.h" \
+  || { echo "FAILED: the reconfigured build did not build its features"; exit 1; }
+grep -qx '#define ALSM_FEATURES 15' "$cargo_dir/release/include/alsm.h" \
+  || { echo "FAILED: the reconfigured build overwrote the default library in $cargo_dir"; exit 1; }
 
 # Each Cortex-M package, then the consumer for that core (built, not run: it links newlib's
 # stubs rather than a board's startup code). The host consumer must refuse an M4F package.
