@@ -33,6 +33,7 @@
 //! `results/BASELINES.md` lists the grid.
 
 use super::{setting_seeds, Experiment};
+use crate::metrics::Estimate;
 use crate::models::esn::{Esn, EsnParams};
 use crate::models::ridge::Readout;
 use crate::protocol::{strictly_predicts, Phase, RunSpec, Setting};
@@ -283,6 +284,18 @@ pub struct Score {
     pub test_steps: u32,
     pub version: &'static str,
     pub commit: &'static str,
+}
+
+/// Baseline `name`'s mean percentage of `f` (a share of the test reaches) over the seeds of
+/// setting `s`, as `compare::estimate` gives the aLSM's: a bootstrap over seeds, held to the
+/// pooled reaches' Wilson interval.
+pub fn estimate(scores: &[Score], name: &str, s: Setting, f: impl Fn(&Score) -> f64) -> Estimate {
+    Estimate::of_rates(
+        scores
+            .iter()
+            .filter(|x| x.setting == s && x.baseline == name)
+            .map(|x| (f(x), x.test_reaches)),
+    )
 }
 
 /// The baselines in table order.

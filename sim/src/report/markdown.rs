@@ -3,7 +3,7 @@
 
 use super::csv::EffectRecord;
 use crate::choices::FACTORS;
-use crate::experiments::baselines::Score;
+use crate::experiments::baselines::{self, Score};
 use crate::experiments::compare::{estimate, CompareSpec, Row, IMPROVED};
 use crate::experiments::fixed::Pair;
 use crate::experiments::select;
@@ -413,12 +413,7 @@ pub fn select_md(
         }
         let _ = write!(m, "| {label} | | | 1x | |");
         for &s in &spec.settings {
-            let e = Estimate::of_rates(
-                scores
-                    .iter()
-                    .filter(|x| x.setting == s && x.baseline == baseline)
-                    .map(|x| (x.success, x.test_reaches)),
-            );
+            let e = baselines::estimate(scores, baseline, s, |x| x.success);
             let _ = write!(m, " {} |", cell(&e));
         }
         m.push('\n');

@@ -1,7 +1,7 @@
 //! The text the commands print on the terminal: the sweep's per-setting table, one run's
 //! metrics, the baselines' table and the best points of the tuning grid.
 
-use crate::experiments::baselines::{Score, TuneRow, BASELINES};
+use crate::experiments::baselines::{self, Score, TuneRow, BASELINES};
 use crate::experiments::sensitivity::Combination;
 use crate::experiments::sweep::Analysis;
 use crate::metrics::{EnvReading, Estimate};
@@ -110,22 +110,20 @@ pub fn baselines_table(scores: &[Score]) -> String {
     s.push_str("setting  baseline      seeds  success (95% interval)  at half (95% interval)\n");
     for setting in Setting::ALL {
         for b in BASELINES {
-            let sel: Vec<&Score> = scores
+            let runs = scores
                 .iter()
                 .filter(|x| x.setting == setting && x.baseline == b)
-                .collect();
-            if sel.is_empty() {
+                .count();
+            if runs == 0 {
                 continue;
             }
-            let of = |f: fn(&Score) -> f64| {
-                Estimate::of_rates(sel.iter().map(|x| (f(x), x.test_reaches)))
-            };
-            let (e, h) = (of(|x| x.success), of(|x| x.success_at_half));
+            let e = baselines::estimate(scores, b, setting, |x| x.success);
+            let h = baselines::estimate(scores, b, setting, |x| x.success_at_half);
             s.push_str(&format!(
                 "{:<8} {:<13} {:>5}  {}    {}\n",
                 setting.name(),
                 b,
-                sel.len(),
+                runs,
                 pct(&e),
                 pct(&h)
             ));
