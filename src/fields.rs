@@ -20,6 +20,20 @@ pub(crate) trait Scalar: Copy + PartialOrd + Default {
     fn hash(self, h: &mut Fnv);
     /// Feeds the little-endian bytes to a CRC.
     fn digest(self, d: &mut Digest<'_>);
+    /// Feeds the little-endian bytes of every value to a CRC, in order.
+    fn digest_all(values: &[Self], d: &mut Digest<'_>);
+}
+
+/// [`Scalar::digest_all`] of a plain value type: on a little-endian target the values' memory
+/// is their little-endian bytes, so the CRC takes the slice in one update. Value by value,
+/// the calls and the byte copies cost more than the CRC's own table steps (a third of
+/// `alsm_reward` on the M0, which computes this CRC twice).
+fn digest_plain<X: Scalar + bytemuck::Pod>(values: &[X], d: &mut Digest<'_>) {
+    if cfg!(target_endian = "little") {
+        d.update(bytemuck::cast_slice(values));
+    } else {
+        values.iter().for_each(|&x| x.digest(d));
+    }
 }
 
 /// The CRC-32 of the slow-changing part of a state (`crate::persist::CRC32`).
@@ -39,6 +53,9 @@ macro_rules! scalar {
             }
             fn digest(self, d: &mut Digest<'_>) {
                 d.update(&self.to_le_bytes());
+            }
+            fn digest_all(values: &[Self], d: &mut Digest<'_>) {
+                digest_plain(values, d);
             }
         }
     )*};
@@ -65,6 +82,9 @@ impl Scalar for f32 {
     }
     fn digest(self, d: &mut Digest<'_>) {
         d.update(&self.to_bits().to_le_bytes());
+    }
+    fn digest_all(values: &[Self], d: &mut Digest<'_>) {
+        digest_plain(values, d);
     }
 }
 
@@ -368,10 +388,7 @@ impl<Net> Visit<Net> for Slow<'_, '_, Net> {
     type Stop = core::convert::Infallible;
     fn field<C: Cells>(&mut self, f: Field<Net, C>) -> Result<(), Self::Stop> {
         if f.slow {
-            (f.get)(self.net)
-                .cells()
-                .iter()
-                .for_each(|&x| x.digest(self.d));
+            C::Item::digest_all((f.get)(self.net).cells(), self.d);
         }
         Ok(())
     }
@@ -414,4 +431,32 @@ pub(crate) fn check<Net: Fields>(net: &Net) -> Result<(), Violation> {
         net,
         n: net.objects(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The CRC of values digested one by one.
+    fn one_by_one<X: Scalar>(values: &[X]) -> u32 {
+        let mut d = crate::persist::CRC32.digest();
+        values.iter().for_each(|&x| x.digest(&mut d));
+        d.finalize()
+    }
+
+    fn all_at_once<X: Scalar>(values: &[X]) -> u32 {
+        let mut d = crate::persist::CRC32.digest();
+        X::digest_all(values, &mut d);
+        d.finalize()
+    }
+
+    #[test]
+    fn a_slice_digests_as_its_values_one_by_one() {
+        let ints: [i64; 40] = core::array::from_fn(|k| (k as i64 - 20) * 0x0123_4567_89AB_CDEF);
+        let floats: [f32; 40] = core::array::from_fn(|k| k as f32 * -0.37 + 1.0e-3);
+        assert_eq!(all_at_once(&ints), one_by_one(&ints));
+        assert_eq!(all_at_once(&floats), one_by_one(&floats));
+        // Not a CRC of anything shorter or reordered.
+        assert_ne!(all_at_once(&ints[1..]), one_by_one(&ints));
+    }
 }
