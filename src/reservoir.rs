@@ -235,13 +235,12 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T> Reservo
     pub(crate) fn digest(&self, d: &mut crate::fields::Digest<'_>) {
         use crate::fields::Scalar;
         self.n_exc.digest(d);
-        for x in [
+        let scalars = [
             self.raw_spectral_radius,
             self.recurrent_scale,
             self.input_scale,
-        ] {
-            x.digest(d);
-        }
+        ];
+        Scalar::digest_all(&scalars, d);
     }
 }
 
