@@ -30,10 +30,17 @@ pub(crate) trait Scalar: Copy + PartialOrd + Default {
 /// `alsm_reward` on the M0, which computes this CRC twice).
 fn digest_plain<X: Scalar + bytemuck::Pod>(values: &[X], d: &mut Digest<'_>) {
     if cfg!(target_endian = "little") {
-        d.update(bytemuck::cast_slice(values));
+        update(d, bytemuck::cast_slice(values));
     } else {
         values.iter().for_each(|&x| x.digest(d));
     }
+}
+
+/// One CRC update, out of line: the CRC's table loop is then in the image once, not inlined
+/// into every caller (about 1.3 KB of flash on the M0).
+#[inline(never)]
+fn update(d: &mut Digest<'_>, bytes: &[u8]) {
+    d.update(bytes);
 }
 
 /// The CRC-32 of the slow-changing part of a state (`crate::persist::CRC32`).
@@ -52,7 +59,7 @@ macro_rules! scalar {
                 h.$hash(self as $bits);
             }
             fn digest(self, d: &mut Digest<'_>) {
-                d.update(&self.to_le_bytes());
+                update(d, &self.to_le_bytes());
             }
             fn digest_all(values: &[Self], d: &mut Digest<'_>) {
                 digest_plain(values, d);
@@ -81,7 +88,7 @@ impl Scalar for f32 {
         h.u32(self.to_bits());
     }
     fn digest(self, d: &mut Digest<'_>) {
-        d.update(&self.to_bits().to_le_bytes());
+        update(d, &self.to_bits().to_le_bytes());
     }
     fn digest_all(values: &[Self], d: &mut Digest<'_>) {
         digest_plain(values, d);
