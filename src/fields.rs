@@ -30,14 +30,15 @@ pub(crate) trait Scalar: Copy + PartialOrd + Default {
 /// `alsm_reward` on the M0, which computes this CRC twice).
 fn digest_plain<X: Scalar + bytemuck::Pod>(values: &[X], d: &mut Digest<'_>) {
     if cfg!(target_endian = "little") {
-        update(d, bytemuck::cast_slice(values));
+        // Inlined: the CRC's loop then runs over a slice of known length (the readout).
+        d.update(bytemuck::cast_slice(values));
     } else {
         values.iter().for_each(|&x| x.digest(d));
     }
 }
 
-/// One CRC update, out of line: the CRC's table loop is then in the image once, not inlined
-/// into every caller (about 1.3 KB of flash on the M0).
+/// One CRC update of a single value's bytes, out of line: the CRC's table loop is then in the
+/// image once, not inlined into every value's digest.
 #[inline(never)]
 fn update(d: &mut Digest<'_>, bytes: &[u8]) {
     d.update(bytes);

@@ -235,12 +235,13 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T> Reservo
     pub(crate) fn digest(&self, d: &mut crate::fields::Digest<'_>) {
         use crate::fields::Scalar;
         self.n_exc.digest(d);
-        let scalars = [
+        for x in [
             self.raw_spectral_radius,
             self.recurrent_scale,
             self.input_scale,
-        ];
-        Scalar::digest_all(&scalars, d);
+        ] {
+            x.digest(d);
+        }
     }
 }
 

@@ -354,10 +354,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     fn digest_built(&self, d: &mut Digest<'_>) {
         self.shell.config.digest(d);
         self.reservoir.digest(d);
-        Scalar::digest_all(
-            &[self.eta.m as u64, self.eta.shift, self.charge_unit as u64],
-            d,
-        );
+        for x in [self.eta.m as u64, self.eta.shift, self.charge_unit as u64] {
+            x.digest(d);
+        }
     }
 
     fn fields<V: Visit<Self>>(v: &mut V) -> Result<(), V::Stop> {

@@ -266,9 +266,10 @@ impl Stored {
     pub(crate) fn digest(&self, d: &mut crate::fields::Digest<'_>) {
         use crate::fields::Scalar;
         self.seed.digest(d);
-        let settings = [self.n_objects, self.lr, self.cl, self.tf, self.rule];
-        Scalar::digest_all(&settings, d);
-        let parameters = [
+        for x in [self.n_objects, self.lr, self.cl, self.tf, self.rule] {
+            x.digest(d);
+        }
+        for x in [
             self.eta,
             self.charge_unit,
             self.inhibitory_ratio,
@@ -276,8 +277,9 @@ impl Stored {
             self.recurrent_gain,
             self.input_gain,
             self.readout_init,
-        ];
-        Scalar::digest_all(&parameters, d);
+        ] {
+            x.digest(d);
+        }
     }
 
     /// Whether this is a configuration `init` accepts for a network of `m` objects (the
