@@ -16,8 +16,8 @@
 #
 # Prints, per image and API call: the instructions per call (beside bench/embedded.sh's
 # committed figure, which should agree up to its SysTick resolution and the firmware's
-# timing code), then the shares by source
-# file, by function and by line. Writes <build>/<image>.profile.csv (api, file, line,
+# timing code), then the shares by source file, by function and by line; then the minimal
+# application's flash by symbol. Writes <build>/<image>.profile.csv (api, file, line,
 # function, instructions per call) for plotting.
 #
 #   bench/profile.sh [f32|fixed|m0 ...]   default: all three images (f32 and fixed on the
@@ -51,6 +51,7 @@ for spec in "${images[@]}"; do
   mkdir -p "$out"
   counts="$out/$name.blocks"
   elf="$out/$image"
+  # The build and the QEMU run (skipped with REPORT_ONLY when their counts exist).
   if [ -n "${REPORT_ONLY:-}" ] && [ -f "$counts" ]; then
     echo "[$name] reading the counts of the last run ($counts)" >&2
   else
@@ -101,7 +102,7 @@ print(",".join("%08x=%s" % (int(r[0], 16) & ~1, r[2]) for r in rows
   if ! grep -q "^checksum final" "$out/$name.stdout"; then
     echo "[$name] the firmware did not finish:" >&2; tail -5 "$out/$name.stdout" >&2; exit 1
   fi
-  fi
+  fi # REPORT_ONLY
 
   python3 - "$counts" "$elf" "$out/$image.profile.csv" "$top" "$name" "$root/bench/embedded.baseline" <<'PY'
 import collections, re, subprocess, sys
