@@ -13,27 +13,25 @@ use crate::network::Fnv;
 use crate::persist::{Reader, Writer};
 use core::ops::{Bound, RangeBounds};
 
-/// A value of the state: saved little-endian and hashed by its bit pattern.
-pub(crate) trait Scalar: Copy + PartialOrd + Default {
+/// A value of the state: saved little-endian and hashed by its bit pattern. A plain value
+/// (`bytemuck::Pod`), so that a slice of them can be read as bytes.
+pub(crate) trait Scalar: Copy + PartialOrd + Default + bytemuck::Pod {
     fn write(self, w: &mut Writer<'_>);
     fn read(r: &mut Reader<'_>) -> Self;
     fn hash(self, h: &mut Fnv);
     /// Feeds the little-endian bytes to a CRC.
     fn digest(self, d: &mut Digest<'_>);
-    /// Feeds the little-endian bytes of every value to a CRC, in order.
-    fn digest_all(values: &[Self], d: &mut Digest<'_>);
-}
-
-/// [`Scalar::digest_all`] of a plain value type: on a little-endian target the values' memory
-/// is their little-endian bytes, so the CRC takes the slice in one update. Value by value,
-/// the calls and the byte copies cost more than the CRC's own table steps (a third of
-/// `alsm_reward` on the M0, which computes this CRC twice).
-fn digest_plain<X: Scalar + bytemuck::Pod>(values: &[X], d: &mut Digest<'_>) {
-    if cfg!(target_endian = "little") {
-        // Inlined: the CRC's loop then runs over a slice of known length (the readout).
-        d.update(bytemuck::cast_slice(values));
-    } else {
-        values.iter().for_each(|&x| x.digest(d));
+    /// Feeds the little-endian bytes of every value to a CRC, in order. On a little-endian
+    /// target the values' memory is their little-endian bytes, so the CRC takes the slice in
+    /// one update. Value by value, the calls and the byte copies cost more than the CRC's own
+    /// table steps (a third of `alsm_reward` on the M0, which computes this CRC twice).
+    fn digest_all(values: &[Self], d: &mut Digest<'_>) {
+        if cfg!(target_endian = "little") {
+            // Inlined: the CRC's loop then runs over a slice of known length (the readout).
+            d.update(bytemuck::cast_slice(values));
+        } else {
+            values.iter().for_each(|&x| x.digest(d));
+        }
     }
 }
 
@@ -62,9 +60,6 @@ macro_rules! scalar {
             fn digest(self, d: &mut Digest<'_>) {
                 update(d, &self.to_le_bytes());
             }
-            fn digest_all(values: &[Self], d: &mut Digest<'_>) {
-                digest_plain(values, d);
-            }
         }
     )*};
 }
@@ -90,9 +85,6 @@ impl Scalar for f32 {
     }
     fn digest(self, d: &mut Digest<'_>) {
         update(d, &self.to_bits().to_le_bytes());
-    }
-    fn digest_all(values: &[Self], d: &mut Digest<'_>) {
-        digest_plain(values, d);
     }
 }
 
