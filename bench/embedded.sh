@@ -28,8 +28,8 @@ mode="${1:-}"
 tolerance="${TOLERANCE:-1.10}"
 baseline="$root/bench/embedded.baseline"
 cargo_dir="${CAPI_TARGET_DIR:-$root/capi/target}"
-m4f_flags=(-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)
-m0_flags=(-mcpu=cortex-m0 -mthumb -mfloat-abi=soft)
+# shellcheck source=bench/common/minimal_app.sh
+source "$root/bench/common/minimal_app.sh"
 
 # build name, cargo feature flags, and its images (machine:image)
 builds=(
@@ -82,13 +82,10 @@ for spec in "${builds[@]}"; do
     CAPI_FEATURES="$features" "${targets[@]}" >/dev/null
   for im in $images; do
     image="${im#*:}"
-    if [[ $image == microbit* ]]; then flags=("${m0_flags[@]}"); rust=thumbv6m-none-eabi
-    else flags=("${m4f_flags[@]}"); rust=thumbv7em-none-eabihf; fi
+    rust=thumbv7em-none-eabihf; [[ $image == microbit* ]] && rust=thumbv6m-none-eabi
     arith=ALSM_ARITHMETIC_F32; [[ $image == *fixed* ]] && arith=ALSM_ARITHMETIC_FIXED
-    arm-none-eabi-gcc "${flags[@]}" -std=c99 -O2 -Wall -Wextra -Werror -ffreestanding \
-      -ffunction-sections -fdata-sections -nostdlib -Wl,--gc-sections -Wl,-z,noexecstack -Wl,-e,entry \
-      -DMIN_ARITHMETIC="$arith" -I"$root/include" "$root/bench/minimal_app.c" \
-      "$cargo_dir/$rust/release/libalsm.a" -lgcc -Wl,-Map="$out/min-$image.map" -o "$out/min-$image"
+    link_minimal_app "$rust" "$arith" "$cargo_dir/$rust/release/libalsm.a" "$out/min-$image" \
+      -Wl,-Map="$out/min-$image.map"
   done
 done
 

@@ -32,6 +32,8 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${BUILD:-$root/target/profile}"
 top="${TOP:-12}"
 export CARGO_PROFILE_RELEASE_DEBUG=line-tables-only
+# shellcheck source=bench/common/minimal_app.sh
+source "$root/bench/common/minimal_app.sh"
 
 # name | cargo features | machine | image | Rust target | arithmetic
 images=(
@@ -199,12 +201,8 @@ PY
 
   # Where the minimal application's library flash goes (bench/embedded.sh's min_flash), by
   # symbol: the API functions hold what they inline.
-  if [[ $rust == thumbv6m* ]]; then flags=(-mcpu=cortex-m0 -mthumb -mfloat-abi=soft)
-  else flags=(-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16); fi
-  arm-none-eabi-gcc "${flags[@]}" -std=c99 -O2 -ffreestanding -ffunction-sections -fdata-sections \
-    -nostdlib -Wl,--gc-sections -Wl,-z,noexecstack -Wl,-e,entry -DMIN_ARITHMETIC="ALSM_ARITHMETIC_$arith" \
-    -I"$root/include" "$root/bench/minimal_app.c" "$build/cargo-$name/$rust/release/libalsm.a" -lgcc \
-    -o "$out/min-$image"
+  link_minimal_app "$rust" "ALSM_ARITHMETIC_$arith" "$build/cargo-$name/$rust/release/libalsm.a" \
+    "$out/min-$image"
   echo
   echo "== $name minimal application: library flash by symbol (bytes)"
   arm-none-eabi-nm -S -C --size-sort "$out/min-$image" | python3 -c '
