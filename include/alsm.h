@@ -589,7 +589,10 @@ alsm_status_t alsm_step(struct alsm_t *net, const float *sto, size_t n);
  *         corrupted state, so it is refused (the learning written so far stays as it is).
  *
  * A reward checks and then updates the CRC that `alsm_verify` compares: besides eq. 4 it
- * costs one `alsm_verify` and one CRC over the readout (see docs/reliability.md).
+ * costs one `alsm_verify` and one CRC over the readout (see docs/reliability.md): several
+ * times a step, and on a small core longer than a 1 ms tick. Call it between reaches from
+ * the main loop, not from the tick interrupt that steps the network (docs/firmware.md,
+ * "Real time", gives the figures per core).
  *
  * # Safety
  * `net` is NULL or points to an `alsm_t` that no other call uses at the same time.
