@@ -456,23 +456,23 @@ typedef struct alsm_stats_t {
    */
   uint32_t rewards_all_neg;
   /**
-   * The highest activation charge any neuron reached.
+   * The highest activation charge any neuron reached, in [0, 1.6e7].
    */
   float peak_charge;
   /**
-   * The charge leak CL in force.
+   * The charge leak CL in force, in [0, 3].
    */
   float leak;
   /**
-   * The variable learning rate LR a reward would use now.
+   * The variable learning rate LR a reward would use now, in [0, 1].
    */
   float learning_rate;
   /**
-   * Omega(IN) of the last learning step.
+   * Omega(IN) of the last learning step, in [0, 100].
    */
   float omega_in;
   /**
-   * Omega(OUT) of the last learning step.
+   * Omega(OUT) of the last learning step, in [0, 100].
    */
   float omega_out;
   /**
@@ -652,7 +652,8 @@ alsm_status_t alsm_predict(const struct alsm_t *net, int32_t *object, float *amb
  * @param[in]  net    the state.
  * @param[out] stats  filled on success.
  * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_NOT_INITIALISED.
- * @retval ALSM_ERR_CORRUPT  the state is corrupted, or a value is not finite.
+ * @retval ALSM_ERR_CORRUPT  the state is corrupted, or a value is outside the range its
+ *         field documents (a sign that the state is corrupted).
  * @retval ALSM_ERR_INVALID_ARG  `stats` points into `net`.
  *
  * # Safety

@@ -30,15 +30,15 @@ pub struct alsm_stats_t {
     pub rewards_neg_known: u32,
     /// ALL_NEG rewards applied.
     pub rewards_all_neg: u32,
-    /// The highest activation charge any neuron reached.
+    /// The highest activation charge any neuron reached, in [0, 1.6e7].
     pub peak_charge: f32,
-    /// The charge leak CL in force.
+    /// The charge leak CL in force, in [0, 3].
     pub leak: f32,
-    /// The variable learning rate LR a reward would use now.
+    /// The variable learning rate LR a reward would use now, in [0, 1].
     pub learning_rate: f32,
-    /// Omega(IN) of the last learning step.
+    /// Omega(IN) of the last learning step, in [0, 100].
     pub omega_in: f32,
-    /// Omega(OUT) of the last learning step.
+    /// Omega(OUT) of the last learning step, in [0, 100].
     pub omega_out: f32,
     /// Always 0: makes every byte of the struct a field, so that `alsm_stats` writes them
     /// all (no padding is left as it was).
@@ -349,7 +349,8 @@ pub unsafe extern "C" fn alsm_predict(
 /// @param[in]  net    the state.
 /// @param[out] stats  filled on success.
 /// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, or ALSM_ERR_NOT_INITIALISED.
-/// @retval ALSM_ERR_CORRUPT  the state is corrupted, or a value is not finite.
+/// @retval ALSM_ERR_CORRUPT  the state is corrupted, or a value is outside the range its
+///         field documents (a sign that the state is corrupted).
 /// @retval ALSM_ERR_INVALID_ARG  `stats` points into `net`.
 ///
 /// # Safety
@@ -362,14 +363,15 @@ pub unsafe extern "C" fn alsm_stats(net: *const alsm_t, stats: *mut alsm_stats_t
         let s = unsafe { state_ref(net) }?;
         out_arg(net, stats)?;
         let value = alsm_stats_t::from(with_net!(s.net(), n => n.diagnostics()));
-        let floats = [
-            value.peak_charge,
-            value.leak,
-            value.learning_rate,
-            value.omega_in,
-            value.omega_out,
-        ];
-        if !floats.iter().all(|x| x.is_finite()) {
+        // Never an answer outside the range its field documents (a NaN is in none). The
+        // values come from fast-changing fields that only `alsm_verify` bounds, and, for
+        // example, an Omega(OUT) corrupted to just above 100 makes R6's learning rate exceed 1.
+        let in_range = (0.0..=alsm::config::bounds::CHARGE).contains(&value.peak_charge)
+            && (0.0..=alsm::invariant::LEAK_MAX).contains(&value.leak)
+            && (0.0..=1.0).contains(&value.learning_rate)
+            && (0.0..=alsm::ambiguity::OMEGA_MAX).contains(&value.omega_in)
+            && (0.0..=alsm::ambiguity::OMEGA_MAX).contains(&value.omega_out);
+        if !in_range {
             return Err(ALSM_ERR_CORRUPT);
         }
         // SAFETY: `stats` is writable (the contract), aligned and apart from the state.

@@ -70,3 +70,16 @@ fn random_calls_on_corrupted_states_keep_every_promise() {
     println!("{total:?}");
     assert!(total.ok > 0 && total.refused > 0, "{total:?}");
 }
+
+/// A sequence the `state` fuzz target found: stray bytes made a trained f32 state's
+/// Omega(OUT) 100.0007, and `alsm_stats` answered ALSM_OK with a learning rate of 1.000007
+/// (R6's 0.01 Omega(OUT)). A stats answer outside its documented range is now refused.
+#[test]
+fn stats_refuses_a_learning_rate_above_one_from_a_corrupted_ambiguity() {
+    let data = [
+        39, 2, 192, 220, 92, 220, 220, 35, 220, 92, 220, 220, 35, 130, 255, 225, 225, 225, 225,
+        225, 93, 220, 220, 92, 220, 220, 130, 186, 186, 186, 186, 186,
+    ];
+    let o = calls::run_from_corrupted(&data);
+    assert!(o.refused > 0, "{o:?}");
+}
