@@ -392,26 +392,91 @@ const _: () = assert!(
 /// One half-step (0.5 ms) of v: v + 0.5 ((0.2 y)^2 - 16.25 - u + I), in Q16.16, with u and I
 /// within their bounds. Products: 0.2 y ([`mul_shr`], two 16 x 16-bit products; |0.2 y| <=
 /// 102.4 mV, below 2^23) and its square ([`square_q16`], three; below 2^30).
+/// `QUIET`: v, u and I are in the quiet region ([`is_quiet`]), where neither the clamp of y
+/// nor the saturation of v can act, and dv + 1 cannot overflow; both are left out and the
+/// result is the same.
 #[inline(always)]
-fn half_step(v: i32, u: i32, i: i32) -> i32 {
-    let y = v.clamp(-Y_MAX - Y_OFFSET, Y_MAX - Y_OFFSET) + Y_OFFSET;
+fn half_step<const QUIET: bool>(v: i32, u: i32, i: i32) -> i32 {
+    let y = if QUIET {
+        v
+    } else {
+        v.clamp(-Y_MAX - Y_OFFSET, Y_MAX - Y_OFFSET)
+    } + Y_OFFSET;
     let z = mul_shr(y, K02.0, K02.1);
     let quad = square_q16(z.unsigned_abs()) as i32;
     let dv = quad - C1625 - u + i;
-    v.saturating_add(round_shr(dv, 1))
+    if QUIET {
+        // round(dv / 2), ties up, as `round_shr(dv, 1)` (see `mul_shr`).
+        v + ((dv + 1) >> 1)
+    } else {
+        v.saturating_add(round_shr(dv, 1))
+    }
+}
+
+/// The quiet region: v in [-150, 30) mV, |u| and |I| at most 240 (mV, mV/ms), where the
+/// neurons of every run spend nearly all their steps. Inside it none of the clamps and
+/// saturations of [`izhikevich_q`] can act, so [`izhikevich_q`] leaves them out (bounds in
+/// mV, the products' rounding of a few 2^-16 aside, which the margins cover):
+/// - half-step 1: y = v + 62.5 in [-87.5, 92.5] (the clamp is +-512); (0.2 y)^2 <= 342.3,
+///   so dv in [-496.3, 806.1] and v1 = v + dv / 2 in [-398.2, 433.1];
+/// - half-step 2: v1 is inside the clamp's [-574.5, 449.5]; (0.2 (v1 + 62.5))^2 <= 9,825,
+///   so dv <= 10,289 and v2 in [-646.4, 5,578]: no i32 saturation, and above V_FLOOR
+///   (-1,000), so the floor does not act either;
+/// - u: |b v2| <= 1,116, so |a (b v2 - u)| <= 0.1 * 1,356 and |u'| <= 240 + 136 + 8, far
+///   inside its bound of 1e4.
+///
+/// `quiet_path_is_the_full_one` compares the two paths across the region and its edges.
+const QUIET_V_MIN: i32 = -150 << V_FRAC;
+const QUIET_UI: i32 = 240 << V_FRAC;
+
+/// Whether (v, u, I) is in the quiet region (see [`QUIET_V_MIN`]): three unsigned compares.
+#[inline(always)]
+fn is_quiet(v: i32, u: i32, i: i32) -> bool {
+    let within = |x: i32, lo: i32, hi: i32| x.wrapping_sub(lo) as u32 <= (hi - lo) as u32;
+    within(v, QUIET_V_MIN, V_PEAK_Q - 1)
+        && within(u, -QUIET_UI, QUIET_UI)
+        && within(i, -QUIET_UI, QUIET_UI)
 }
 
 /// One step of one neuron in fixed point: returns (fired, v, u); see `neuron::izhikevich`.
 /// u's update a (b v - u) has two products by 16-bit coefficients: |b v| <= 0.2 * 32768 mV
 /// and |u| <= 1e4 keep b v - u within +-16,554 mV, 1.1e9 in Q16.16.
-#[inline]
+/// A neuron in the quiet region ([`is_quiet`]) takes the same arithmetic without its clamps
+/// and saturations, which cannot act there: the same result, in fewer instructions.
+#[inline(always)]
 pub(crate) fn izhikevich_q(v: i32, u: i32, current: i32, p: &FixedParams) -> (bool, i32, i32) {
-    let i = current.clamp(-CURRENT_Q, CURRENT_Q);
-    // u is within its bound in any valid state; the clamp keeps a corrupted one from
-    // overflowing the half-step's sum.
-    let u = u.clamp(-U_Q, U_Q);
-    let mut v = half_step(v, u, i);
-    v = half_step(v, u, i);
+    if is_quiet(v, u, current) {
+        izhikevich_q_in::<true>(v, u, current, p)
+    } else {
+        izhikevich_q_bounded(v, u, current, p)
+    }
+}
+
+/// [`izhikevich_q`] outside the quiet region, with every clamp and saturation: rare, so one
+/// out-of-line copy for both neuron types.
+#[cold]
+#[inline(never)]
+fn izhikevich_q_bounded(v: i32, u: i32, current: i32, p: &FixedParams) -> (bool, i32, i32) {
+    izhikevich_q_in::<false>(v, u, current, p)
+}
+
+/// [`izhikevich_q`], with the clamps and saturations left out when `QUIET`.
+#[inline(always)]
+fn izhikevich_q_in<const QUIET: bool>(
+    v: i32,
+    u: i32,
+    current: i32,
+    p: &FixedParams,
+) -> (bool, i32, i32) {
+    let (i, u) = if QUIET {
+        (current, u)
+    } else {
+        // u is within its bound in any valid state; the clamp keeps a corrupted one from
+        // overflowing the half-step's sum.
+        (current.clamp(-CURRENT_Q, CURRENT_Q), u.clamp(-U_Q, U_Q))
+    };
+    let mut v = half_step::<QUIET>(v, u, i);
+    v = half_step::<QUIET>(v, u, i);
     let bv = mul_shr(v, p.b.0, p.b.1);
     let du = mul_shr(bv - u, p.a.0, p.a.1);
     let mut u = u + du;
@@ -420,7 +485,11 @@ pub(crate) fn izhikevich_q(v: i32, u: i32, current: i32, p: &FixedParams) -> (bo
         v = p.c;
         u += p.d;
     }
-    (fired, v.max(V_FLOOR_Q), u.clamp(-U_Q, U_Q))
+    if QUIET {
+        (fired, v, u)
+    } else {
+        (fired, v.max(V_FLOOR_Q), u.clamp(-U_Q, U_Q))
+    }
 }
 
 /// Every neuron at rest in Q16.16, in place (the twin of [`Population::at_rest`]): v = -65,
@@ -436,6 +505,7 @@ pub(crate) fn rest_q<const N: usize>(v: &mut [i32; N], u: &mut [i32; N], n_exc: 
 /// One step of every neuron in Q16.16 (the twin of [`Population::advance`]): neurons
 /// `0..n_exc` excitatory, the rest inhibitory; `each(i, fired)` is called for every neuron in
 /// index order, after its v and u are updated, for its charge and output.
+/// One loop per neuron type, so that each loop's coefficients and shifts are constants.
 #[inline(always)]
 pub(crate) fn advance_q<const N: usize>(
     v: &mut [i32; N],
@@ -444,16 +514,29 @@ pub(crate) fn advance_q<const N: usize>(
     n_exc: usize,
     mut each: impl FnMut(usize, bool),
 ) {
+    let n_exc = n_exc.min(N);
+    let (v_exc, v_inh) = v.split_at_mut(n_exc);
+    let (u_exc, u_inh) = u.split_at_mut(n_exc);
+    let (c_exc, c_inh) = current.split_at(n_exc);
+    advance_type_q(v_exc, u_exc, c_exc, 0, &EXCITATORY_Q, &mut each);
+    advance_type_q(v_inh, u_inh, c_inh, n_exc, &INHIBITORY_Q, &mut each);
+}
+
+/// [`advance_q`] for the neurons of one type, the first of them neuron `first`.
+#[inline(always)]
+fn advance_type_q(
+    v: &mut [i32],
+    u: &mut [i32],
+    current: &[i32],
+    first: usize,
+    p: &FixedParams,
+    each: &mut impl FnMut(usize, bool),
+) {
     for (i, ((v, u), &c)) in v.iter_mut().zip(u.iter_mut()).zip(current).enumerate() {
-        let p = if i < n_exc {
-            &EXCITATORY_Q
-        } else {
-            &INHIBITORY_Q
-        };
         let (spike, nv, nu) = izhikevich_q(*v, *u, c, p);
         *v = nv;
         *u = nu;
-        each(i, spike);
+        each(first + i, spike);
     }
 }
 
@@ -598,6 +681,65 @@ mod tests {
             let i = if k % 3 == 0 { f32::MAX } else { -f32::MAX };
             step_counting(&mut p, &[i, -i], &mut [0.0; 2]);
             assert!(p.v.iter().chain(&p.u).all(|x| x.is_finite()));
+        }
+    }
+
+    #[test]
+    #[cfg_attr(miri, ignore)] // a million neuron steps: minutes interpreted
+    fn quiet_path_is_the_full_one() {
+        // Every corner and edge of the quiet region (and one step past each edge, to show
+        // that `is_quiet` ends where the region does), then points spread over it.
+        let vs = [
+            QUIET_V_MIN,
+            QUIET_V_MIN + 1,
+            -65 << V_FRAC,
+            V_PEAK_Q - 2,
+            V_PEAK_Q - 1,
+        ];
+        let uis = [-QUIET_UI, -QUIET_UI + 1, -1, 0, 1, QUIET_UI - 1, QUIET_UI];
+        let mut x = 0x2545_f491u32;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            x
+        };
+        let span = |r: u32, lo: i32, hi: i32| lo + (r % (hi - lo + 1) as u32) as i32;
+        let mut points = std::vec::Vec::new();
+        for &v in &vs {
+            for &u in &uis {
+                for &i in &uis {
+                    points.push((v, u, i));
+                }
+            }
+        }
+        for _ in 0..500_000 {
+            let v = span(next(), QUIET_V_MIN, V_PEAK_Q - 1);
+            let u = span(next(), -QUIET_UI, QUIET_UI);
+            let i = span(next(), -QUIET_UI, QUIET_UI);
+            points.push((v, u, i));
+        }
+        for p in [&EXCITATORY_Q, &INHIBITORY_Q] {
+            for &(v, u, i) in &points {
+                assert!(is_quiet(v, u, i), "{v} {u} {i}");
+                assert_eq!(
+                    izhikevich_q_in::<true>(v, u, i, p),
+                    izhikevich_q_in::<false>(v, u, i, p),
+                    "v {v} u {u} I {i}"
+                );
+            }
+        }
+        for (v, u, i) in [
+            (QUIET_V_MIN - 1, 0, 0),
+            (V_PEAK_Q, 0, 0),
+            (0, QUIET_UI + 1, 0),
+            (0, -QUIET_UI - 1, 0),
+            (0, 0, QUIET_UI + 1),
+            (0, 0, -QUIET_UI - 1),
+            (i32::MIN, i32::MIN, i32::MIN),
+            (i32::MAX, i32::MAX, i32::MAX),
+        ] {
+            assert!(!is_quiet(v, u, i), "{v} {u} {i}");
         }
     }
 

@@ -272,9 +272,18 @@ pub(crate) fn round_shr_u(p: u32, k: u32) -> u32 {
 
 /// round(x m / 2^s) (ties up) for a factor m 2^-s with m < 2^16 and 17 <= s <= 47: exact,
 /// as from the 48-bit product (see [`mul16`]). For the model's constant coefficients.
+/// For s <= 32 the half is added before the shift, one operation less than [`round_shr`]
+/// and the same value (floor((p + 2^(k-1)) / 2^k) = floor(p / 2^k) + bit k-1 of p): it
+/// cannot overflow, since p = floor(x m / 2^16) <= (2^31 - 1)(1 - 2^-16) < 2^31 - 2^15.
 #[inline(always)]
 pub(crate) fn mul_shr(x: i32, m: u32, s: u32) -> i32 {
-    round_shr(mul16(x, m).0, s - 16)
+    let p = mul16(x, m).0;
+    let k = s - 16;
+    if k <= 16 {
+        (p + (1 << (k - 1))) >> k
+    } else {
+        round_shr(p, k)
+    }
 }
 
 /// round(a^2 / 2^16) for a < 2^24 (so the result is < 2^32), from three 16 x 16-bit
@@ -492,7 +501,7 @@ mod tests {
             );
             let (p, r) = mul16_u(x, m);
             assert_eq!(p as u64 * 65536 + r as u64, x as u64 * m as u64, "{x} {m}");
-            for s in [17, 18, 21, 29, 40, 47] {
+            for s in [17, 18, 21, 29, 32, 33, 40, 47] {
                 assert_eq!(
                     mul_shr(x as i32, m, s) as i64,
                     reference(x as i32 as i64, m as i64, s),
