@@ -413,29 +413,35 @@ fn half_step<const QUIET: bool>(v: i32, u: i32, i: i32) -> i32 {
     }
 }
 
-/// The quiet region: v in [-150, 30) mV, |u| and |I| at most 240 (mV, mV/ms), where the
+/// The quiet region: v in [-150, 30) mV, u and I in [-256, 256) (mV, mV/ms), where the
 /// neurons of every run spend nearly all their steps. Inside it none of the clamps and
 /// saturations of [`izhikevich_q`] can act, so [`izhikevich_q`] leaves them out (bounds in
 /// mV, the products' rounding of a few 2^-16 aside, which the margins cover):
 /// - half-step 1: y = v + 62.5 in [-87.5, 92.5] (the clamp is +-512); (0.2 y)^2 <= 342.3,
-///   so dv in [-496.3, 806.1] and v1 = v + dv / 2 in [-398.2, 433.1];
-/// - half-step 2: v1 is inside the clamp's [-574.5, 449.5]; (0.2 (v1 + 62.5))^2 <= 9,825,
-///   so dv <= 10,289 and v2 in [-646.4, 5,578]: no i32 saturation, and above V_FLOOR
+///   so dv = (0.2 y)^2 - 16.25 - u + I in [-528.3, 838.1] and v1 = v + dv / 2 in
+///   [-414.2, 449.1];
+/// - half-step 2: v1 is inside the clamp's [-574.5, 449.5]; (0.2 (v1 + 62.5))^2 <= 10,465,
+///   so dv <= 10,961 and v2 in [-678.4, 5,930]: no i32 saturation, and above V_FLOOR
 ///   (-1,000), so the floor does not act either;
-/// - u: |b v2| <= 1,116, so |a (b v2 - u)| <= 0.1 * 1,356 and |u'| <= 240 + 136 + 8, far
+/// - u: |b v2| <= 1,186, so |a (b v2 - u)| <= 0.1 * 1,442 and |u'| <= 256 + 145 + 8, far
 ///   inside its bound of 1e4.
 ///
 /// `quiet_path_is_the_full_one` compares the two paths across the region and its edges.
 const QUIET_V_MIN: i32 = -150 << V_FRAC;
-const QUIET_UI: i32 = 240 << V_FRAC;
+/// u and I are quiet in [-2^24, 2^24): 256 mV in Q16.16, a power of two, so that one
+/// unsigned compare of the OR of both (each offset by 2^24) tests the two.
+const QUIET_UI: i32 = 1 << 24;
+const _: () = assert!(QUIET_UI == 256 << V_FRAC);
 
-/// Whether (v, u, I) is in the quiet region (see [`QUIET_V_MIN`]): three unsigned compares.
+/// Whether (v, u, I) is in the quiet region (see [`QUIET_V_MIN`]): two unsigned compares,
+/// without a branch between them.
 #[inline(always)]
 fn is_quiet(v: i32, u: i32, i: i32) -> bool {
-    let within = |x: i32, lo: i32, hi: i32| x.wrapping_sub(lo) as u32 <= (hi - lo) as u32;
-    within(v, QUIET_V_MIN, V_PEAK_Q - 1)
-        && within(u, -QUIET_UI, QUIET_UI)
-        && within(i, -QUIET_UI, QUIET_UI)
+    let v_quiet = (v.wrapping_sub(QUIET_V_MIN) as u32) < (V_PEAK_Q - QUIET_V_MIN) as u32;
+    // x + 2^24 in [0, 2^25) for both exactly when their OR is: 2^25 is a power of two.
+    let offset = |x: i32| x.wrapping_add(QUIET_UI) as u32;
+    let ui_quiet = (offset(u) | offset(i)) < 2 * QUIET_UI as u32;
+    v_quiet & ui_quiet
 }
 
 /// One step of one neuron in fixed point: returns (fired, v, u); see `neuron::izhikevich`.
@@ -696,7 +702,15 @@ mod tests {
             V_PEAK_Q - 2,
             V_PEAK_Q - 1,
         ];
-        let uis = [-QUIET_UI, -QUIET_UI + 1, -1, 0, 1, QUIET_UI - 1, QUIET_UI];
+        let uis = [
+            -QUIET_UI,
+            -QUIET_UI + 1,
+            -1,
+            0,
+            1,
+            QUIET_UI - 2,
+            QUIET_UI - 1,
+        ];
         let mut x = 0x2545_f491u32;
         let mut next = move || {
             x ^= x << 13;
@@ -715,8 +729,8 @@ mod tests {
         }
         for _ in 0..500_000 {
             let v = span(next(), QUIET_V_MIN, V_PEAK_Q - 1);
-            let u = span(next(), -QUIET_UI, QUIET_UI);
-            let i = span(next(), -QUIET_UI, QUIET_UI);
+            let u = span(next(), -QUIET_UI, QUIET_UI - 1);
+            let i = span(next(), -QUIET_UI, QUIET_UI - 1);
             points.push((v, u, i));
         }
         for p in [&EXCITATORY_Q, &INHIBITORY_Q] {
@@ -732,10 +746,11 @@ mod tests {
         for (v, u, i) in [
             (QUIET_V_MIN - 1, 0, 0),
             (V_PEAK_Q, 0, 0),
-            (0, QUIET_UI + 1, 0),
+            (0, QUIET_UI, 0),
             (0, -QUIET_UI - 1, 0),
-            (0, 0, QUIET_UI + 1),
+            (0, 0, QUIET_UI),
             (0, 0, -QUIET_UI - 1),
+            (0, QUIET_UI, -QUIET_UI - 1),
             (i32::MIN, i32::MIN, i32::MIN),
             (i32::MAX, i32::MAX, i32::MAX),
         ] {

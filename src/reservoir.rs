@@ -562,7 +562,13 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         // STO (Q23.8) * scale -> current per weight level in Q16.32 (16 extra bits).
         let input_scale = Coef::of(self.input_scale, V_FRAC + 16 - STO_FRAC);
         for (c, &a) in current.iter_mut().zip(acc) {
-            *c = recurrent.apply(a).clamp(-CURRENT_Q, CURRENT_Q);
+            // Most neurons receive no spike in a step: a drive of 0 gives 0 whatever the
+            // scale, without the product.
+            *c = if a == 0 {
+                0
+            } else {
+                recurrent.apply(a).clamp(-CURRENT_Q, CURRENT_Q)
+            };
         }
         for ((&s, targets), weights) in input
             .iter()
