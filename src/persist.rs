@@ -36,10 +36,11 @@
 //! [`Network::load`] and [`FixedNetwork::load`] check the blob completely before they change
 //! anything: on any error the network is untouched. A network refuses a blob of the other
 //! arithmetic, of other sizes, of settings it does not know, of other model constants, or
-//! (for a network whose reservoir tables are fixed at build time, such as
-//! the C ABI's networks on flash) of another seed
-//! ([`PersistError::Incompatible`]): the next steps would not be the ones the saving build would have taken. Values outside the documented bounds
-//! (see [`crate::invariant`]) are refused even under a valid CRC ([`PersistError::Corrupt`]).
+//! (for a network whose reservoir tables are fixed at build time, such as the C ABI's
+//! networks on flash) of another seed or of an excitatory count that the tables do not take
+//! ([`PersistError::Incompatible`]): the next steps would not be the ones the saving build
+//! would have taken. Values outside the documented bounds (see [`crate::invariant`]) are
+//! refused even under a valid CRC ([`PersistError::Corrupt`]).
 //! A buffer longer than the blob is accepted (a flash slot is usually larger); the bytes
 //! after the blob's length are ignored. The C ABI's `alsm_load` reads the arithmetic word
 //! ([`stored_arithmetic`]) and restores whichever arithmetic the blob holds.
@@ -119,8 +120,9 @@ pub enum PersistError {
     FormatVersion,
     /// The CRC-32 does not match the contents.
     Crc,
-    /// The blob's configuration does not fit this build (sizes, settings, model constants, or
-    /// a seed other than that of the build's flash tables).
+    /// The blob's configuration does not fit this build (sizes, settings, model constants, a
+    /// seed other than that of the build's flash tables, or an excitatory count those tables
+    /// do not take).
     Incompatible,
     /// Load: the CRC matches but the contents are inconsistent or a value is out of its
     /// bounds. Save: the state itself breaks an invariant (a fault in RAM), so that its blob
@@ -288,6 +290,8 @@ pub(crate) struct Kind {
     size: fn(usize, usize) -> usize,
     /// Whether the network's reservoir tables can be those of this seed.
     accepts_seed: fn(u64) -> bool,
+    /// Whether they take this excitatory count (`Tables::accepts_excitatory_count`).
+    accepts_excitatory_count: fn(usize) -> bool,
 }
 
 /// Every check up to the state section: length, magic, version, CRC, arithmetic,
@@ -363,6 +367,11 @@ fn check_header<'a>(buf: &'a [u8], kind: &Kind) -> Result<Header<'a>, PersistErr
     if !(kind.accepts_seed)(config.seed) {
         return Err(PersistError::Incompatible);
     }
+    // Init would refuse it (`Reservoir::build_for`): refused here, before the load changes
+    // anything.
+    if !(kind.accepts_excitatory_count)(n_max - config.inhibitory_count(n_max)) {
+        return Err(PersistError::Incompatible);
+    }
     for k in model_constants() {
         if r.f32().to_bits() != k.to_bits() {
             return Err(PersistError::Incompatible);
@@ -396,6 +405,7 @@ impl Kind {
             sizes: [N, M, F, FI],
             size,
             accepts_seed: T::accepts_seed,
+            accepts_excitatory_count: T::accepts_excitatory_count,
         }
     }
 }
@@ -949,6 +959,18 @@ mod tests {
             PersistError::Incompatible,
         );
         check("CL setting", &put(44, &[7]), PersistError::Incompatible);
+        // These tables take the default excitatory count only (as the C library's without its
+        // inhibitory ratios): a ratio of another count is refused before the load changes
+        // anything, one of the same count is taken.
+        check(
+            "inhibitory ratio",
+            &put(64, &1.5f32.to_le_bytes()),
+            PersistError::Incompatible,
+        );
+        assert_eq!(
+            FixedNetwork::verify(&put(64, &0.602f32.to_le_bytes())),
+            Ok(())
+        );
         check(
             "model constant",
             &put(84, &0.03f32.to_le_bytes()),

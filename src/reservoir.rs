@@ -84,6 +84,14 @@ pub trait Tables<const N: usize, const M: usize, const F: usize, const FI: usize
     fn accepts_seed(_seed: u64) -> bool {
         true
     }
+    /// Whether a network on these tables may have neurons 0..n_exc excitatory, asked before
+    /// anything is changed (by init, and by `Network::verify` on a saved blob). True for any
+    /// count unless the tables know the spectral radius of some counts only and must not run
+    /// the power iteration for the others (the C library built without its feature
+    /// `inhibitory-ratios`, so that its firmware does not carry the iteration).
+    fn accepts_excitatory_count(_n_exc: usize) -> bool {
+        true
+    }
     /// The input synapses as one dense row of weight levels per channel over the neurons
     /// (0.0 where the channel has no synapse), if these tables keep them (see
     /// `crate::dense`). The step then adds a channel's currents in one vector pass.
@@ -103,7 +111,8 @@ pub struct OwnedTables<const N: usize, const M: usize, const F: usize, const FI:
 }
 
 /// For tests: tables held in the value that, like tables fixed at build time, are those of one
-/// seed ([`OneSeed::SEED`]) only.
+/// seed ([`OneSeed::SEED`]) only, and that (like the C library's without its inhibitory
+/// ratios) take only the excitatory count of the default configuration.
 #[cfg(test)]
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct OneSeed<const N: usize, const M: usize, const F: usize, const FI: usize>(
@@ -143,6 +152,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Tables<N, 
     }
     fn accepts_seed(seed: u64) -> bool {
         seed == Self::SEED
+    }
+    fn accepts_excitatory_count(n_exc: usize) -> bool {
+        n_exc == N - crate::Config::default().inhibitory_count(N)
     }
 }
 
@@ -315,15 +327,16 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     /// tables of its seed (see `Tables::draw`), neurons `0..N - config.inhibitory_count(N)`
     /// excitatory, the recurrent matrix scaled to its spectral radius, and its gains. Returns
     /// the generator after the table draws and that excitatory count; `Error::Config`, with
-    /// nothing changed, for a configuration out of range, impossible sizes, or tables that
-    /// cannot be those of its seed.
+    /// nothing changed, for a configuration out of range, impossible sizes, tables that
+    /// cannot be those of its seed, or an excitatory count the tables do not accept
+    /// (`Tables::accepts_excitatory_count`).
     pub(crate) fn build_for(
         &mut self,
         config: &crate::Config,
     ) -> Result<(Xoshiro128PlusPlus, usize), crate::Error> {
         config.validate(M)?;
         let n_exc = N - config.inhibitory_count(N);
-        if !Self::SIZES_OK {
+        if !Self::SIZES_OK || !T::accepts_excitatory_count(n_exc) {
             return Err(crate::Error::Config);
         }
         let rng = self.tables.draw(config.seed).ok_or(crate::Error::Config)?;
@@ -699,6 +712,38 @@ mod tests {
         // Equal as values: a skipped silent channel may leave a zero current's sign.
         assert!(reference.iter().zip(&step).all(|(x, y)| x == y));
         assert!(reference.iter().any(|&x| x != 0.0));
+    }
+
+    /// Tables that take one excitatory count only (as the C library's without its inhibitory
+    /// ratios) refuse a configuration of another, before anything is changed, and decide on
+    /// the count, not on the ratio.
+    #[test]
+    #[cfg_attr(miri, ignore)] // builds several reservoirs: too long interpreted
+    fn an_excitatory_count_the_tables_refuse_changes_nothing() {
+        use crate::{Config, Error, FixedNetwork};
+        type OneCount = FixedNetwork<150, 8, 16, 32, OneSeed<150, 8, 16, 32>>;
+        let paper = Config {
+            seed: OneSeed::<150, 8, 16, 32>::SEED,
+            ..Config::default()
+        };
+        let mut net = OneCount::new(&paper).unwrap();
+        let before = net.clone();
+        let other = Config {
+            inhibitory_ratio: 1.5,
+            ..paper
+        };
+        assert_ne!(other.inhibitory_count(150), paper.inhibitory_count(150));
+        assert_eq!(net.init(&other), Err(Error::Config));
+        assert!(net == before, "a refused init changed the network");
+        // Another ratio that gives the same count is taken.
+        let near = Config {
+            inhibitory_ratio: 0.602,
+            ..paper
+        };
+        assert_eq!(near.inhibitory_count(150), paper.inhibitory_count(150));
+        assert_eq!(net.init(&near), Ok(()));
+        // Owned tables take any count.
+        assert!(FixedNetwork::<150, 8, 16, 32>::new(&other).is_ok());
     }
 
     #[test]
