@@ -179,8 +179,9 @@
 
 /**
  * The library was built without what the call needs (see ALSM_FEATURES): `alsm_init` or
- * `alsm_load` of an arithmetic, or of rule options, that the build left out; `alsm_save`
- * and `alsm_load` in a build without persistence. Nothing was written.
+ * `alsm_load` of an arithmetic, of rule options, or of an inhibitory ratio whose excitatory
+ * count is not the default's, that the build left out; `alsm_save` and `alsm_load` in a
+ * build without persistence. Nothing was written.
  */
 #define ALSM_ERR_NOT_BUILT (-17)
 
@@ -322,13 +323,21 @@
 #define ALSM_FEATURE_RULES (1 << 3)
 
 /**
+ * Feature bit: any `alsm_config_t.inhibitory_ratio` works. Without it the library leaves out
+ * the spectral-radius power iteration (about 3.5 KB of flash) and takes only ratios that give
+ * the default's excitatory count, 94 of 150 neurons (the paper's 0.6, or another from about
+ * 0.588 to 0.604): a configuration or blob with another is refused with ALSM_ERR_NOT_BUILT.
+ */
+#define ALSM_FEATURE_INHIBITORY_RATIOS (1 << 4)
+
+/**
  * The features of the library this header describes, a bitwise OR of ALSM_FEATURE_*, for
  * `#if`. The header in include/ describes the default build, which has them all; a build
  * with fewer features (`cargo build --no-default-features --features ...`) writes its own
  * copy of this header, with this line changed, to `include/alsm.h` beside its libalsm.a.
  * `alsm_features()` returns what the linked library has.
  */
-#define ALSM_FEATURES 15
+#define ALSM_FEATURES 31
 
 /**
  * `alsm_set_target` object meaning "unknown" (testing).
@@ -376,7 +385,9 @@ typedef struct alsm_config_t {
    */
   float charge_unit;
   /**
-   * Inhibitory : excitatory neuron ratio (paper: 0.6). Valid: finite, 0 to 1000.
+   * Inhibitory : excitatory neuron ratio (paper: 0.6). Valid: finite, 0 to 1000. A build
+   * without ALSM_FEATURE_INHIBITORY_RATIOS takes only ratios that give the default's
+   * excitatory count (ALSM_ERR_NOT_BUILT otherwise).
    */
   float inhibitory_ratio;
   /**
@@ -530,9 +541,11 @@ alsm_status_t alsm_config_default(struct alsm_config_t *cfg);
  * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_CONFIG (a value out of
  *         range (the bounds are in alsm_config_t), an unknown
  *         arithmetic or rule bit, or a seed other than the library's reservoir seed,
- *         `alsm_reservoir_seed()`), or ALSM_ERR_NOT_BUILT (the arithmetic, or a rule option
- *         set, is one the library was built without: see ALSM_FEATURES; the rule bits are
- *         checked before the other values); `net` unchanged on error.
+ *         `alsm_reservoir_seed()`), or ALSM_ERR_NOT_BUILT (the arithmetic, a rule option
+ *         set, or an inhibitory ratio whose excitatory count is not the default's, is one
+ *         the library was built without: see ALSM_FEATURES; the rule bits are checked
+ *         before the other values, the ratio after the seed and before the arithmetic);
+ *         `net` unchanged on error.
  *
  * # Safety
  * `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;
@@ -749,8 +762,9 @@ alsm_status_t alsm_save(const struct alsm_t *net, uint8_t *buf, size_t len, size
  *         ALSM_ERR_BAD_MAGIC, ALSM_ERR_FORMAT_VERSION, ALSM_ERR_CRC, ALSM_ERR_INCOMPATIBLE
  *         (including a seed other than `alsm_reservoir_seed()`), or ALSM_ERR_CORRUPT.
  * @retval ALSM_ERR_NOT_BUILT  the library was built without persistence (checked first),
- *         or the blob holds an arithmetic or rule options that the library was built
- *         without (see ALSM_FEATURES); `net` unchanged.
+ *         or the blob holds an arithmetic, rule options, or an inhibitory ratio whose
+ *         excitatory count is not the default's, that the library was built without (see
+ *         ALSM_FEATURES); `net` unchanged.
  *
  * # Safety
  * `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;

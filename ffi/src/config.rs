@@ -26,7 +26,9 @@ pub struct alsm_config_t {
     pub eta: f32,
     /// Cu of eq. 1 (paper: 30). Valid: finite, 0 to 10000.
     pub charge_unit: f32,
-    /// Inhibitory : excitatory neuron ratio (paper: 0.6). Valid: finite, 0 to 1000.
+    /// Inhibitory : excitatory neuron ratio (paper: 0.6). Valid: finite, 0 to 1000. A build
+    /// without ALSM_FEATURE_INHIBITORY_RATIOS takes only ratios that give the default's
+    /// excitatory count (ALSM_ERR_NOT_BUILT otherwise).
     pub inhibitory_ratio: f32,
     /// Spectral radius the recurrent matrix is scaled to (chosen: 1.0). Valid: finite, 0 to
     /// 1000.

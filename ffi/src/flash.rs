@@ -13,7 +13,9 @@
 //! step for step and bit for bit, as `Network<150, 8>` built with seed [`SEED`] (the tests
 //! check it), every rule option included; [`FlashFixedNetwork`] is the fixed-point
 //! `FixedNetwork<150, 8>` on it, likewise. The one difference is that the seed is fixed at
-//! build time: a config with another seed is refused (`Error::Config`).
+//! build time: a config with another seed is refused (`Error::Config`), and so, in a build
+//! without the feature `inhibitory-ratios`, is one whose excitatory count is not
+//! [`DEFAULT_N_EXC`] (the paper's ratio, 0.6), which keeps the power iteration out of it.
 //!
 //! [`SEED`] is 1 unless the environment variable `ALSM_RESERVOIR_SEED` was set when the crate
 //! was built (`ALSM_RESERVOIR_SEED=5 cargo build ...`); the C header's `ALSM_RESERVOIR_SEED` is
@@ -49,7 +51,8 @@ impl FlashTables {
     /// The unscaled spectral radius of these tables with the default excitatory count
     /// ([`DEFAULT_N_EXC`]), as `Reservoir::estimate_spectral_radius` gives it, computed at
     /// build time: power iteration is slow in soft float. Other counts run the power
-    /// iteration at init.
+    /// iteration at init, in a build with the feature `inhibitory-ratios`; a build without it
+    /// refuses them.
     pub const DEFAULT_RAW_SPECTRAL_RADIUS: f32 = f32::from_bits(generated::DEFAULT_RAW_RADIUS_BITS);
 }
 
@@ -76,14 +79,22 @@ impl Tables<N, M, F, FI> for FlashTables {
     fn draw(&mut self, seed: u64) -> Option<Xoshiro128PlusPlus> {
         (seed == SEED).then(|| Xoshiro128PlusPlus::from_seed(generated::RNG_AFTER))
     }
+    /// Without the feature `inhibitory-ratios` the answer is the default count's for every
+    /// count: no other count reaches it, since init and load refuse them
+    /// (`accepts_excitatory_count`), and with no None left the power iteration is not linked.
     fn known_spectral_radius(&self, n_exc: usize) -> Option<f32> {
+        let known = n_exc == DEFAULT_N_EXC || !cfg!(feature = "inhibitory-ratios");
         // Under Miri the power iteration is shortened (reservoir.rs), so the value that the
         // full iteration gave at build time would make the flash network a different model
         // from the owned one; there the flash network runs the iteration too.
-        (n_exc == DEFAULT_N_EXC && !cfg!(miri)).then_some(Self::DEFAULT_RAW_SPECTRAL_RADIUS)
+        (known && !cfg!(miri)).then_some(Self::DEFAULT_RAW_SPECTRAL_RADIUS)
     }
     fn accepts_seed(seed: u64) -> bool {
         seed == SEED
+    }
+    /// Any count with the feature `inhibitory-ratios`, else the default one only.
+    fn accepts_excitatory_count(n_exc: usize) -> bool {
+        n_exc == DEFAULT_N_EXC || cfg!(feature = "inhibitory-ratios")
     }
 }
 
@@ -274,7 +285,26 @@ mod tests {
         }
     }
 
+    /// The default ratio gives the count whose radius build.rs computed; another count is
+    /// taken exactly when the build has the feature `inhibitory-ratios`.
     #[test]
+    fn other_excitatory_counts_are_taken_with_the_feature_only() {
+        assert_eq!(150 - Config::default().inhibitory_count(150), DEFAULT_N_EXC);
+        assert!(FlashTables::accepts_excitatory_count(DEFAULT_N_EXC));
+        let built = cfg!(feature = "inhibitory-ratios");
+        for n_exc in [0, DEFAULT_N_EXC - 1, DEFAULT_N_EXC + 1, N] {
+            assert_eq!(FlashTables::accepts_excitatory_count(n_exc), built);
+        }
+        let cfg = Config {
+            inhibitory_ratio: 1.5,
+            ..seed_config()
+        };
+        assert_eq!(FlashNetwork::new(&cfg).is_ok(), built);
+        assert_eq!(FlashFixedNetwork::new(&cfg).is_ok(), built);
+    }
+
+    #[test]
+    #[cfg(feature = "inhibitory-ratios")]
     fn other_excitatory_counts_run_the_power_iteration() {
         let cfg = Config {
             inhibitory_ratio: 1.5,

@@ -118,8 +118,9 @@ pub const ALSM_ERR_CORRUPT: i32 = -14;
 /// int32_t and uint32_t buffers 4, `alsm_config_t` and `alsm_stats_t` 8, `size_t` its size.
 pub const ALSM_ERR_ALIGN: i32 = -16;
 /// The library was built without what the call needs (see ALSM_FEATURES): `alsm_init` or
-/// `alsm_load` of an arithmetic, or of rule options, that the build left out; `alsm_save`
-/// and `alsm_load` in a build without persistence. Nothing was written.
+/// `alsm_load` of an arithmetic, of rule options, or of an inhibitory ratio whose excitatory
+/// count is not the default's, that the build left out; `alsm_save` and `alsm_load` in a
+/// build without persistence. Nothing was written.
 pub const ALSM_ERR_NOT_BUILT: i32 = -17;
 
 /// The alignment `alsm_t` needs (it is an array of uint64_t).
@@ -208,12 +209,17 @@ pub const ALSM_FEATURE_PERSIST: u32 = 1 << 2;
 /// Feature bit: the rule options ALSM_RULE_* are in the library (without it a configuration
 /// or blob with a rule bit set is refused with ALSM_ERR_NOT_BUILT).
 pub const ALSM_FEATURE_RULES: u32 = 1 << 3;
+/// Feature bit: any `alsm_config_t.inhibitory_ratio` works. Without it the library leaves out
+/// the spectral-radius power iteration (about 3.5 KB of flash) and takes only ratios that give
+/// the default's excitatory count, 94 of 150 neurons (the paper's 0.6, or another from about
+/// 0.588 to 0.604): a configuration or blob with another is refused with ALSM_ERR_NOT_BUILT.
+pub const ALSM_FEATURE_INHIBITORY_RATIOS: u32 = 1 << 4;
 /// The features of the library this header describes, a bitwise OR of ALSM_FEATURE_*, for
 /// `#if`. The header in include/ describes the default build, which has them all; a build
 /// with fewer features (`cargo build --no-default-features --features ...`) writes its own
 /// copy of this header, with this line changed, to `include/alsm.h` beside its libalsm.a.
 /// `alsm_features()` returns what the linked library has.
-pub const ALSM_FEATURES: u32 = 15;
+pub const ALSM_FEATURES: u32 = 31;
 
 /// `alsm_set_target` object meaning "unknown" (testing).
 pub const ALSM_TARGET_UNKNOWN: i32 = -1;
@@ -243,12 +249,20 @@ pub const BUILT_FEATURES: u32 = (if cfg!(feature = "f32") {
     ALSM_FEATURE_RULES
 } else {
     0
+}) | (if cfg!(feature = "inhibitory-ratios") {
+    ALSM_FEATURE_INHIBITORY_RATIOS
+} else {
+    0
 });
 
 // The header's value is every feature: that of the default build.
 const _: () = assert!(
     ALSM_FEATURES
-        == ALSM_FEATURE_F32 | ALSM_FEATURE_FIXED | ALSM_FEATURE_PERSIST | ALSM_FEATURE_RULES
+        == ALSM_FEATURE_F32
+            | ALSM_FEATURE_FIXED
+            | ALSM_FEATURE_PERSIST
+            | ALSM_FEATURE_RULES
+            | ALSM_FEATURE_INHIBITORY_RATIOS
 );
 
 /// The features the linked library was built with, a bitwise OR of ALSM_FEATURE_*. A

@@ -5,6 +5,7 @@
 use crate::flash::FlashFixedNetwork;
 #[cfg(feature = "f32")]
 use crate::flash::FlashNetwork;
+use crate::flash::{self, FlashTables};
 use crate::float::Entry;
 use crate::state::{
     check_object_buffer, known_arithmetic, out_arg, read_in, rebuild, slice, slice_mut, state_mut,
@@ -13,6 +14,7 @@ use crate::state::{
 use crate::status::{alsm_status_t, code, run};
 use crate::*;
 use alsm::readout::Reward;
+use alsm::reservoir::Tables;
 
 /// Counters and adaptive values, for diagnostics.
 #[repr(C)]
@@ -73,9 +75,11 @@ const _: () = assert!(core::mem::size_of::<alsm_stats_t>() == 56, "no padding");
 /// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_CONFIG (a value out of
 ///         range (the bounds are in alsm_config_t), an unknown
 ///         arithmetic or rule bit, or a seed other than the library's reservoir seed,
-///         `alsm_reservoir_seed()`), or ALSM_ERR_NOT_BUILT (the arithmetic, or a rule option
-///         set, is one the library was built without: see ALSM_FEATURES; the rule bits are
-///         checked before the other values); `net` unchanged on error.
+///         `alsm_reservoir_seed()`), or ALSM_ERR_NOT_BUILT (the arithmetic, a rule option
+///         set, or an inhibitory ratio whose excitatory count is not the default's, is one
+///         the library was built without: see ALSM_FEATURES; the rule bits are checked
+///         before the other values, the ratio after the seed and before the arithmetic);
+///         `net` unchanged on error.
 ///
 /// # Safety
 /// `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;
@@ -97,6 +101,7 @@ pub unsafe extern "C" fn alsm_init(net: *mut alsm_t, cfg: *const alsm_config_t) 
         if config.seed != crate::flash::SEED {
             return Err(ALSM_ERR_CONFIG);
         }
+        built_ratio(&config)?;
         if !known_arithmetic(raw.arithmetic) {
             return Err(ALSM_ERR_CONFIG);
         }
@@ -129,6 +134,18 @@ pub(crate) fn built_rule(rule: u32) -> Result<(), alsm_status_t> {
         Err(ALSM_ERR_NOT_BUILT)
     } else {
         Ok(())
+    }
+}
+
+/// Refuses (ALSM_ERR_NOT_BUILT) a validated configuration whose excitatory count the flash
+/// tables do not take: another than the default's, in a build without the feature
+/// `inhibitory-ratios`, which leaves out the power iteration such a count needs.
+pub(crate) fn built_ratio(config: &alsm::Config) -> Result<(), alsm_status_t> {
+    let n_exc = flash::N - config.inhibitory_count(flash::N);
+    if FlashTables::accepts_excitatory_count(n_exc) {
+        Ok(())
+    } else {
+        Err(ALSM_ERR_NOT_BUILT)
     }
 }
 

@@ -1,7 +1,7 @@
 //! Saving and restoring the state: `alsm_save` and `alsm_load` over the core's blobs.
 
 use crate::flash::{FlashFixedNetwork, FlashNetwork};
-use crate::network::built_rule;
+use crate::network::{built_ratio, built_rule};
 use crate::state::{
     aligned, apart, built_arithmetic, by_tag, known_arithmetic, overlaps, rebuild, slice,
     slice_mut, state_pointer, state_ref, with_net, write_out, Held,
@@ -9,6 +9,7 @@ use crate::state::{
 use crate::status::{alsm_status_t, persist_code, run};
 use crate::*;
 use alsm::persist::{self, PersistError};
+use alsm::Config;
 
 const _: () = assert!(
     ALSM_SAVE_MAX_SIZE == FlashFixedNetwork::SAVE_MAX_SIZE
@@ -25,6 +26,8 @@ const _: () = assert!(ALSM_SAVE_FORMAT_VERSION == persist::FORMAT_VERSION);
 /// Where a blob holds its rule options (`rule::bits`), after the prefix, the arithmetic, the
 /// four sizes, the seed and three settings (alsm::persist's layout table).
 const RULE_OFFSET: usize = 52;
+/// Where it holds its inhibitory ratio (f32), after the rule options, eta and Cu.
+const RATIO_OFFSET: usize = 64;
 
 /// Saves everything learning and stepping changed (not the fixed reservoir, which is rebuilt
 /// from the seed) as a little-endian blob ending in a CRC-32. Store it in flash with the
@@ -92,10 +95,24 @@ pub unsafe extern "C" fn alsm_save(
 /// `blob`.
 unsafe fn restore<L: Held>(net: *mut alsm_t, blob: &[u8]) -> Result<(), alsm_status_t> {
     if let Err(e) = L::verify(blob) {
-        // A build without the rule options finds a blob with one incompatible: say why.
+        // A build without the rule options, or without the inhibitory ratios, finds a blob
+        // with one incompatible: say why.
         if e == PersistError::Incompatible {
-            let rule = blob.get(RULE_OFFSET..).and_then(|b| b.first_chunk::<4>());
-            built_rule(rule.map_or(0, |b| u32::from_le_bytes(*b)))?;
+            let word = |at: usize| {
+                let bytes = blob.get(at..).and_then(|b| b.first_chunk::<4>());
+                bytes.map(|b| u32::from_le_bytes(*b))
+            };
+            built_rule(word(RULE_OFFSET).unwrap_or(0))?;
+            // A ratio out of range is incompatible with every build, so it is not asked.
+            if let Some(ratio) = word(RATIO_OFFSET).map(f32::from_bits) {
+                let config = Config {
+                    inhibitory_ratio: ratio,
+                    ..Config::default()
+                };
+                if config.validate(ALSM_MAX_OBJECTS as usize).is_ok() {
+                    built_ratio(&config)?;
+                }
+            }
         }
         return Err(persist_code(e));
     }
@@ -122,8 +139,9 @@ unsafe fn restore<L: Held>(net: *mut alsm_t, blob: &[u8]) -> Result<(), alsm_sta
 ///         ALSM_ERR_BAD_MAGIC, ALSM_ERR_FORMAT_VERSION, ALSM_ERR_CRC, ALSM_ERR_INCOMPATIBLE
 ///         (including a seed other than `alsm_reservoir_seed()`), or ALSM_ERR_CORRUPT.
 /// @retval ALSM_ERR_NOT_BUILT  the library was built without persistence (checked first),
-///         or the blob holds an arithmetic or rule options that the library was built
-///         without (see ALSM_FEATURES); `net` unchanged.
+///         or the blob holds an arithmetic, rule options, or an inhibitory ratio whose
+///         excitatory count is not the default's, that the library was built without (see
+///         ALSM_FEATURES); `net` unchanged.
 ///
 /// # Safety
 /// `net` is NULL or points to a writable `alsm_t` that no other call uses at the same time;
@@ -187,5 +205,27 @@ mod tests {
     fn the_rule_word_is_at_its_offset() {
         assert_eq!(rule_word::<FlashNetwork>(), bits::ALL);
         assert_eq!(rule_word::<FlashFixedNetwork>(), bits::ALL);
+    }
+
+    /// `RATIO_OFFSET` is where blobs of both arithmetics hold their inhibitory ratio.
+    fn ratio_word<L: Learner>() -> f32 {
+        let cfg = Config {
+            seed: crate::flash::SEED,
+            inhibitory_ratio: 0.602,
+            ..Config::default()
+        };
+        let mut buf = [0u8; ALSM_SAVE_MAX_SIZE];
+        L::new(&cfg).unwrap().save(&mut buf).unwrap();
+        f32::from_le_bytes(*buf[RATIO_OFFSET..].first_chunk::<4>().unwrap())
+    }
+
+    #[test]
+    fn the_ratio_word_is_at_its_offset() {
+        // 0.602 gives the default excitatory count, which every build takes.
+        assert_eq!(ratio_word::<FlashNetwork>().to_bits(), 0.602f32.to_bits());
+        assert_eq!(
+            ratio_word::<FlashFixedNetwork>().to_bits(),
+            0.602f32.to_bits()
+        );
     }
 }

@@ -572,6 +572,61 @@ fn a_blob_of_another_seed_is_incompatible() {
     assert!(bytes(&target) == before, "a refused load changed the state");
 }
 
+/// An inhibitory ratio of another excitatory count than the default's, at init and in a blob,
+/// in both arithmetics: taken by a build with the feature `inhibitory-ratios`; refused with
+/// ALSM_ERR_NOT_BUILT, the state untouched, by one without it (`cargo test -p alsm-ffi
+/// --no-default-features --features f32,fixed,persist,rules`).
+#[test]
+fn another_excitatory_count_needs_the_inhibitory_ratios() {
+    let built = cfg!(feature = "inhibitory-ratios");
+    // Under Miri the fixed-point arithmetic only: each init builds the reservoir.
+    let arithmetics = if cfg!(miri) {
+        &[ALSM_ARITHMETIC_FIXED][..]
+    } else {
+        &[ALSM_ARITHMETIC_F32, ALSM_ARITHMETIC_FIXED]
+    };
+    for &arithmetic in arithmetics {
+        let mut s = learned_in(arithmetic, 2, 20);
+        let (blob, len) = save(&mut s);
+        // The ratio is at offset 64: make it 1.5 (60 excitatory neurons), with a valid CRC.
+        let mut other = blob;
+        other[64..68].copy_from_slice(&1.5f32.to_le_bytes());
+        let other = with_crc(other, len);
+        let mut c = cfg(2);
+        c.arithmetic = arithmetic;
+        c.inhibitory_ratio = 1.5;
+        let before = bytes(&s);
+        // An invalid ratio in a blob is incompatible in every build.
+        let mut bad = blob;
+        bad[64..68].copy_from_slice(&f32::NAN.to_le_bytes());
+        let bad = with_crc(bad, len);
+        assert_eq!(alsm_load(s.ptr(), bad.as_ptr(), len), ALSM_ERR_INCOMPATIBLE);
+        assert!(bytes(&s) == before, "a refused load changed the state");
+        if built {
+            assert_eq!(alsm_load(s.ptr(), other.as_ptr(), len), ALSM_OK);
+            assert_eq!(alsm_init(s.ptr(), &c), ALSM_OK);
+        } else {
+            assert_eq!(alsm_init(s.ptr(), &c), ALSM_ERR_NOT_BUILT);
+            assert_eq!(alsm_load(s.ptr(), other.as_ptr(), len), ALSM_ERR_NOT_BUILT);
+            // The seed is checked first; the ratio before the arithmetic.
+            c.seed ^= 1;
+            assert_eq!(alsm_init(s.ptr(), &c), ALSM_ERR_CONFIG);
+            c.seed ^= 1;
+            c.arithmetic = 7;
+            assert_eq!(alsm_init(s.ptr(), &c), ALSM_ERR_NOT_BUILT);
+            assert!(bytes(&s) == before, "a refused call changed the state");
+        }
+        // A ratio of the default count is taken by every build.
+        c.arithmetic = arithmetic;
+        c.inhibitory_ratio = 0.602;
+        assert_eq!(alsm_init(s.ptr(), &c), ALSM_OK);
+        let mut near = blob;
+        near[64..68].copy_from_slice(&0.602f32.to_le_bytes());
+        let near = with_crc(near, len);
+        assert_eq!(alsm_load(s.ptr(), near.as_ptr(), len), ALSM_OK);
+    }
+}
+
 #[test]
 fn save_errors_write_nothing() {
     // In both arithmetics: every refused save writes neither the buffer nor `written`, and

@@ -4,8 +4,8 @@
  * the build left out is refused with ALSM_ERR_NOT_BUILT and leaves the state as it was.
  *
  * Usage: builds [blob-file...]   each file holds a blob that this build cannot load (an
- * arithmetic or rule options it left out). Prints one line per check; exit 0 when all
- * hold. */
+ * arithmetic, rule options or an inhibitory ratio it left out). Prints one line per check;
+ * exit 0 when all hold. */
 #include <stdio.h>
 #include <string.h>
 #include "alsm.h"
@@ -78,6 +78,25 @@ int main(int argc, char **argv) {
     cfg.rule = 1u << 20;
     expect(alsm_init(&net, &cfg) == ALSM_ERR_CONFIG && unchanged(), "unknown rule bit");
     cfg.rule = 0;
+#endif
+
+#if !(ALSM_FEATURES & ALSM_FEATURE_INHIBITORY_RATIOS)
+    {
+        static alsm_t spare;
+        /* 1.5 gives 60 excitatory neurons of 150, not the default's 94. */
+        cfg.inhibitory_ratio = 1.5f;
+        expect(alsm_init(&net, &cfg) == ALSM_ERR_NOT_BUILT && unchanged(),
+               "init with another excitatory count: ALSM_ERR_NOT_BUILT, state unchanged");
+        cfg.inhibitory_ratio = 1e9f;
+        expect(alsm_init(&net, &cfg) == ALSM_ERR_CONFIG && unchanged(), "ratio out of range");
+        /* The paper's 0.6, and 0.602, which also gives 94, are taken (in another state,
+         * so that the learned one is kept for the checks below). */
+        cfg.inhibitory_ratio = 0.6f;
+        expect(alsm_init(&spare, &cfg) == ALSM_OK, "init with the paper's ratio");
+        cfg.inhibitory_ratio = 0.602f;
+        expect(alsm_init(&spare, &cfg) == ALSM_OK, "init with a ratio of the default count");
+        cfg.inhibitory_ratio = 0.6f;
+    }
 #endif
 
 #if ALSM_FEATURES & ALSM_FEATURE_PERSIST

@@ -47,8 +47,9 @@ fn run_program(lib: &Path, name: &str, blobs: &[PathBuf]) -> String {
     text
 }
 
-/// A blob saved by the default build (both arithmetics, every rule option) into a file.
-fn blob_file(arithmetic: u32, rule: u32, name: &str) -> PathBuf {
+/// A blob saved by the default build (both arithmetics, every rule option, any inhibitory
+/// ratio) into a file.
+fn blob_file(arithmetic: u32, rule: u32, inhibitory_ratio: f32, name: &str) -> PathBuf {
     let mut state = Box::new(alsm_t::zeroed());
     let mut buf = vec![0u8; ALSM_SAVE_MAX_SIZE];
     let mut written = 0usize;
@@ -58,6 +59,7 @@ fn blob_file(arithmetic: u32, rule: u32, name: &str) -> PathBuf {
         assert_eq!(alsm_config_default(&mut cfg), ALSM_OK);
         cfg.arithmetic = arithmetic;
         cfg.rule = rule;
+        cfg.inhibitory_ratio = inhibitory_ratio;
         assert_eq!(alsm_init(&mut *state, &cfg), ALSM_OK);
         let save = alsm_save(&*state, buf.as_mut_ptr(), buf.len(), &mut written);
         assert_eq!(save, ALSM_OK);
@@ -81,8 +83,9 @@ fn the_default_build_writes_the_committed_header() {
     );
 }
 
-/// The f32-only build (no persistence, no rule options) and a fixed-point build with
-/// persistence but without rule options, one after the other in one target directory.
+/// The f32-only build (no persistence, no rule options, only the default excitatory count)
+/// and a fixed-point build with persistence but without rule options or other counts, one
+/// after the other in one target directory.
 #[test]
 fn single_arithmetic_builds_refuse_what_they_left_out() {
     let lib = common::build_staticlib_features(None, "f32", "capi-builds");
@@ -90,15 +93,22 @@ fn single_arithmetic_builds_refuse_what_they_left_out() {
     let out = run_program(&lib, "builds-f32", &[]);
     assert!(out.starts_with("features 1\n"), "{out}");
     assert!(out.contains("ok save without persist"), "{out}");
+    assert!(
+        out.contains("ok init with another excitatory count"),
+        "{out}"
+    );
 
-    // Blobs this build cannot load: an f32 state, and a fixed-point one with a rule option.
+    // Blobs this build cannot load: an f32 state, a fixed-point one with a rule option, and
+    // a fixed-point one of another excitatory count (60 of 150 neurons).
     let blobs = [
-        blob_file(ALSM_ARITHMETIC_F32, 0, "f32.blob"),
+        blob_file(ALSM_ARITHMETIC_F32, 0, 0.6, "f32.blob"),
         blob_file(
             ALSM_ARITHMETIC_FIXED,
             ALSM_RULE_LEAKY_OUTPUT,
+            0.6,
             "fixed-rule.blob",
         ),
+        blob_file(ALSM_ARITHMETIC_FIXED, 0, 1.5, "fixed-ratio.blob"),
     ];
     let lib = common::build_staticlib_features(None, "fixed,persist", "capi-builds");
     assert_eq!(
@@ -107,8 +117,12 @@ fn single_arithmetic_builds_refuse_what_they_left_out() {
     );
     let out = run_program(&lib, "builds-fixed", &blobs);
     assert!(out.starts_with("features 6\n"), "{out}");
+    assert!(
+        out.contains("ok init with another excitatory count"),
+        "{out}"
+    );
     let refused = out
         .matches("ok load of a blob this build cannot hold")
         .count();
-    assert_eq!(refused, 2, "{out}");
+    assert_eq!(refused, 3, "{out}");
 }
