@@ -324,9 +324,10 @@
 
 /**
  * Feature bit: any `alsm_config_t.inhibitory_ratio` works. Without it the library leaves out
- * the spectral-radius power iteration (about 3.5 KB of flash) and takes only ratios that give
- * the default's excitatory count, 94 of 150 neurons (the paper's 0.6, or another from about
- * 0.588 to 0.604): a configuration or blob with another is refused with ALSM_ERR_NOT_BUILT.
+ * the spectral-radius power iteration (4 to 5 KB of flash with what only it calls) and takes
+ * only ratios that give the default's excitatory count, 94 of 150 neurons (the paper's 0.6,
+ * or another from about 0.588 to 0.604): a configuration or blob with another is refused
+ * with ALSM_ERR_NOT_BUILT.
  */
 #define ALSM_FEATURE_INHIBITORY_RATIOS (1 << 4)
 

@@ -210,9 +210,10 @@ pub const ALSM_FEATURE_PERSIST: u32 = 1 << 2;
 /// or blob with a rule bit set is refused with ALSM_ERR_NOT_BUILT).
 pub const ALSM_FEATURE_RULES: u32 = 1 << 3;
 /// Feature bit: any `alsm_config_t.inhibitory_ratio` works. Without it the library leaves out
-/// the spectral-radius power iteration (about 3.5 KB of flash) and takes only ratios that give
-/// the default's excitatory count, 94 of 150 neurons (the paper's 0.6, or another from about
-/// 0.588 to 0.604): a configuration or blob with another is refused with ALSM_ERR_NOT_BUILT.
+/// the spectral-radius power iteration (4 to 5 KB of flash with what only it calls) and takes
+/// only ratios that give the default's excitatory count, 94 of 150 neurons (the paper's 0.6,
+/// or another from about 0.588 to 0.604): a configuration or blob with another is refused
+/// with ALSM_ERR_NOT_BUILT.
 pub const ALSM_FEATURE_INHIBITORY_RATIOS: u32 = 1 << 4;
 /// The features of the library this header describes, a bitwise OR of ALSM_FEATURE_*, for
 /// `#if`. The header in include/ describes the default build, which has them all; a build
