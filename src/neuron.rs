@@ -413,8 +413,8 @@ fn half_step<const QUIET: bool>(v: i32, u: i32, i: i32) -> i32 {
     }
 }
 
-/// The quiet region: v in [-150, 30) mV, u and I in [-256, 256) (mV, mV/ms), where the
-/// neurons of every run spend nearly all their steps. Inside it none of the clamps and
+/// The quiet region: v in [-150, 30) mV, u and I in [-256, 256) (mV, mV/ms), where every
+/// neuron update of the pinned runs and of an arm-world run fell. Inside it none of the clamps and
 /// saturations of [`izhikevich_q`] can act, so [`izhikevich_q`] leaves them out (bounds in
 /// mV, the products' rounding of a few 2^-16 aside, which the margins cover):
 /// - half-step 1: y = v + 62.5 in [-87.5, 92.5] (the clamp is +-512); (0.2 y)^2 <= 342.3,

@@ -234,27 +234,27 @@ pub extern "C" fn alsm_version() -> u32 {
 /// cbindgen:ignore
 ///
 /// The features this crate was built with (ALSM_FEATURE_*): ALSM_FEATURES in a default build.
-pub const BUILT_FEATURES: u32 = (if cfg!(feature = "f32") {
-    ALSM_FEATURE_F32
-} else {
-    0
-}) | (if cfg!(feature = "fixed") {
-    ALSM_FEATURE_FIXED
-} else {
-    0
-}) | (if cfg!(feature = "persist") {
-    ALSM_FEATURE_PERSIST
-} else {
-    0
-}) | (if cfg!(feature = "rules") {
-    ALSM_FEATURE_RULES
-} else {
-    0
-}) | (if cfg!(feature = "inhibitory-ratios") {
-    ALSM_FEATURE_INHIBITORY_RATIOS
-} else {
-    0
-});
+pub const BUILT_FEATURES: u32 = {
+    let features = [
+        (cfg!(feature = "f32"), ALSM_FEATURE_F32),
+        (cfg!(feature = "fixed"), ALSM_FEATURE_FIXED),
+        (cfg!(feature = "persist"), ALSM_FEATURE_PERSIST),
+        (cfg!(feature = "rules"), ALSM_FEATURE_RULES),
+        (
+            cfg!(feature = "inhibitory-ratios"),
+            ALSM_FEATURE_INHIBITORY_RATIOS,
+        ),
+    ];
+    let mut bits = 0;
+    let mut i = 0;
+    while i < features.len() {
+        if features[i].0 {
+            bits |= features[i].1;
+        }
+        i += 1;
+    }
+    bits
+};
 
 // The header's value is every feature: that of the default build.
 const _: () = assert!(

@@ -189,43 +189,36 @@ mod tests {
     use alsm::rule::{bits, Rule};
     use alsm::{Config, Learner};
 
-    /// `RULE_OFFSET` is where blobs of both arithmetics hold their rule options.
-    fn rule_word<L: Learner>() -> u32 {
+    /// The word at `offset` of the blob of a new network of `cfg` (the library's seed).
+    fn word_at<L: Learner>(cfg: Config, offset: usize) -> u32 {
         let cfg = Config {
             seed: crate::flash::SEED,
+            ..cfg
+        };
+        let mut buf = [0u8; ALSM_SAVE_MAX_SIZE];
+        L::new(&cfg).unwrap().save(&mut buf).unwrap();
+        u32::from_le_bytes(*buf[offset..].first_chunk::<4>().unwrap())
+    }
+
+    /// `RULE_OFFSET` and `RATIO_OFFSET` are where blobs of both arithmetics hold their rule
+    /// options and their inhibitory ratio.
+    #[test]
+    fn the_rule_and_ratio_words_are_at_their_offsets() {
+        let rule = Config {
             rule: Rule(bits::ALL),
             ..Config::default()
         };
-        let mut buf = [0u8; ALSM_SAVE_MAX_SIZE];
-        L::new(&cfg).unwrap().save(&mut buf).unwrap();
-        u32::from_le_bytes(*buf[RULE_OFFSET..].first_chunk::<4>().unwrap())
-    }
-
-    #[test]
-    fn the_rule_word_is_at_its_offset() {
-        assert_eq!(rule_word::<FlashNetwork>(), bits::ALL);
-        assert_eq!(rule_word::<FlashFixedNetwork>(), bits::ALL);
-    }
-
-    /// `RATIO_OFFSET` is where blobs of both arithmetics hold their inhibitory ratio.
-    fn ratio_word<L: Learner>() -> f32 {
-        let cfg = Config {
-            seed: crate::flash::SEED,
+        // 0.602 gives the default excitatory count, which every build takes.
+        let ratio = Config {
             inhibitory_ratio: 0.602,
             ..Config::default()
         };
-        let mut buf = [0u8; ALSM_SAVE_MAX_SIZE];
-        L::new(&cfg).unwrap().save(&mut buf).unwrap();
-        f32::from_le_bytes(*buf[RATIO_OFFSET..].first_chunk::<4>().unwrap())
-    }
-
-    #[test]
-    fn the_ratio_word_is_at_its_offset() {
-        // 0.602 gives the default excitatory count, which every build takes.
-        assert_eq!(ratio_word::<FlashNetwork>().to_bits(), 0.602f32.to_bits());
-        assert_eq!(
-            ratio_word::<FlashFixedNetwork>().to_bits(),
-            0.602f32.to_bits()
-        );
+        for (cfg, offset, want) in [
+            (rule, RULE_OFFSET, bits::ALL),
+            (ratio, RATIO_OFFSET, 0.602f32.to_bits()),
+        ] {
+            assert_eq!(word_at::<FlashNetwork>(cfg, offset), want);
+            assert_eq!(word_at::<FlashFixedNetwork>(cfg, offset), want);
+        }
     }
 }
