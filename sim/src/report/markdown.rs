@@ -475,37 +475,6 @@ pub fn fixed_table(settings: &[Setting], pairs: &[Pair]) -> String {
     t
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn pair(setting: Setting, seed: u64, f32_success: f64, fixed_success: f64) -> Pair {
-        Pair {
-            setting,
-            seed,
-            f32_success,
-            fixed_success,
-            fixed_reaches: 10,
-            f32_reaches: 10,
-        }
-    }
-
-    #[test]
-    fn fixed_table_gives_an_interval_only_where_seeds_have_a_spread() {
-        let one = fixed_table(&[Setting::A], &[pair(Setting::A, 1, 0.5, 0.6)]);
-        assert!(
-            one.contains("| A | 50.0 | 60.0 | +10.0 (no interval from 1 seed) |"),
-            "{one}"
-        );
-        let pairs = [pair(Setting::A, 1, 0.5, 0.6), pair(Setting::A, 2, 0.5, 0.4)];
-        let two = fixed_table(&[Setting::A], &pairs);
-        assert!(
-            two.contains("| A | 50.0 | 50.0 | +0.0 (95% CI ") && !two.contains("NaN"),
-            "{two}"
-        );
-    }
-}
-
 /// A markdown table's head row, `head`'s cells, and the separator row under it.
 fn table_head(m: &mut String, head: &[String]) {
     let _ = writeln!(m, "| {} |", head.join(" | "));
@@ -827,4 +796,35 @@ fn open_choices_section(m: &mut String, a: &Analysis, effects: Option<&[EffectRe
             )
         }
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pair(setting: Setting, seed: u64, f32_success: f64, fixed_success: f64) -> Pair {
+        Pair {
+            setting,
+            seed,
+            f32_success,
+            fixed_success,
+            fixed_reaches: 10,
+            f32_reaches: 10,
+        }
+    }
+
+    #[test]
+    fn fixed_table_gives_an_interval_only_where_seeds_have_a_spread() {
+        let one = fixed_table(&[Setting::A], &[pair(Setting::A, 1, 0.5, 0.6)]);
+        assert!(
+            one.contains("| A | 50.0 | 60.0 | +10.0 (no interval from 1 seed) |"),
+            "{one}"
+        );
+        let pairs = [pair(Setting::A, 1, 0.5, 0.6), pair(Setting::A, 2, 0.5, 0.4)];
+        let two = fixed_table(&[Setting::A], &pairs);
+        assert!(
+            two.contains("| A | 50.0 | 50.0 | +0.0 (95% CI ") && !two.contains("NaN"),
+            "{two}"
+        );
+    }
 }
