@@ -255,6 +255,11 @@ impl Config {
         let count = libm::roundf(share * n as f32);
         (count as usize).min(n)
     }
+
+    /// Number of excitatory neurons among `n`: the rest, neurons `0..excitatory_count(n)`.
+    pub fn excitatory_count(&self, n: usize) -> usize {
+        n - self.inhibitory_count(n)
+    }
 }
 
 #[cfg(test)]

@@ -369,7 +369,7 @@ fn check_header<'a>(buf: &'a [u8], kind: &Kind) -> Result<Header<'a>, PersistErr
     }
     // Init would refuse it (`Reservoir::build_for`): refused here, before the load changes
     // anything.
-    if !(kind.accepts_excitatory_count)(n_max - config.inhibitory_count(n_max)) {
+    if !(kind.accepts_excitatory_count)(config.excitatory_count(n_max)) {
         return Err(PersistError::Incompatible);
     }
     for k in model_constants() {

@@ -154,7 +154,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize> Tables<N, 
         seed == Self::SEED
     }
     fn accepts_excitatory_count(n_exc: usize) -> bool {
-        n_exc == N - crate::Config::default().inhibitory_count(N)
+        n_exc == crate::Config::default().excitatory_count(N)
     }
 }
 
@@ -324,7 +324,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     }
 
     /// Makes this the reservoir of a network's configuration, checked for M objects: the
-    /// tables of its seed (see `Tables::draw`), neurons `0..N - config.inhibitory_count(N)`
+    /// tables of its seed (see `Tables::draw`), neurons `0..config.excitatory_count(N)`
     /// excitatory, the recurrent matrix scaled to its spectral radius, and its gains. Returns
     /// the generator after the table draws and that excitatory count; `Error::Config`, with
     /// nothing changed, for a configuration out of range, impossible sizes, tables that
@@ -335,7 +335,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         config: &crate::Config,
     ) -> Result<(Xoshiro128PlusPlus, usize), crate::Error> {
         config.validate(M)?;
-        let n_exc = N - config.inhibitory_count(N);
+        let n_exc = config.excitatory_count(N);
         if !Self::SIZES_OK || !T::accepts_excitatory_count(n_exc) {
             return Err(crate::Error::Config);
         }

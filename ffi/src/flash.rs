@@ -289,7 +289,7 @@ mod tests {
     /// taken exactly when the build has the feature `inhibitory-ratios`.
     #[test]
     fn other_excitatory_counts_are_taken_with_the_feature_only() {
-        assert_eq!(150 - Config::default().inhibitory_count(150), DEFAULT_N_EXC);
+        assert_eq!(Config::default().excitatory_count(N), DEFAULT_N_EXC);
         assert!(FlashTables::accepts_excitatory_count(DEFAULT_N_EXC));
         let built = cfg!(feature = "inhibitory-ratios");
         for n_exc in [0, DEFAULT_N_EXC - 1, DEFAULT_N_EXC + 1, N] {

@@ -141,8 +141,7 @@ pub(crate) fn built_rule(rule: u32) -> Result<(), alsm_status_t> {
 /// tables do not take: another than the default's, in a build without the feature
 /// `inhibitory-ratios`, which leaves out the power iteration such a count needs.
 pub(crate) fn built_ratio(config: &alsm::Config) -> Result<(), alsm_status_t> {
-    let n_exc = flash::N - config.inhibitory_count(flash::N);
-    if FlashTables::accepts_excitatory_count(n_exc) {
+    if FlashTables::accepts_excitatory_count(config.excitatory_count(flash::N)) {
         Ok(())
     } else {
         Err(ALSM_ERR_NOT_BUILT)

@@ -27,7 +27,7 @@ const _: () = assert!(ALSM_SAVE_FORMAT_VERSION == persist::FORMAT_VERSION);
 /// four sizes, the seed and three settings (alsm::persist's layout table).
 const RULE_OFFSET: usize = 52;
 /// Where it holds its inhibitory ratio (f32), after the rule options, eta and Cu.
-const RATIO_OFFSET: usize = 64;
+pub(crate) const RATIO_OFFSET: usize = 64;
 
 /// Saves everything learning and stepping changed (not the fixed reservoir, which is rebuilt
 /// from the seed) as a little-endian blob ending in a CRC-32. Store it in flash with the

@@ -585,12 +585,13 @@ fn another_excitatory_count_needs_the_inhibitory_ratios() {
     } else {
         &[ALSM_ARITHMETIC_F32, ALSM_ARITHMETIC_FIXED]
     };
+    const RATIO: usize = crate::persist::RATIO_OFFSET;
     for &arithmetic in arithmetics {
         let mut s = learned_in(arithmetic, 2, 20);
         let (blob, len) = save(&mut s);
-        // The ratio is at offset 64: make it 1.5 (60 excitatory neurons), with a valid CRC.
+        // The blob's ratio made 1.5 (60 excitatory neurons), with a valid CRC.
         let mut other = blob;
-        other[64..68].copy_from_slice(&1.5f32.to_le_bytes());
+        other[RATIO..RATIO + 4].copy_from_slice(&1.5f32.to_le_bytes());
         let other = with_crc(other, len);
         let mut c = cfg(2);
         c.arithmetic = arithmetic;
@@ -598,7 +599,7 @@ fn another_excitatory_count_needs_the_inhibitory_ratios() {
         let before = bytes(&s);
         // An invalid ratio in a blob is incompatible in every build.
         let mut bad = blob;
-        bad[64..68].copy_from_slice(&f32::NAN.to_le_bytes());
+        bad[RATIO..RATIO + 4].copy_from_slice(&f32::NAN.to_le_bytes());
         let bad = with_crc(bad, len);
         assert_eq!(alsm_load(s.ptr(), bad.as_ptr(), len), ALSM_ERR_INCOMPATIBLE);
         assert!(bytes(&s) == before, "a refused load changed the state");
@@ -621,7 +622,7 @@ fn another_excitatory_count_needs_the_inhibitory_ratios() {
         c.inhibitory_ratio = 0.602;
         assert_eq!(alsm_init(s.ptr(), &c), ALSM_OK);
         let mut near = blob;
-        near[64..68].copy_from_slice(&0.602f32.to_le_bytes());
+        near[RATIO..RATIO + 4].copy_from_slice(&0.602f32.to_le_bytes());
         let near = with_crc(near, len);
         assert_eq!(alsm_load(s.ptr(), near.as_ptr(), len), ALSM_OK);
     }
