@@ -37,14 +37,14 @@ else()
   set(alsm_default_target_dir "${CMAKE_CURRENT_SOURCE_DIR}/capi/target")
 endif()
 set(ALSM_CARGO_TARGET_DIR "${alsm_default_target_dir}" CACHE PATH "cargo --target-dir for capi/")
-# The library's cargo features (f32, fixed, persist, rules, inhibitory-ratios;
+# The library's cargo features (f32, fixed, persist, rules, inhibitory-ratios, integrity;
 # docs/firmware.md): empty for the default build, which has them all; otherwise exactly those
 # listed. A build with other features works in a subdirectory of the target directory named
 # after them, so that it never overwrites the default library (a plain cargo build's, in
 # capi/target) or another feature set's. The subdirectory is derived at every configure, not
 # cached, so that changing ALSM_FEATURES in an existing build directory moves the library too.
 set(ALSM_FEATURES "" CACHE STRING
-    "Comma-separated features of libalsm.a (f32,fixed,persist,rules,inhibitory-ratios); empty for all of them")
+    "Comma-separated features of libalsm.a (f32,fixed,persist,rules,inhibitory-ratios,integrity); empty for all of them")
 if(ALSM_FEATURES STREQUAL "")
   set(alsm_feature_args "")
   set(alsm_cargo_dir "${ALSM_CARGO_TARGET_DIR}")

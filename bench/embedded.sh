@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Footprint and speed of alsm on Cortex-M, under QEMU, for each build of the C library:
-# `default` (every feature), `f32` (--no-default-features --features f32) and `fixed`
-# (--no-default-features --features fixed). Per build and firmware image: sizeof(alsm_t),
+# `default` (every feature), `f32` (--no-default-features --features f32,integrity) and
+# `fixed` (the same with fixed), and `f32-lean` and `fixed-lean`, the same without the state
+# check (--features f32, --features fixed). Per build and firmware image: sizeof(alsm_t),
 # the library's flash in the example firmware (text + rodata of libalsm.a's members in the
 # linked image, and of that the reservoir tables), the library's flash in the minimal
 # application (bench/minimal_app.c: config, init, set_target, step, reward, predict;
@@ -33,8 +34,10 @@ source "$root/bench/common/minimal_app.sh"
 
 # build name, cargo feature flags, and its images (machine:image)
 builds=(
-  "f32|--no-default-features --features f32|mps2-an386:mps2-an386-f32.elf"
-  "fixed|--no-default-features --features fixed|mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
+  "f32|--no-default-features --features f32,integrity|mps2-an386:mps2-an386-f32.elf"
+  "fixed|--no-default-features --features fixed,integrity|mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
+  "f32-lean|--no-default-features --features f32|mps2-an386:mps2-an386-f32.elf"
+  "fixed-lean|--no-default-features --features fixed|mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
   "default||mps2-an386:mps2-an386-f32.elf mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
 )
 
@@ -91,7 +94,7 @@ done
 
 measured="$(mktemp)"
 trap 'rm -f "$measured"' EXIT
-printf '%-8s %-22s %7s %10s %9s %9s %7s %7s %11s %13s\n' build image alsm_t lib_flash "(tables)" min_flash ram stack instr/step instr/reward
+printf '%-10s %-22s %7s %10s %9s %9s %7s %7s %11s %13s\n' build image alsm_t lib_flash "(tables)" min_flash ram stack instr/step instr/reward
 for spec in "${builds[@]}"; do
   IFS='|' read -r name _ images <<<"$spec"
   out="$build/$name"
@@ -104,7 +107,7 @@ for spec in "${builds[@]}"; do
     read -r min_flash _ < <(lib_flash "$out/min-$image.map" "$out/min-$image")
     ram="$(arm-none-eabi-size -A "$out/$image" | awk '$1==".data"||$1==".bss"{s+=$2} END{print s}')"
     stack="$(get stack_peak_bytes)"; step="$(get instructions_per_step)"; reward="$(get instructions_per_reward)"
-    printf '%-8s %-22s %7s %10s %9s %9s %7s %7s %11s %13s\n' "$name" "$image" "$(get state_bytes)" \
+    printf '%-10s %-22s %7s %10s %9s %9s %7s %7s %11s %13s\n' "$name" "$image" "$(get state_bytes)" \
       "$flash" "($tables)" "$min_flash" "$ram" "$stack" "$step" "$reward"
     key="$name.${image%.elf}"
     printf '%s.lib_flash=%s\n%s.min_flash=%s\n%s.stack=%s\n%s.instr_step=%s\n%s.instr_reward=%s\n' \

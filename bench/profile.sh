@@ -37,9 +37,9 @@ source "$root/bench/common/minimal_app.sh"
 
 # name | cargo features | machine | image | Rust target | arithmetic
 images=(
-  "f32|--no-default-features --features f32|mps2-an386|mps2-an386-f32.elf|thumbv7em-none-eabihf|F32"
-  "fixed|--no-default-features --features fixed|mps2-an386|mps2-an386-fixed.elf|thumbv7em-none-eabihf|FIXED"
-  "m0|--no-default-features --features fixed|microbit|microbit-fixed.elf|thumbv6m-none-eabi|FIXED"
+  "f32|--no-default-features --features f32,integrity|mps2-an386|mps2-an386-f32.elf|thumbv7em-none-eabihf|F32"
+  "fixed|--no-default-features --features fixed,integrity|mps2-an386|mps2-an386-fixed.elf|thumbv7em-none-eabihf|FIXED"
+  "m0|--no-default-features --features fixed,integrity|microbit|microbit-fixed.elf|thumbv6m-none-eabi|FIXED"
 )
 wanted=("$@")
 [ ${#wanted[@]} -eq 0 ] && wanted=(f32 fixed m0)

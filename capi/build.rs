@@ -7,13 +7,13 @@
 use std::path::{Path, PathBuf};
 
 /// The line of the committed header that names the default build's features.
-const DEFAULT_LINE: &str = "#define ALSM_FEATURES 31";
+const DEFAULT_LINE: &str = "#define ALSM_FEATURES 63";
 
 /// The ALSM_FEATURE_* bits of the features cargo enabled for this build (the values are
 /// those of ffi/src/lib.rs; `ffi/tests/builds.rs` compiles C against each header to check).
 fn features() -> u32 {
     // Bit k is the k-th name; cargo names a feature `a-b` CARGO_FEATURE_A_B.
-    ["F32", "FIXED", "PERSIST", "RULES", "INHIBITORY_RATIOS"]
+    ["F32", "FIXED", "PERSIST", "RULES", "INHIBITORY_RATIOS", "INTEGRITY"]
         .iter()
         .enumerate()
         .filter(|(_, f)| std::env::var_os(format!("CARGO_FEATURE_{f}")).is_some())

@@ -332,13 +332,22 @@
 #define ALSM_FEATURE_INHIBITORY_RATIOS (1 << 4)
 
 /**
+ * Feature bit: `alsm_verify` works, and `alsm_reward` verifies the state before it learns
+ * (docs/reliability.md). Without it `alsm_verify` returns ALSM_ERR_NOT_BUILT, a reward
+ * learns without that check, and `alsm_save` checks only the state's bounds: a fault in
+ * RAM goes unnoticed until a load refuses the blob, if ever. For cores with ECC or parity
+ * RAM, or too little flash for the checks (about 6 KB).
+ */
+#define ALSM_FEATURE_INTEGRITY (1 << 5)
+
+/**
  * The features of the library this header describes, a bitwise OR of ALSM_FEATURE_*, for
  * `#if`. The header in include/ describes the default build, which has them all; a build
  * with fewer features (`cargo build --no-default-features --features ...`) writes its own
  * copy of this header, with this line changed, to `include/alsm.h` beside its libalsm.a.
  * `alsm_features()` returns what the linked library has.
  */
-#define ALSM_FEATURES 31
+#define ALSM_FEATURES 63
 
 /**
  * `alsm_set_target` object meaning "unknown" (testing).
@@ -606,7 +615,8 @@ alsm_status_t alsm_step(struct alsm_t *net, const float *sto, size_t n);
  * costs one `alsm_verify` and one CRC over the readout (see docs/reliability.md): several
  * times a step, and on a small core longer than a 1 ms tick. Call it between reaches from
  * the main loop, not from the tick interrupt that steps the network (docs/firmware.md,
- * "Real time", gives the figures per core).
+ * "Real time", gives the figures per core). A library built without ALSM_FEATURE_INTEGRITY
+ * makes neither the check nor the CRC: a reward is eq. 4 alone, and never ALSM_ERR_CORRUPT.
  *
  * # Safety
  * `net` is NULL or points to an `alsm_t` that no other call uses at the same time.
@@ -711,6 +721,8 @@ alsm_status_t alsm_checksum(const struct alsm_t *net, uint32_t *checksum);
  * @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
  *         ALSM_ERR_CORRUPT (the state is damaged: `alsm_load` a saved state, or
  *         `alsm_init`).
+ * @retval ALSM_ERR_NOT_BUILT  the library was built without the state's check (ALSM_FEATURES
+ *         lacks ALSM_FEATURE_INTEGRITY); checked first.
  *
  * # Safety
  * `net` is NULL or points to an `alsm_t` that no other call writes at the same time.
@@ -733,7 +745,9 @@ alsm_status_t alsm_verify(const struct alsm_t *net);
  *         ALSM_ERR_INVALID_ARG (`buf` overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
  * @retval ALSM_ERR_INVALID_ARG  `written` points into `net`.
  * @retval ALSM_ERR_CORRUPT  the state fails `alsm_verify`: its blob would not load (or
- *         would carry a fault into flash), so nothing is written.
+ *         would carry a fault into flash), so nothing is written. Without
+ *         ALSM_FEATURE_INTEGRITY, only the part of that check that needs no CRC: a value
+ *         out of its bound.
  * @retval ALSM_ERR_NOT_BUILT  the library was built without persistence (ALSM_FEATURES
  *         lacks ALSM_FEATURE_PERSIST); checked first, nothing is written.
  *

@@ -98,7 +98,7 @@ step "host: a fixed-point-only package (-DALSM_FEATURES=fixed): its header and l
 install_alsm fixed-only -DALSM_FEATURES=fixed
 grep -qx '#define ALSM_FEATURES 2' "$tmp/fixed-only/include/alsm.h" \
   || { echo "FAILED: the fixed-only install does not carry its build's header"; exit 1; }
-grep -qx '#define ALSM_FEATURES 31' "$tmp/host/include/alsm.h" \
+grep -qx '#define ALSM_FEATURES 63' "$tmp/host/include/alsm.h" \
   || { echo "FAILED: the default install's header does not name every feature"; exit 1; }
 # ffi/tests/builds.c checks alsm_features() == ALSM_FEATURES and that the left-out
 # arithmetic is refused with ALSM_ERR_NOT_BUILT.
@@ -115,7 +115,7 @@ quiet cmake --install "$tmp/build-host" --prefix "$tmp/host-refeatured"
 cargo_dir=$(sed -n 's/^ALSM_CARGO_TARGET_DIR:PATH=//p' "$tmp/build-host/CMakeCache.txt")
 grep -qx '#define ALSM_FEATURES 2' "$tmp/host-refeatured/include/alsm.h" \
   || { echo "FAILED: the reconfigured build did not build its features"; exit 1; }
-grep -qx '#define ALSM_FEATURES 31' "$cargo_dir/release/include/alsm.h" \
+grep -qx '#define ALSM_FEATURES 63' "$cargo_dir/release/include/alsm.h" \
   || { echo "FAILED: the reconfigured build overwrote the default library in $cargo_dir"; exit 1; }
 
 # Each Cortex-M package, then the consumer for that core (built, not run: it links newlib's

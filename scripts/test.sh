@@ -16,6 +16,9 @@ cargo clippy --manifest-path python/Cargo.toml -- -D warnings
 
 echo "== tests"
 cargo test --workspace
+# The C ABI's unit tests again without the features they can do without (the inhibitory
+# ratios, the state check): each test asserts what such a build does instead.
+cargo test -p alsm-ffi --lib --no-default-features --features f32,fixed,persist,rules
 
 bash scripts/integrity.sh
 

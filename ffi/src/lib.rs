@@ -215,12 +215,18 @@ pub const ALSM_FEATURE_RULES: u32 = 1 << 3;
 /// or another from about 0.588 to 0.604): a configuration or blob with another is refused
 /// with ALSM_ERR_NOT_BUILT.
 pub const ALSM_FEATURE_INHIBITORY_RATIOS: u32 = 1 << 4;
+/// Feature bit: `alsm_verify` works, and `alsm_reward` verifies the state before it learns
+/// (docs/reliability.md). Without it `alsm_verify` returns ALSM_ERR_NOT_BUILT, a reward
+/// learns without that check, and `alsm_save` checks only the state's bounds: a fault in
+/// RAM goes unnoticed until a load refuses the blob, if ever. For cores with ECC or parity
+/// RAM, or too little flash for the checks (about 6 KB).
+pub const ALSM_FEATURE_INTEGRITY: u32 = 1 << 5;
 /// The features of the library this header describes, a bitwise OR of ALSM_FEATURE_*, for
 /// `#if`. The header in include/ describes the default build, which has them all; a build
 /// with fewer features (`cargo build --no-default-features --features ...`) writes its own
 /// copy of this header, with this line changed, to `include/alsm.h` beside its libalsm.a.
 /// `alsm_features()` returns what the linked library has.
-pub const ALSM_FEATURES: u32 = 31;
+pub const ALSM_FEATURES: u32 = 63;
 
 /// `alsm_set_target` object meaning "unknown" (testing).
 pub const ALSM_TARGET_UNKNOWN: i32 = -1;
@@ -244,6 +250,7 @@ pub const BUILT_FEATURES: u32 = {
             cfg!(feature = "inhibitory-ratios"),
             ALSM_FEATURE_INHIBITORY_RATIOS,
         ),
+        (cfg!(feature = "integrity"), ALSM_FEATURE_INTEGRITY),
     ];
     let mut bits = 0;
     let mut i = 0;
@@ -264,6 +271,7 @@ const _: () = assert!(
             | ALSM_FEATURE_PERSIST
             | ALSM_FEATURE_RULES
             | ALSM_FEATURE_INHIBITORY_RATIOS
+            | ALSM_FEATURE_INTEGRITY
 );
 
 /// The features the linked library was built with, a bitwise OR of ALSM_FEATURE_*. A

@@ -9,7 +9,7 @@ use crate::flash::{self, FlashTables};
 use crate::float::Entry;
 use crate::state::{
     check_object_buffer, known_arithmetic, out_arg, read_in, rebuild, slice, slice_mut, state_mut,
-    state_pointer, state_ref, with_net, write_out, State,
+    state_pointer, state_ref, with_net, write_out,
 };
 use crate::status::{alsm_status_t, code, run};
 use crate::*;
@@ -218,7 +218,8 @@ pub unsafe extern "C" fn alsm_step(net: *mut alsm_t, sto: *const f32, n: usize) 
 /// costs one `alsm_verify` and one CRC over the readout (see docs/reliability.md): several
 /// times a step, and on a small core longer than a 1 ms tick. Call it between reaches from
 /// the main loop, not from the tick interrupt that steps the network (docs/firmware.md,
-/// "Real time", gives the figures per core).
+/// "Real time", gives the figures per core). A library built without ALSM_FEATURE_INTEGRITY
+/// makes neither the check nor the CRC: a reward is eq. 4 alone, and never ALSM_ERR_CORRUPT.
 ///
 /// # Safety
 /// `net` is NULL or points to an `alsm_t` that no other call uses at the same time.
@@ -245,6 +246,7 @@ pub unsafe extern "C" fn alsm_reward(net: *mut alsm_t, kind: i32, object: i32) -
                 _ => return Err(ALSM_ERR_OBJECT_RANGE),
             },
         };
+        #[cfg(feature = "integrity")]
         s.verify()?;
         let kind = match kind {
             ALSM_REWARD_POS_KNOWN => Reward::PosKnown,
@@ -437,11 +439,21 @@ pub unsafe extern "C" fn alsm_checksum(net: *const alsm_t, checksum: *mut u32) -
 /// @return ALSM_OK, ALSM_ERR_NULL, ALSM_ERR_ALIGN, ALSM_ERR_NOT_INITIALISED, or
 ///         ALSM_ERR_CORRUPT (the state is damaged: `alsm_load` a saved state, or
 ///         `alsm_init`).
+/// @retval ALSM_ERR_NOT_BUILT  the library was built without the state's check (ALSM_FEATURES
+///         lacks ALSM_FEATURE_INTEGRITY); checked first.
 ///
 /// # Safety
 /// `net` is NULL or points to an `alsm_t` that no other call writes at the same time.
 #[no_mangle]
 pub unsafe extern "C" fn alsm_verify(net: *const alsm_t) -> alsm_status_t {
-    // SAFETY: `net` is NULL or a state nothing writes (the contract).
-    run(|| unsafe { state_ref(net) }.and_then(State::verify))
+    #[cfg(feature = "integrity")]
+    {
+        // SAFETY: `net` is NULL or a state nothing writes (the contract).
+        run(|| unsafe { state_ref(net) }.and_then(crate::state::State::verify))
+    }
+    #[cfg(not(feature = "integrity"))]
+    {
+        let _ = net;
+        ALSM_ERR_NOT_BUILT
+    }
 }

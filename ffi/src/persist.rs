@@ -44,7 +44,9 @@ pub(crate) const RATIO_OFFSET: usize = 64;
 ///         ALSM_ERR_INVALID_ARG (`buf` overlaps `net`), or ALSM_ERR_BUFFER_TOO_SMALL.
 /// @retval ALSM_ERR_INVALID_ARG  `written` points into `net`.
 /// @retval ALSM_ERR_CORRUPT  the state fails `alsm_verify`: its blob would not load (or
-///         would carry a fault into flash), so nothing is written.
+///         would carry a fault into flash), so nothing is written. Without
+///         ALSM_FEATURE_INTEGRITY, only the part of that check that needs no CRC: a value
+///         out of its bound.
 /// @retval ALSM_ERR_NOT_BUILT  the library was built without persistence (ALSM_FEATURES
 ///         lacks ALSM_FEATURE_PERSIST); checked first, nothing is written.
 ///
@@ -77,7 +79,12 @@ pub unsafe extern "C" fn alsm_save(
             return Err(ALSM_ERR_INVALID_ARG);
         }
         apart(net, written, 1)?;
+        #[cfg(feature = "integrity")]
         s.verify()?;
+        // Without the state's CRC, the bounds still: a blob that `alsm_load` would refuse
+        // is not written.
+        #[cfg(not(feature = "integrity"))]
+        s.check_bounds()?;
         // SAFETY: `buf` is non-null and points to `len` writable bytes by the contract; the
         // slice covers only the first `size <= len` of them, and it does not overlap the
         // state read through `s` (checked above).

@@ -194,16 +194,23 @@ impl State {
     }
 
     /// The CRC of the network's slow-changing part, computed now.
+    #[cfg(feature = "integrity")]
     fn slow_crc(&self) -> u32 {
         with_net!(self.net(), n => n.slow_crc())
     }
 
-    /// The full check (`alsm_verify`): what `check` does, every value inside its bound
-    /// (`check_invariants`, what `alsm_load` checks in a blob), and the slow-changing part
-    /// unchanged since the last init, load or reward (its CRC).
-    pub(crate) fn verify(&self) -> Result<(), alsm_status_t> {
+    /// What `check` does, and every value inside its bound (`check_invariants`, what
+    /// `alsm_load` checks in a blob).
+    pub(crate) fn check_bounds(&self) -> Result<(), alsm_status_t> {
         self.check()?;
-        with_net!(self.net(), n => n.enter_check_invariants()).map_err(|_| ALSM_ERR_CORRUPT)?;
+        with_net!(self.net(), n => n.enter_check_invariants()).map_err(|_| ALSM_ERR_CORRUPT)
+    }
+
+    /// The full check (`alsm_verify`): `check_bounds`, and the slow-changing part unchanged
+    /// since the last init, load or reward (its CRC).
+    #[cfg(feature = "integrity")]
+    pub(crate) fn verify(&self) -> Result<(), alsm_status_t> {
+        self.check_bounds()?;
         if self.slow_crc() != self.crc {
             return Err(ALSM_ERR_CORRUPT);
         }
@@ -211,9 +218,13 @@ impl State {
     }
 
     /// Records the CRC of the slow-changing part: after a change that `verify` accepts
-    /// (init, load, reward).
+    /// (init, load, reward). Without the `integrity` feature nothing reads it, so nothing
+    /// is recorded (the word stays 0).
     pub(crate) fn seal(&mut self) {
-        self.crc = self.slow_crc();
+        #[cfg(feature = "integrity")]
+        {
+            self.crc = self.slow_crc();
+        }
     }
 
     /// Tags a zeroed state as holding an `L` and gives that network (all zero) to be built in

@@ -67,10 +67,14 @@ mod c {
         // SAFETY: as above.
         unsafe { crate::alsm_load(net, buf, len) }
     }
+    pub fn alsm_verify(net: *const alsm_t) -> alsm_status_t {
+        // SAFETY: as above.
+        unsafe { crate::alsm_verify(net) }
+    }
 }
 use c::{
     alsm_checksum, alsm_config_default, alsm_init, alsm_load, alsm_outputs, alsm_predict,
-    alsm_reward, alsm_save, alsm_set_target, alsm_stats, alsm_step,
+    alsm_reward, alsm_save, alsm_set_target, alsm_stats, alsm_step, alsm_verify,
 };
 
 /// A zeroed state, as `static alsm_t net;` gives in C.
@@ -717,5 +721,37 @@ fn arguments_inside_the_state_are_refused_and_change_nothing() {
         assert_eq!(alsm_checksum(net, &mut sum), ALSM_OK);
         assert_ne!(after, base);
         assert_eq!(alsm_load(net, after, 0), ALSM_ERR_BUFFER_TOO_SMALL);
+    }
+}
+
+/// `alsm_verify` is in a build with the feature `integrity`: a learned state (rewards
+/// included) verifies. A build without it answers ALSM_ERR_NOT_BUILT and leaves the state
+/// as it was, and its rewards, saves and loads work without the check (`cargo test -p
+/// alsm-ffi --no-default-features --features f32,fixed,persist,rules`).
+#[test]
+fn verify_needs_the_integrity_feature() {
+    let arithmetics = if cfg!(miri) {
+        &[ALSM_ARITHMETIC_FIXED][..]
+    } else {
+        &[ALSM_ARITHMETIC_F32, ALSM_ARITHMETIC_FIXED]
+    };
+    let steps = if cfg!(miri) { 20 } else { 200 };
+    for &arithmetic in arithmetics {
+        let mut s = learned_in(arithmetic, 2, steps);
+        let before = bytes(&s);
+        if cfg!(feature = "integrity") {
+            assert_eq!(alsm_verify(s.ptr()), ALSM_OK);
+        } else {
+            assert_eq!(alsm_verify(s.ptr()), ALSM_ERR_NOT_BUILT);
+            assert!(bytes(&s) == before, "a refused verify changed the state");
+        }
+        let (blob, len) = save(&mut s);
+        let mut copy = fresh();
+        assert_eq!(alsm_load(copy.ptr(), blob.as_ptr(), len), ALSM_OK);
+        let (mut saved, mut loaded) = (0u32, 1u32);
+        assert_eq!(alsm_checksum(s.ptr(), &mut saved), ALSM_OK);
+        assert_eq!(alsm_checksum(copy.ptr(), &mut loaded), ALSM_OK);
+        assert_eq!(saved, loaded, "the loaded state is not the saved one");
+        assert_eq!(alsm_reward(copy.ptr(), ALSM_REWARD_AUTO, 1), ALSM_OK);
     }
 }

@@ -120,6 +120,12 @@ int main(int argc, char **argv) {
     expect(alsm_load(&net, blob, sizeof blob) == ALSM_ERR_NOT_BUILT && unchanged(),
            "load without persist: ALSM_ERR_NOT_BUILT, state unchanged");
 #endif
+#if ALSM_FEATURES & ALSM_FEATURE_INTEGRITY
     expect(alsm_verify(&net) == ALSM_OK, "the state still verifies");
+#else
+    expect(alsm_verify(&net) == ALSM_ERR_NOT_BUILT && unchanged(),
+           "verify without integrity: ALSM_ERR_NOT_BUILT, state unchanged");
+    expect(alsm_reward(&net, ALSM_REWARD_AUTO, 0) == ALSM_OK, "reward without integrity");
+#endif
     return failures != 0;
 }

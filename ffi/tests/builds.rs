@@ -83,9 +83,9 @@ fn the_default_build_writes_the_committed_header() {
     );
 }
 
-/// The f32-only build (no persistence, no rule options, only the default excitatory count)
-/// and a fixed-point build with persistence but without rule options or other counts, one
-/// after the other in one target directory.
+/// The f32-only build (no persistence, no rule options, only the default excitatory count,
+/// no state check) and a fixed-point build with persistence and the state check but without
+/// rule options or other counts, one after the other in one target directory.
 #[test]
 fn single_arithmetic_builds_refuse_what_they_left_out() {
     let lib = common::build_staticlib_features(None, "f32", "capi-builds");
@@ -93,6 +93,7 @@ fn single_arithmetic_builds_refuse_what_they_left_out() {
     let out = run_program(&lib, "builds-f32", &[]);
     assert!(out.starts_with("features 1\n"), "{out}");
     assert!(out.contains("ok save without persist"), "{out}");
+    assert!(out.contains("ok verify without integrity"), "{out}");
     assert!(
         out.contains("ok init with another excitatory count"),
         "{out}"
@@ -110,13 +111,14 @@ fn single_arithmetic_builds_refuse_what_they_left_out() {
         ),
         blob_file(ALSM_ARITHMETIC_FIXED, 0, 1.5, "fixed-ratio.blob"),
     ];
-    let lib = common::build_staticlib_features(None, "fixed,persist", "capi-builds");
+    let lib = common::build_staticlib_features(None, "fixed,persist,integrity", "capi-builds");
     assert_eq!(
         features_define(&header_of(&lib)),
-        ALSM_FEATURE_FIXED | ALSM_FEATURE_PERSIST
+        ALSM_FEATURE_FIXED | ALSM_FEATURE_PERSIST | ALSM_FEATURE_INTEGRITY
     );
     let out = run_program(&lib, "builds-fixed", &blobs);
-    assert!(out.starts_with("features 6\n"), "{out}");
+    assert!(out.starts_with("features 38\n"), "{out}");
+    assert!(out.contains("ok the state still verifies"), "{out}");
     assert!(
         out.contains("ok init with another excitatory count"),
         "{out}"
