@@ -20,8 +20,10 @@
 # application's flash by symbol. Writes <build>/<image>.profile.csv (api, file, line,
 # function, instructions per call) for plotting.
 #
-#   bench/profile.sh [f32|fixed|m0 ...]   default: all three images (f32 and fixed on the
+#   bench/profile.sh [f32|fixed|m0|m0-lean ...]
+#                                         default: f32, fixed and m0 (f32 and fixed on the
 #                                         M4F, fixed on the M0), each a one-arithmetic build
+#                                         with the state check; m0-lean: the M0's without it
 #   TOP=20 bench/profile.sh               rows per table (default 12)
 #   REPORT_ONLY=1 bench/profile.sh        the tables again from the last run's counts
 #
@@ -40,6 +42,7 @@ images=(
   "f32|--no-default-features --features f32,integrity|mps2-an386|mps2-an386-f32.elf|thumbv7em-none-eabihf|F32"
   "fixed|--no-default-features --features fixed,integrity|mps2-an386|mps2-an386-fixed.elf|thumbv7em-none-eabihf|FIXED"
   "m0|--no-default-features --features fixed,integrity|microbit|microbit-fixed.elf|thumbv6m-none-eabi|FIXED"
+  "m0-lean|--no-default-features --features fixed|microbit|microbit-fixed.elf|thumbv6m-none-eabi|FIXED"
 )
 wanted=("$@")
 [ ${#wanted[@]} -eq 0 ] && wanted=(f32 fixed m0)
@@ -173,7 +176,8 @@ for (api, a), n in per.items():
     rows[api][(path, int(line), short_fn(func))] += n
 # bench/embedded.sh's committed figures for this build and image (its run uses -icount;
 # this one cannot, see above, so the firmware's own SysTick figures are not comparable).
-key = {"f32": "f32.mps2-an386-f32", "fixed": "fixed.mps2-an386-fixed", "m0": "fixed.microbit-fixed"}[name]
+key = {"f32": "f32.mps2-an386-f32", "fixed": "fixed.mps2-an386-fixed", "m0": "fixed.microbit-fixed",
+       "m0-lean": "fixed-lean.microbit-fixed"}[name]
 baseline = dict(l.strip().split("=", 1) for l in open(baseline_path) if "=" in l)
 firmware = {"alsm_step": baseline.get(key + ".instr_step", "?"),
             "alsm_reward": baseline.get(key + ".instr_reward", "?")}

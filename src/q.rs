@@ -310,6 +310,45 @@ pub(crate) fn mul_q32_u64(x: u64, k: u32) -> u64 {
     high + (low >> 32) + ((low >> 31) & 1)
 }
 
+/// Whether the target multiplies 32 x 32 -> 64 bits in one instruction. Not on ARMv6-M
+/// (Cortex-M0, M0+, M1), where a u64 product is a call to a 64 x 64-bit routine of some 40
+/// instructions; that profile is also the one Arm core without compare-and-swap, the only
+/// property of it stable Rust can test (ARMv8-M Baseline, which has the atomics and not the
+/// multiply, just takes the routine).
+pub(crate) const LONG_MULTIPLY: bool =
+    !cfg!(all(target_arch = "arm", not(target_has_atomic = "32")));
+
+/// x m for x <= 2^32 and m < 2^31 (the product is below 2^63): exact. Without
+/// [`LONG_MULTIPLY`], from four 16 x 16-bit products: with x = x1 2^16 + x0 (x1 <= 2^16)
+/// and m = m1 2^16 + m0 (m1 < 2^15), every partial product is below 2^32. For eq. 4's
+/// products of a charge by a rate.
+#[inline(always)]
+pub(crate) fn mul_wide(x: u64, m: u32) -> u64 {
+    debug_assert!(x <= 1 << 32 && m < 1 << 31);
+    if LONG_MULTIPLY {
+        return x * m as u64;
+    }
+    let (x1, x0) = ((x >> 16) as u32, x as u32 & 0xffff);
+    let (m1, m0) = (m >> 16, m & 0xffff);
+    let mid = (x1 * m0) as u64 + (x0 * m1) as u64;
+    (((x1 * m1) as u64) << 32) + (mid << 16) + (x0 * m0) as u64
+}
+
+/// x >> s for s < 64 from 32-bit shifts, with s taken as any shift of the loop it is in
+/// (no call to a 64-bit shift routine on a core without one).
+#[inline(always)]
+pub(crate) fn shr_u64(x: u64, s: u32) -> u64 {
+    debug_assert!(s < 64);
+    let (hi, lo) = ((x >> 32) as u32, x as u32);
+    if s >= 32 {
+        (hi >> (s - 32)) as u64
+    } else if s == 0 {
+        x
+    } else {
+        ((hi >> s) as u64) << 32 | (lo >> s | hi << (32 - s)) as u64
+    }
+}
+
 /// round(a b / 2^32) (ties up) for a, b < 2^32, from four 16 x 16-bit products: exact.
 pub(crate) fn mul_hi(a: u32, b: u32) -> u32 {
     let (a1, a0, b1, b0) = (a >> 16, a & 0xffff, b >> 16, b & 0xffff);
@@ -534,6 +573,13 @@ mod tests {
             let wide = ((x as u64) << 32 | k as u64).rotate_left(x % 64);
             let want = (wide as u128 * k as u128 + (1 << 31)) >> 32;
             assert_eq!(mul_q32_u64(wide, k) as u128, want, "{wide} {k}");
+            let (charge, rate) = ((wide >> (x % 33)).min(1 << 32), k >> 1);
+            assert_eq!(
+                mul_wide(charge, rate),
+                charge * rate as u64,
+                "{charge} {rate}"
+            );
+            assert_eq!(shr_u64(wide, x % 64), wide >> (x % 64), "{wide} {x}");
         }
     }
 }

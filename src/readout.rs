@@ -11,7 +11,7 @@
 //! once |W| > 500.
 
 use crate::config::bounds;
-use crate::q::{q32, Mag, CHARGE_FRAC, READOUT_Q, W_FRAC};
+use crate::q::{mul_wide, q32, shr_u64, Mag, CHARGE_FRAC, READOUT_Q, W_FRAC};
 use nalgebra::{SMatrix, SVector, SVectorView};
 
 /// The three reward kinds of Sec. II.B.
@@ -159,12 +159,21 @@ pub(crate) fn learn_q<const N: usize, const M: usize>(
         0
     };
     let frac = if normalised { 32 } else { CHARGE_FRAC as i32 };
-    let mut coef = [(0u64, 0i32, false); M];
+    // Per object: the rate's mantissa (< 2^31), the shift to Q31.32, the rounding half of a
+    // right shift, and the sign.
+    let mut coef = [(0u32, 0i32, 0u64, false); M];
     for (c, &x) in coef.iter_mut().zip(cr).take(n) {
         let mag = rate.mul(Mag::norm(x.unsigned_abs(), 32));
         // value (2^-frac) * m * 2^-e -> Q31.32: shift by e + frac - 32.
-        *c = (mag.m, mag.e + frac - W_FRAC as i32, x < 0);
+        let s = mag.e + frac - W_FRAC as i32;
+        let half = if (1..63).contains(&s) {
+            1u64 << (s - 1)
+        } else {
+            0
+        };
+        *c = (mag.m as u32, s, half, x < 0);
     }
+    let coef = &coef[..n.min(M)];
     for (column, &ach) in weights.iter_mut().zip(charges) {
         if ach == 0 {
             continue;
@@ -175,15 +184,15 @@ pub(crate) fn learn_q<const N: usize, const M: usize>(
         } else {
             ach as u64
         };
-        for (w, &(m, s, negative)) in column.iter_mut().zip(&coef).take(n) {
-            let p = value * m; // < 2^63: value <= 2^32, m < 2^31
+        for (w, &(m, s, half, negative)) in column.iter_mut().zip(coef) {
+            let p = mul_wide(value, m); // < 2^63: value <= 2^32, m < 2^31
             let inc = if s >= 0 {
                 if s >= 63 {
                     0
-                } else if s == 0 {
-                    p as i64
                 } else {
-                    ((p + (1 << (s - 1))) >> s) as i64
+                    // p + half < 2^63 + 2^61 fits u64, and its shift (s >= 1, or s = 0 with
+                    // half 0) fits i64.
+                    shr_u64(p + half, s as u32) as i64
                 }
             } else {
                 let l = (-s) as u32;
