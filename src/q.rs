@@ -26,9 +26,11 @@
 //! coefficients' effect (f32 keeps 24, but the 16-bit error of, say, a = 0.02 changes u's
 //! step by 1.5e-7 mV at rest, far below v's 1.5e-5 mV resolution). Squares use three such
 //! products ([`square_q16`]). The few wide products (OUT under `LEAKY_OUTPUT`, 64-bit)
-//! are built from 16 x 16-bit products as well ([`mul_q32_u64`]); the reward's eq. 4 stays
-//! in 64 bits (it is not the step). Each kernel's doc states its operands' ranges and why
-//! each product fits, and const assertions check the bounds the headroom rests on.
+//! are built from 16 x 16-bit products as well ([`mul_q32_u64`]); the reward's eq. 4 keeps
+//! 64-bit weights (it is not the step), with its products of a charge by a rate from 16-bit
+//! parts where the core has no long multiply ([`mul_wide`]). Each kernel's doc states its
+//! operands' ranges and why each product fits, and const assertions check the bounds the
+//! headroom rests on.
 //!
 //! Products are shifted back rounding to nearest (ties up, or away from zero where said);
 //! the constants of the model are its f32 values (`crate::config`) in these formats. The
