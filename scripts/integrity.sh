@@ -6,8 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-echo "== integrity: corruption sweep over every byte, glitches, misaligned pointers (release)"
+echo "== integrity: corruption sweep over every byte, glitches, misaligned pointers (release) [$(date +%T)]"
 cargo test --release -p alsm-ffi --test integrity -- --nocapture
 
-echo "== integrity: pointers into the state (release)"
+echo "== integrity: pointers into the state (release) [$(date +%T)]"
 cargo test --release -p alsm-ffi --lib arguments_inside_the_state

@@ -9,17 +9,50 @@ cd "$(dirname "$0")/.."
 # under it. CI runs every unit test of the core and of the C ABI crate alsm-ffi (the only
 # unsafe code); the long behavioural ones are marked #[cfg_attr(miri, ignore)] with their reason
 # and run natively in `cargo test`. MIRI_ALL=1 runs the ignored ones too (hours).
-echo "== miri (the core's and the C ABI's unit tests)"
-for crate in alsm alsm-ffi; do
-  if [ "${MIRI_ALL:-0}" = 1 ]; then
-    cargo +nightly miri test -p "$crate" --features soft-float --lib -- --include-ignored
-  else
-    cargo +nightly miri test -p "$crate" --features soft-float --lib
-  fi
-done
+#
+# Miri runs one test at a time, so the tests are split in two shards that run side by side,
+# each in a target directory of its own (two cargo runs on one directory would wait for each
+# other's lock). Each shard lists every test of each crate and takes every other one by
+# name, so the two run them all; each checks that its run counted as many tests as it named.
+echo "== miri (the core's and the C ABI's unit tests), two shards side by side [$(date +%T)]"
+miri=(cargo +nightly miri test --features soft-float --lib)
+ignored=()
+[ "${MIRI_ALL:-0}" = 1 ] && ignored=(--include-ignored)
+mkdir -p target
+cargo +nightly miri setup >/dev/null
+miri_shard() { # shard number (0 or 1)
+  local k=$1 dir="target/miri-shard-$1" crate i list out counted
+  local -a tests mine
+  for crate in alsm alsm-ffi; do
+    list="$dir.$crate.list"
+    out="$dir.$crate.out"
+    "${miri[@]}" -p "$crate" --target-dir "$dir" -q -- --list --format terse >"$list" || return 1
+    mapfile -t tests < <(sed -n 's/: test$//p' "$list" | sort)
+    [ ${#tests[@]} -gt 1 ] || { echo "FAILED: no tests listed for $crate"; return 1; }
+    mine=()
+    for i in "${!tests[@]}"; do
+      [ $((i % 2)) = "$k" ] && mine+=("${tests[$i]}")
+    done
+    echo "shard $k: ${#mine[@]} of the ${#tests[@]} tests of $crate"
+    "${miri[@]}" -p "$crate" --target-dir "$dir" -- --exact "${ignored[@]}" "${mine[@]}" >"$out" 2>&1 \
+      || { cat "$out"; return 1; }
+    cat "$out"
+    # "test result: ok. P passed; 0 failed; I ignored; ...": P + I must be every test named.
+    counted=$(sed -nE 's/^test result: ok\. ([0-9]+) passed; 0 failed; ([0-9]+) ignored.*/\1 \2/p' "$out" \
+      | awk '{s += $1 + $2} END {print s + 0}')
+    [ "$counted" = ${#mine[@]} ] || { echo "FAILED: $crate shard $k ran $counted of ${#mine[@]} tests"; return 1; }
+  done
+}
+miri_shard 0 >target/miri-shard-0.log 2>&1 &
+first=$!
+status=0
+miri_shard 1 >target/miri-shard-1.log 2>&1 || status=1
+wait "$first" || status=1
+cat target/miri-shard-0.log target/miri-shard-1.log
+[ $status = 0 ] || { echo "FAILED: a Miri shard failed (logs above)"; exit 1; }
 
-echo "== fuzz: each target for ${FUZZ_SECONDS:-60} s, side by side"
+echo "== fuzz: each target for ${FUZZ_SECONDS:-60} s, side by side [$(date +%T)]"
 FUZZ_PARALLEL=1 bash bench/fuzz.sh "${FUZZ_SECONDS:-60}"
 
-echo "== soak: 10^7 steps in release"
+echo "== soak: 10^7 steps in release [$(date +%T)]"
 cargo test --release --test soak -- --ignored soak_ten --nocapture
