@@ -13,12 +13,19 @@ const DEFAULT_LINE: &str = "#define ALSM_FEATURES 63";
 /// those of ffi/src/lib.rs; `ffi/tests/builds.rs` compiles C against each header to check).
 fn features() -> u32 {
     // Bit k is the k-th name; cargo names a feature `a-b` CARGO_FEATURE_A_B.
-    ["F32", "FIXED", "PERSIST", "RULES", "INHIBITORY_RATIOS", "INTEGRITY"]
-        .iter()
-        .enumerate()
-        .filter(|(_, f)| std::env::var_os(format!("CARGO_FEATURE_{f}")).is_some())
-        .map(|(bit, _)| 1 << bit)
-        .sum()
+    [
+        "F32",
+        "FIXED",
+        "PERSIST",
+        "RULES",
+        "INHIBITORY_RATIOS",
+        "INTEGRITY",
+    ]
+    .iter()
+    .enumerate()
+    .filter(|(_, f)| std::env::var_os(format!("CARGO_FEATURE_{f}")).is_some())
+    .map(|(bit, _)| 1 << bit)
+    .sum()
 }
 
 fn main() {
