@@ -312,32 +312,39 @@ pub(crate) fn mul_q32_u64(x: u64, k: u32) -> u64 {
     high + (low >> 32) + ((low >> 31) & 1)
 }
 
-/// Whether the target multiplies 32 x 32 -> 64 bits in one instruction. Not on ARMv6-M
-/// (Cortex-M0, M0+, M1), where a u64 product is a call to a 64 x 64-bit routine of some 40
-/// instructions; that profile is also the one Arm core without compare-and-swap, the only
-/// property of it stable Rust can test (ARMv8-M Baseline, which has the atomics and not the
-/// multiply, just takes the routine).
+/// Whether the target multiplies 32 x 32 -> 64 bits in one instruction. Not the Arm cores
+/// without compare-and-swap, ARMv6-M (Cortex-M0, M0+, M1) and older Thumb cores, where a u64
+/// product is a call to a 64 x 64-bit routine of some 40 instructions: the lack of the
+/// atomics is the only property of theirs that stable Rust can test. A core misjudged either
+/// way (ARMv8-M Baseline has the atomics and not the multiply) is slower, never different.
 pub(crate) const LONG_MULTIPLY: bool =
     !cfg!(all(target_arch = "arm", not(target_has_atomic = "32")));
 
-/// x m for x <= 2^32 and m < 2^31 (the product is below 2^63): exact. Without
-/// [`LONG_MULTIPLY`], from four 16 x 16-bit products: with x = x1 2^16 + x0 (x1 <= 2^16)
-/// and m = m1 2^16 + m0 (m1 < 2^15), every partial product is below 2^32. For eq. 4's
-/// products of a charge by a rate.
+/// x m for x <= 2^32 and m < 2^31 (the product is below 2^63), exact: one multiply where the
+/// core has a long one ([`LONG_MULTIPLY`]), [`mul_wide_16`] elsewhere. For eq. 4's products
+/// of a charge by a rate.
 #[inline(always)]
 pub(crate) fn mul_wide(x: u64, m: u32) -> u64 {
-    debug_assert!(x <= 1 << 32 && m < 1 << 31);
     if LONG_MULTIPLY {
-        return x * m as u64;
+        x * m as u64
+    } else {
+        mul_wide_16(x, m)
     }
+}
+
+/// [`mul_wide`] from four 16 x 16-bit products: with x = x1 2^16 + x0 (x1 <= 2^16) and
+/// m = m1 2^16 + m0 (m1 < 2^15), every partial product is below 2^32. Exact.
+#[inline(always)]
+fn mul_wide_16(x: u64, m: u32) -> u64 {
+    debug_assert!(x <= 1 << 32 && m < 1 << 31);
     let (x1, x0) = ((x >> 16) as u32, x as u32 & 0xffff);
     let (m1, m0) = (m >> 16, m & 0xffff);
     let mid = (x1 * m0) as u64 + (x0 * m1) as u64;
     (((x1 * m1) as u64) << 32) + (mid << 16) + (x0 * m0) as u64
 }
 
-/// x >> s for s < 64 from 32-bit shifts, with s taken as any shift of the loop it is in
-/// (no call to a 64-bit shift routine on a core without one).
+/// x >> s for s < 64, from 32-bit shifts: a shift by an amount known only at run time is
+/// otherwise a call to a 64-bit shift routine on a 32-bit core without one.
 #[inline(always)]
 pub(crate) fn shr_u64(x: u64, s: u32) -> u64 {
     debug_assert!(s < 64);
@@ -576,11 +583,10 @@ mod tests {
             let want = (wide as u128 * k as u128 + (1 << 31)) >> 32;
             assert_eq!(mul_q32_u64(wide, k) as u128, want, "{wide} {k}");
             let (charge, rate) = ((wide >> (x % 33)).min(1 << 32), k >> 1);
-            assert_eq!(
-                mul_wide(charge, rate),
-                charge * rate as u64,
-                "{charge} {rate}"
-            );
+            // Both forms, whichever this target takes.
+            let want = charge as u128 * rate as u128;
+            assert_eq!(mul_wide_16(charge, rate) as u128, want, "{charge} {rate}");
+            assert_eq!(mul_wide(charge, rate) as u128, want, "{charge} {rate}");
             assert_eq!(shr_u64(wide, x % 64), wide >> (x % 64), "{wide} {x}");
         }
     }
