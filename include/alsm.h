@@ -336,7 +336,7 @@
  * (docs/reliability.md). Without it `alsm_verify` returns ALSM_ERR_NOT_BUILT, a reward
  * learns without that check, and `alsm_save` checks only the state's bounds: a fault in
  * RAM goes unnoticed until a load refuses the blob, if ever. For cores with ECC or parity
- * RAM, or too little flash for the checks (about 6 KB).
+ * RAM, or too little flash for the checks (about 7 KB).
  */
 #define ALSM_FEATURE_INTEGRITY (1 << 5)
 

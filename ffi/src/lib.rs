@@ -219,7 +219,7 @@ pub const ALSM_FEATURE_INHIBITORY_RATIOS: u32 = 1 << 4;
 /// (docs/reliability.md). Without it `alsm_verify` returns ALSM_ERR_NOT_BUILT, a reward
 /// learns without that check, and `alsm_save` checks only the state's bounds: a fault in
 /// RAM goes unnoticed until a load refuses the blob, if ever. For cores with ECC or parity
-/// RAM, or too little flash for the checks (about 6 KB).
+/// RAM, or too little flash for the checks (about 7 KB).
 pub const ALSM_FEATURE_INTEGRITY: u32 = 1 << 5;
 /// The features of the library this header describes, a bitwise OR of ALSM_FEATURE_*, for
 /// `#if`. The header in include/ describes the default build, which has them all; a build
