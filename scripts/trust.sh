@@ -10,31 +10,34 @@ cd "$(dirname "$0")/.."
 # unsafe code); the long behavioural ones are marked #[cfg_attr(miri, ignore)] with their reason
 # and run natively in `cargo test`. MIRI_ALL=1 runs the ignored ones too (hours).
 #
-# Miri runs one test at a time, so the tests are split in two shards that run side by side,
-# each in a target directory of its own (two cargo runs on one directory would wait for each
-# other's lock). Each shard lists every test of each crate and takes every other one by
-# name, so the two run them all; each checks that its run counted as many tests as it named.
+# Miri runs one test at a time, so the tests are split in two shards that run side by side
+# on one build (cargo holds its lock while it builds, not while tests run). Each shard lists
+# every test of each crate and takes every other one by name, so the two run them all; each
+# checks that its run counted as many tests as it named.
 echo "== miri (the core's and the C ABI's unit tests), two shards side by side [$(date +%T)]"
-miri=(cargo +nightly miri test --features soft-float --lib)
+miri=(cargo +nightly miri test --features soft-float --lib --target-dir target/miri)
 ignored=()
 [ "${MIRI_ALL:-0}" = 1 ] && ignored=(--include-ignored)
 mkdir -p target
 cargo +nightly miri setup >/dev/null
+for crate in alsm alsm-ffi; do
+  "${miri[@]}" -p "$crate" --no-run
+done
 miri_shard() { # shard number (0 or 1)
   local k=$1 dir="target/miri-shard-$1" crate i list out counted
   local -a tests mine
   for crate in alsm alsm-ffi; do
     list="$dir.$crate.list"
     out="$dir.$crate.out"
-    "${miri[@]}" -p "$crate" --target-dir "$dir" -q -- --list --format terse >"$list" || return 1
+    "${miri[@]}" -p "$crate" -q -- --list --format terse >"$list" || return 1
     mapfile -t tests < <(sed -n 's/: test$//p' "$list" | sort)
     [ ${#tests[@]} -gt 1 ] || { echo "FAILED: no tests listed for $crate"; return 1; }
     mine=()
     for i in "${!tests[@]}"; do
       [ $((i % 2)) = "$k" ] && mine+=("${tests[$i]}")
     done
-    echo "shard $k: ${#mine[@]} of the ${#tests[@]} tests of $crate"
-    "${miri[@]}" -p "$crate" --target-dir "$dir" -- --exact "${ignored[@]}" "${mine[@]}" >"$out" 2>&1 \
+    echo "shard $k: ${#mine[@]} of the ${#tests[@]} tests of $crate [$(date +%T)]"
+    "${miri[@]}" -p "$crate" -- --exact "${ignored[@]}" "${mine[@]}" >"$out" 2>&1 \
       || { cat "$out"; return 1; }
     cat "$out"
     # "test result: ok. P passed; 0 failed; I ignored; ...": P + I must be every test named.

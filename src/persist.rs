@@ -861,18 +861,19 @@ mod tests {
             (8, LrSetting::R0, ClSetting::L1, bits::ALL),
             (1, LrSetting::R3, ClSetting::L0, bits::DECAY_LEAK),
         ];
-        // Under miri one case, few steps: the network is 150 neurons.
+        // Under miri one case, few steps: the network is 150 neurons, and each of its steps
+        // takes seconds interpreted.
         let cases = &cases[..if cfg!(miri) { 1 } else { cases.len() }];
-        let steps = if cfg!(miri) { 30 } else { STEPS };
+        let steps = if cfg!(miri) { 8 } else { STEPS };
         for &(objects, lr, cl, rule) in cases {
             let cfg = fixed_config(objects, lr, cl, rule);
-            let mut original = learned_fixed(&cfg, if cfg!(miri) { 20 } else { 2_000 }, &mut rng);
+            let mut original = learned_fixed(&cfg, if cfg!(miri) { 8 } else { 2_000 }, &mut rng);
             let mut buf = [0u8; FixedNetwork::SAVE_MAX_SIZE];
             let len = original.save(&mut buf).unwrap();
             assert_eq!(len, fixed_blob_size(150, objects));
             // Load into a network that holds something else entirely.
             let other = fixed_config(2, LrSetting::R1, ClSetting::L2, bits::RESET_CHARGE);
-            let mut restored = learned_fixed(&other, 10, &mut rng);
+            let mut restored = learned_fixed(&other, if cfg!(miri) { 2 } else { 10 }, &mut rng);
             restored.load(&buf[..len]).unwrap();
             assert_same_fixed(&original, &restored);
             // Both continue on the same random inputs and rewards, checked every step; after

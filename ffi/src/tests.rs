@@ -431,9 +431,10 @@ fn checksum(s: &mut Fresh) -> u32 {
 /// rows past the objects in use are not saved) the whole state, byte for byte.
 #[test]
 fn fixed_save_load_through_the_c_abi_continues_bit_identically() {
-    let steps = if cfg!(miri) { 12 } else { 10_000 };
-    let every = if cfg!(miri) { 5 } else { 500 };
-    let mut a = learned_fixed(3, if cfg!(miri) { 20 } else { 3000 });
+    // Under Miri a step of the 150 neurons takes seconds: two rewards in 8 steps.
+    let steps = if cfg!(miri) { 8 } else { 10_000 };
+    let every = if cfg!(miri) { 4 } else { 500 };
+    let mut a = learned_fixed(3, if cfg!(miri) { 8 } else { 3000 });
     let (blob, len) = save(&mut a);
     assert_eq!(len, 212 + 16 * 150 + 4 * 3 * (2 * 150 + 3));
     let mut b = fresh(); // never initialised, as after a reset
