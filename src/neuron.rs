@@ -18,16 +18,17 @@
 //!
 //! The integer twin ([`izhikevich_q`], [`advance_q`]) runs the same scheme in Q16.16 (see
 //! `crate::q`) for cores without an FPU, with 32-bit products only: the quadratic as the
-//! square (0.2 (v + 62.5))^2 - 16.25, and a, b, 0.2 with 16 significant bits. What it gives
-//! up against f32 (all far outside normal dynamics, -80..+40 mV): v saturates at +-32768 mV
-//! inside the step, and the quadratic uses v clamped to [-574.5, 449.5] mV ([`Y_MAX`]),
-//! where f32 can reach ~1e6 under absurd currents before the spike reset; the u update then
-//! differs.
+//! square (0.2 (v + 62.5))^2 - 16.25 in 16-bit precision ([`quadratic`]: within about
+//! 2^-10 of 0.2 |v + 62.5| mV/ms), and a, b, 0.2 with 16 significant bits. Beyond that
+//! precision it gives up against f32 only what lies far outside normal dynamics (-80..+40
+//! mV): v saturates at +-32768 mV inside the step, and the quadratic uses v clamped to
+//! [-574.5, 449.5] mV ([`Y_MAX`]), where f32 can reach ~1e6 under absurd currents before the
+//! spike reset; the u update then differs.
 
 use crate::charge::{greater, saturate, Update};
 use crate::config::{bounds, NeuronParams, EXCITATORY, INHIBITORY, V_PEAK, V_REST};
 use crate::q::{
-    coef, mul_shr, round_shr, square_q16, to_fixed, CURRENT_Q, U_Q, V_FLOOR_Q, V_FRAC, V_PEAK_Q,
+    coef, mul16_u, mul_shr, round_shr, to_fixed, CURRENT_Q, U_Q, V_FLOOR_Q, V_FRAC, V_PEAK_Q,
 };
 
 /// v and u of N neurons.
@@ -377,6 +378,14 @@ const C1625: i32 = 1_064_960;
 const _: () = assert!(C1625 == (16.25 * 65536.0) as i32);
 /// 0.2 with 16 significant bits (52429 / 2^18, 3.8e-6 high).
 const K02: (u32, u32) = coef(0.2);
+/// Fraction bits of |y| in the quadratic: 9, so that |y| < 128 mV, every y of a quiet
+/// neuron's first half-step and nearly every one of its second, fits 16 bits.
+const Y_FRAC: u32 = 9;
+/// Fraction bits of z = 0.2 |y|: 11, which makes z = round(|y| K02 / 2^16).
+const Z_FRAC: u32 = 11;
+const _: () = assert!(K02.0 == 52_429 && K02.1 + Y_FRAC - Z_FRAC == 16);
+/// |y| in Q.9 below which z and z^2 are one 16 x 16-bit product each.
+const NARROW_Y: u32 = 1 << 16;
 /// |y| at which the square saturates (mV): y is clamped to +-Y_MAX, v to [-574.5, 449.5] mV,
 /// far past the 30 mV peak and the -80 mV of normal dynamics. It bounds the half-step's sum
 /// in i32: (0.2 Y_MAX)^2 < 10,486 mV/ms, and with |u|, |I| <= 1e4 and 16.25 the sum is below
@@ -389,22 +398,52 @@ const _: () = assert!(
     "a half-step's sum fits i32 Q16.16"
 );
 
+/// (0.2 y)^2 in Q16.16 for y in Q16.16 with |y| <= Y_MAX, in 16-bit precision: |y| rounded
+/// to Q.9 (a), z = 0.2 |y| rounded to Q.11, the square rounded to Q16.16 (ties up). Each
+/// rounding is within half a unit, so the result is within 2^-10 z + 8e-6 z^2 mV/ms of
+/// (0.2 y)^2, the second term from 0.2's 16 bits (4.4e-4 at rest, z = 0.5; 4e-3 at -40 mV),
+/// against the 2^-16 of v's format.
+/// For a < 2^16 (|y| < 128 mV) each of z and z^2 is one 32-bit product (a K02 < 2^32, z <
+/// 2^16); `NARROW` says the caller knows it (a quiet neuron's first half-step). Otherwise
+/// a branch takes [`quadratic_wide`], the same values from 16 x 16-bit parts.
+#[inline(always)]
+fn quadratic<const NARROW: bool>(y: i32) -> i32 {
+    let a = (y.unsigned_abs() + (1 << (V_FRAC - Y_FRAC - 1))) >> (V_FRAC - Y_FRAC);
+    if NARROW || a < NARROW_Y {
+        debug_assert!(a < NARROW_Y);
+        let z = (a * K02.0 + (1 << 15)) >> 16;
+        ((z * z + (1 << 5)) >> 6) as i32
+    } else {
+        quadratic_wide(a)
+    }
+}
+
+/// [`quadratic`] for 2^16 <= a <= 2^18 (128 to 512 mV): z = round(a K02 / 2^16) < 2^18 from
+/// [`mul16_u`], and round(z^2 / 2^6) from z = zh 2^16 + zl: zh^2 2^26 + zh zl 2^11 +
+/// round(zl^2 / 2^6), each term within u32 and the sum below 2^30. Exact, as the narrow form.
+#[cold]
+#[inline(never)]
+fn quadratic_wide(a: u32) -> i32 {
+    debug_assert!(a <= (Y_MAX as u32) >> (V_FRAC - Y_FRAC));
+    let (p, r) = mul16_u(a, K02.0);
+    let z = p + (r >> 15);
+    let (zh, zl) = (z >> 16, z & 0xffff);
+    (((zh * zh) << 26) + ((zh * zl) << 11) + ((zl * zl + (1 << 5)) >> 6)) as i32
+}
+
 /// One half-step (0.5 ms) of v: v + 0.5 ((0.2 y)^2 - 16.25 - u + I), in Q16.16, with u and I
-/// within their bounds. Products: 0.2 y ([`mul_shr`], two 16 x 16-bit products; |0.2 y| <=
-/// 102.4 mV, below 2^23) and its square ([`square_q16`], three; below 2^30).
+/// within their bounds and the square from [`quadratic`] (`NARROW` as there).
 /// `QUIET`: v, u and I are in the quiet region ([`is_quiet`]), where neither the clamp of y
 /// nor the saturation of v can act, and dv + 1 cannot overflow; both are left out and the
 /// result is the same.
 #[inline(always)]
-fn half_step<const QUIET: bool>(v: i32, u: i32, i: i32) -> i32 {
+fn half_step<const QUIET: bool, const NARROW: bool>(v: i32, u: i32, i: i32) -> i32 {
     let y = if QUIET {
         v
     } else {
         v.clamp(-Y_MAX - Y_OFFSET, Y_MAX - Y_OFFSET)
     } + Y_OFFSET;
-    let z = mul_shr(y, K02.0, K02.1);
-    let quad = square_q16(z.unsigned_abs()) as i32;
-    let dv = quad - C1625 - u + i;
+    let dv = quadratic::<NARROW>(y) - C1625 - u + i;
     if QUIET {
         // round(dv / 2), ties up, as `round_shr(dv, 1)` (see `mul_shr`).
         v + ((dv + 1) >> 1)
@@ -481,8 +520,9 @@ fn izhikevich_q_in<const QUIET: bool>(
         // overflowing the half-step's sum.
         (current.clamp(-CURRENT_Q, CURRENT_Q), u.clamp(-U_Q, U_Q))
     };
-    let mut v = half_step::<QUIET>(v, u, i);
-    v = half_step::<QUIET>(v, u, i);
+    // A quiet v is in [-150, 30) mV, so y's first |y| is below 128 mV.
+    let mut v = half_step::<QUIET, QUIET>(v, u, i);
+    v = half_step::<QUIET, false>(v, u, i);
     let bv = mul_shr(v, p.b.0, p.b.1);
     let du = mul_shr(bv - u, p.a.0, p.a.1);
     let mut u = u + du;
@@ -561,6 +601,34 @@ mod tests {
         assert!(!fired);
         assert!((v - -58.105).abs() < 1e-4, "v = {v}");
         assert!((u - -12.97242).abs() < 1e-5, "u = {u}");
+    }
+
+    #[test]
+    fn quadratic_is_its_16_bit_rounding_on_both_paths() {
+        // Every |y| in Q.9 up to the clamp (a sample under Miri): the narrow form, the wide
+        // one and u64 arithmetic give the same value, within the stated error of (0.2 y)^2.
+        let top = (Y_MAX as u32) >> (V_FRAC - Y_FRAC);
+        let stride = if cfg!(miri) { 997 } else { 1 };
+        for a in (0..=top)
+            .step_by(stride)
+            .chain([NARROW_Y - 1, NARROW_Y, top])
+        {
+            let z = (a as u64 * K02.0 as u64 + (1 << 15)) >> 16;
+            let want = ((z * z + (1 << 5)) >> 6) as i32;
+            let y = (a << (V_FRAC - Y_FRAC)) as i32;
+            let got = if a < NARROW_Y {
+                quadratic::<true>(y)
+            } else {
+                quadratic_wide(a)
+            };
+            assert_eq!(got, want, "a = {a}");
+            assert_eq!(quadratic::<false>(y), want, "a = {a}");
+            assert_eq!(quadratic::<false>(-y), want, "a = {a}");
+            let z = 0.2 * a as f64 / 512.0;
+            let bound = z / 1024.0 + 8e-6 * z * z + 1e-4;
+            let exact = z * z;
+            assert!((want as f64 / 65536.0 - exact).abs() <= bound, "a = {a}");
+        }
     }
 
     #[test]

@@ -13,6 +13,7 @@
 //! | Omega | u32 Q16.16 | 0..100 | 1.5e-5 |
 //! | LR | u64 Q0.32 | 0..1 | 2.3e-10 |
 //! | eta * LR * Cr | mantissa (< 2^31) and binary exponent ([`Mag`]) | any | 31 significant bits |
+//! | \|v + 62.5\| and 0.2 of it, in the quadratic of the neuron update | u32 Q.9, Q.11 | 512, 102.4 (one 32-bit product below 128 and 25.6) | 2.0e-3, 4.9e-4 |
 //! | the step's coefficients: a, b, 0.2, the recurrent and input scales, 0.001 CL | 16-bit mantissa and shift ([`Coef`]), from the f32 | any | 16 significant bits (relative 7.6e-6) |
 //! | STO summed since the last reward (`REACH_AMBIGUITY`) | i32 Q23.8, all halved when one leaves +-2^30 | ratios | 30 bits |
 //!
@@ -24,8 +25,11 @@
 //! products that each fit 32 bits ([`mul16`]): a state value keeps its 32 bits and a
 //! coefficient keeps 16 significant bits, about what the f32 model resolves of its own
 //! coefficients' effect (f32 keeps 24, but the 16-bit error of, say, a = 0.02 changes u's
-//! step by 1.5e-7 mV at rest, far below v's 1.5e-5 mV resolution). Squares use three such
-//! products ([`square_q16`]). The few wide products (OUT under `LEAKY_OUTPUT`, 64-bit)
+//! step by 1.5e-7 mV at rest, far below v's 1.5e-5 mV resolution). The quadratic of the
+//! neuron update is the exception: it is formed in 16-bit precision (`neuron::quadratic`:
+//! |v + 62.5| in Q.9, 0.2 of it in Q.11, one 16 x 16-bit product each), since it is two of
+//! the step's five products per neuron and half-step; its error, about 2^-10 of 0.2 |v +
+//! 62.5| mV/ms, is what the fixed-point network gives up against f32 for the speed. The few wide products (OUT under `LEAKY_OUTPUT`, 64-bit)
 //! are built from 16 x 16-bit products as well ([`mul_q32_u64`]); the reward's eq. 4 keeps
 //! 64-bit weights (it is not the step), with its products of a charge by a rate from 16-bit
 //! parts where the core has no long multiply ([`mul_wide`]). Each kernel's doc states its
@@ -286,17 +290,6 @@ pub(crate) fn mul_shr(x: i32, m: u32, s: u32) -> i32 {
     } else {
         round_shr(p, k)
     }
-}
-
-/// round(a^2 / 2^16) for a < 2^24 (so the result is < 2^32), from three 16 x 16-bit
-/// products: a = ah 2^16 + al with ah < 2^8, and a^2 / 2^16 = ah^2 2^16 + 2 ah al
-/// + al^2 / 2^16, each term within u32. Exact.
-#[inline(always)]
-pub(crate) fn square_q16(a: u32) -> u32 {
-    debug_assert!(a < 1 << 24);
-    let (ah, al) = (a >> 16, a & 0xffff);
-    let low = al * al;
-    ((ah * ah) << 16) + 2 * ah * al + (low >> 16) + ((low >> 15) & 1)
 }
 
 /// round(x k / 2^32) (ties up) for any x < 2^64 and k < 2^32, from eight 16 x 16-bit
@@ -570,12 +563,6 @@ mod tests {
                 let want = want.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
                 assert_eq!(c.apply(x as i32), want, "{x} {m} {s}");
             }
-            let a = x & 0xff_ffff;
-            assert_eq!(
-                square_q16(a) as u64,
-                (a as u64 * a as u64 + (1 << 15)) >> 16,
-                "{a}"
-            );
             let k = x.rotate_left(11);
             let want = (x as u64 * k as u64 + (1 << 31)) >> 32;
             assert_eq!(mul_hi(x, k) as u64, want, "{x} {k}");

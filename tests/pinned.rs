@@ -87,17 +87,18 @@ fn configs() -> [Config; 4] {
 
 /// (checksum, blob length, FNV-64 of the blob) of each of `configs()`, for the f32 network
 /// and then for the fixed-point one. The fixed-point values were pinned again, on purpose,
-/// when its step moved to 32-bit products (16-bit coefficients, `alsm::q`): the f32 values
-/// and the blob layout did not move.
+/// when its step moved to 32-bit products (16-bit coefficients, `alsm::q`), and again when
+/// its quadratic moved to 16-bit precision (one 16 x 16-bit product for 0.2 |v + 62.5| and
+/// one for its square): the f32 values and the blob layout did not move.
 const PINNED: [(u32, usize, u64); 8] = [
     (2658850205, 3828, 11122568822938463714),
     (3848820547, 4436, 13009734501951824439),
     (2306900976, 5044, 3606945519112642479),
     (842063265, 7476, 3732858900721149196),
-    (1244640134, 5036, 12918060421638682617),
-    (2226401688, 6248, 10541407876097004997),
-    (3345139470, 7460, 6059031756767204595),
-    (289080948, 12308, 4190714978850928639),
+    (2680413978, 5036, 5589199269764565388),
+    (3951018640, 6248, 2241656382076681014),
+    (3220431155, 7460, 2920880048211615335),
+    (2341593848, 12308, 12579270068411078784),
 ];
 
 fn pins<L: Learner>() -> Vec<(u32, usize, u64)> {

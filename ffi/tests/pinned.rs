@@ -1,7 +1,10 @@
 //! Pinned C-ABI results: the statistics, prediction and outputs of a seeded run through the
 //! C ABI, in both arithmetics, as the code computed them before the C ABI moved into this
 //! crate (commit ecfd6ab); the fixed-point run pinned again, on purpose, when its step moved
-//! to 32-bit products (`alsm::q`). The core's own pins (checksums and saved blobs) are in the root's
+//! to 32-bit products (`alsm::q`), and when its quadratic moved to 16-bit precision (since
+//! then one of its automatic rewards is of another kind than the f32 run's, and it ends
+//! predicting another object: one chaotic run, not a measure of agreement, which the
+//! arm-world comparison `alsm-sim fixed` gives). The core's own pins (checksums and saved blobs) are in the root's
 //! tests/pinned.rs.
 #![cfg(not(miri))] // thousands of steps of a 150-neuron network
 
@@ -76,12 +79,14 @@ fn c_abi_statistics_are_pinned() {
     );
     let fixed_run = (
         2000,
-        1544,
+        1548,
         2000,
-        [1, 4, 1],
-        [1159544480, 1027604480, 1064534982, 0, 0, 0],
-        1,
-        [3288129678, 1111713253, 3259818665],
+        [0, 5, 1],
+        [
+            1159664864, 1027604480, 1064534982, 0, 1120403456, 1120403456,
+        ],
+        2,
+        [3287475133, 3263268897, 3258985274],
     );
     assert_eq!(got, [f32_run, fixed_run]);
 }
