@@ -27,14 +27,14 @@
 //! coefficients' effect (f32 keeps 24, but the 16-bit error of, say, a = 0.02 changes u's
 //! step by 1.5e-7 mV at rest, far below v's 1.5e-5 mV resolution). The quadratic of the
 //! neuron update is the exception: it is formed in 16-bit precision (`neuron::quadratic`:
-//! |v + 62.5| in Q.9, 0.2 of it in Q.11, one 16 x 16-bit product each), since it is two of
-//! the step's five products per neuron and half-step; its error, about 2^-10 of 0.2 |v +
-//! 62.5| mV/ms, is what the fixed-point network gives up against f32 for the speed. The few wide products (OUT under `LEAKY_OUTPUT`, 64-bit)
-//! are built from 16 x 16-bit products as well ([`mul_q32_u64`]); the reward's eq. 4 keeps
-//! 64-bit weights (it is not the step), with its products of a charge by a rate from 16-bit
-//! parts where the core has no long multiply ([`mul_wide`]). Each kernel's doc states its
-//! operands' ranges and why each product fits, and const assertions check the bounds the
-//! headroom rests on.
+//! |v + 62.5| in Q.9 and 0.2 of it in Q.11, so that 0.2 |v + 62.5| and its square are one
+//! 16 x 16-bit product each, not five); its error, about 2^-10 of 0.2 |v + 62.5| mV/ms, is
+//! what the fixed-point network gives up against f32 for the speed. The few wide products
+//! (OUT under `LEAKY_OUTPUT`, 64-bit) are built from 16 x 16-bit products as well
+//! ([`mul_q32_u64`]); the reward's eq. 4 keeps 64-bit weights (it is not the step), with its
+//! products of a charge by a rate from 16-bit parts where the core has no long multiply
+//! ([`mul_wide`]). Each kernel's doc states its operands' ranges and why each product fits,
+//! and const assertions check the bounds the headroom rests on.
 //!
 //! Products are shifted back rounding to nearest (ties up, or away from zero where said);
 //! the constants of the model are its f32 values (`crate::config`) in these formats. The
