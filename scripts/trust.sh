@@ -24,11 +24,11 @@ for crate in alsm alsm-ffi; do
   "${miri[@]}" -p "$crate" --no-run
 done
 miri_shard() { # shard number (0 or 1)
-  local k=$1 dir="target/miri-shard-$1" crate i list out counted
+  local k=$1 prefix="target/miri-shard-$1" crate i list out counted
   local -a tests mine
   for crate in alsm alsm-ffi; do
-    list="$dir.$crate.list"
-    out="$dir.$crate.out"
+    list="$prefix.$crate.list"
+    out="$prefix.$crate.out"
     "${miri[@]}" -p "$crate" -q -- --list --format terse >"$list" || return 1
     mapfile -t tests < <(sed -n 's/: test$//p' "$list" | sort)
     [ ${#tests[@]} -gt 1 ] || { echo "FAILED: no tests listed for $crate"; return 1; }

@@ -381,9 +381,13 @@ const K02: (u32, u32) = coef(0.2);
 /// Fraction bits of |y| in the quadratic: 9, so that |y| < 128 mV, every y of a quiet
 /// neuron's first half-step and nearly every one of its second, fits 16 bits.
 const Y_FRAC: u32 = 9;
-/// Fraction bits of z = 0.2 |y|: 11, which makes z = round(|y| K02 / 2^16).
+/// Fraction bits of z = 0.2 |y|: 11, which makes z = round(|y| K02 / 2^Z_SHIFT).
 const Z_FRAC: u32 = 11;
-const _: () = assert!(K02.0 == 52_429 && K02.1 + Y_FRAC - Z_FRAC == 16);
+/// The shift of |y| K02 down to z: 16, the split of `mul16_u` in [`quadratic_wide`].
+const Z_SHIFT: u32 = K02.1 + Y_FRAC - Z_FRAC;
+/// The shift of z^2 down to Q16.16: 6.
+const SQUARE_SHIFT: u32 = 2 * Z_FRAC - V_FRAC;
+const _: () = assert!(K02.0 == 52_429 && Z_SHIFT == 16 && SQUARE_SHIFT == 6);
 /// |y| in Q.9 below which z and z^2 are one 16 x 16-bit product each.
 const NARROW_Y: u32 = 1 << 16;
 /// |y| at which the square saturates (mV): y is clamped to +-Y_MAX, v to [-574.5, 449.5] mV,
@@ -411,8 +415,8 @@ fn quadratic<const NARROW: bool>(y: i32) -> i32 {
     let a = (y.unsigned_abs() + (1 << (V_FRAC - Y_FRAC - 1))) >> (V_FRAC - Y_FRAC);
     if NARROW || a < NARROW_Y {
         debug_assert!(a < NARROW_Y);
-        let z = (a * K02.0 + (1 << 15)) >> 16;
-        ((z * z + (1 << 5)) >> 6) as i32
+        let z = (a * K02.0 + (1 << (Z_SHIFT - 1))) >> Z_SHIFT;
+        ((z * z + (1 << (SQUARE_SHIFT - 1))) >> SQUARE_SHIFT) as i32
     } else {
         quadratic_wide(a)
     }
@@ -426,9 +430,10 @@ fn quadratic<const NARROW: bool>(y: i32) -> i32 {
 fn quadratic_wide(a: u32) -> i32 {
     debug_assert!(a <= (Y_MAX as u32) >> (V_FRAC - Y_FRAC));
     let (p, r) = mul16_u(a, K02.0);
-    let z = p + (r >> 15);
+    let z = p + (r >> (Z_SHIFT - 1));
     let (zh, zl) = (z >> 16, z & 0xffff);
-    (((zh * zh) << 26) + ((zh * zl) << 11) + ((zl * zl + (1 << 5)) >> 6)) as i32
+    let low = (zl * zl + (1 << (SQUARE_SHIFT - 1))) >> SQUARE_SHIFT;
+    (((zh * zh) << (32 - SQUARE_SHIFT)) + ((zh * zl) << (17 - SQUARE_SHIFT)) + low) as i32
 }
 
 /// One half-step (0.5 ms) of v: v + 0.5 ((0.2 y)^2 - 16.25 - u + I), in Q16.16, with u and I
@@ -613,8 +618,8 @@ mod tests {
             .step_by(stride)
             .chain([NARROW_Y - 1, NARROW_Y, top])
         {
-            let z = (a as u64 * K02.0 as u64 + (1 << 15)) >> 16;
-            let want = ((z * z + (1 << 5)) >> 6) as i32;
+            let z = (a as u64 * K02.0 as u64 + (1 << (Z_SHIFT - 1))) >> Z_SHIFT;
+            let want = ((z * z + (1 << (SQUARE_SHIFT - 1))) >> SQUARE_SHIFT) as i32;
             let y = (a << (V_FRAC - Y_FRAC)) as i32;
             let got = if a < NARROW_Y {
                 quadratic::<true>(y)

@@ -4,8 +4,8 @@
 //! to 32-bit products (`alsm::q`), and when its quadratic moved to 16-bit precision (since
 //! then one of its automatic rewards is of another kind than the f32 run's, and it ends
 //! predicting another object: one chaotic run, not a measure of agreement, which the
-//! arm-world comparison `alsm-sim fixed` gives). The core's own pins (checksums and saved blobs) are in the root's
-//! tests/pinned.rs.
+//! arm-world comparison `alsm-sim fixed` gives). The core's own pins (checksums and saved
+//! blobs) are in the root's tests/pinned.rs.
 #![cfg(not(miri))] // thousands of steps of a 150-neuron network
 
 use alsm::Config;
