@@ -69,22 +69,47 @@ pub(crate) fn initial_weight(rng: &mut impl rand_core::Rng, readout_init: f32) -
 const TENTH_Q32: i64 = q32(0.1);
 const TWENTIETH_Q32: i64 = q32(0.05);
 
-/// [`correction`] in Q0.32.
-pub(crate) fn correction_q32<const M: usize>(
-    kind: Reward,
-    correct: usize,
-    n_objects: usize,
-) -> [i64; M] {
-    let mut cr = [0i64; M];
-    for (k, c) in cr.iter_mut().enumerate().take(n_objects) {
-        *c = match kind {
-            Reward::AllNeg => TENTH_Q32,
-            Reward::PosKnown if k == correct => TENTH_Q32,
-            Reward::NegKnown if k == correct => TWENTIETH_Q32,
-            Reward::PosKnown | Reward::NegKnown => -TENTH_Q32,
+/// [`correction`] in Q0.32, held as its two values: Sec. II.B gives the correct object one
+/// value and every other object in use another (centring, `rule::centre_q32`, subtracts one
+/// mean from both), so eq. 4 needs at most two products per neuron.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct CorrectionQ32 {
+    /// The correct object (any object in use for AllNeg, whose values are equal).
+    pub(crate) correct: usize,
+    /// The number of objects in use.
+    pub(crate) n_objects: usize,
+    /// Cr(correct).
+    pub(crate) on: i64,
+    /// Cr(j) for every other object j in use.
+    pub(crate) off: i64,
+}
+
+impl CorrectionQ32 {
+    pub(crate) fn new(kind: Reward, correct: usize, n_objects: usize) -> CorrectionQ32 {
+        let (on, off) = match kind {
+            Reward::AllNeg => (TENTH_Q32, TENTH_Q32),
+            Reward::PosKnown => (TENTH_Q32, -TENTH_Q32),
+            Reward::NegKnown => (TWENTIETH_Q32, -TENTH_Q32),
         };
+        CorrectionQ32 {
+            correct,
+            n_objects,
+            on,
+            off,
+        }
     }
-    cr
+
+    /// Cr(object): 0 for objects not in use. (The tests' view of Cr as one value per object.)
+    #[cfg(test)]
+    pub(crate) fn get(&self, object: usize) -> i64 {
+        if object >= self.n_objects {
+            0
+        } else if object == self.correct {
+            self.on
+        } else {
+            self.off
+        }
+    }
 }
 
 /// The learned readout weights and the accumulated output.
@@ -142,13 +167,14 @@ impl<const N: usize, const M: usize> Readout<N, M> {
 }
 
 /// Eq. 4's update of [`Readout::learn`] in Q31.32, for W_o as `[[i64; M]; N]`: W_o += rate *
-/// Cr * ACh^T over the first `n` objects, with ACh in Q24.8, or, when `normalised`
+/// Cr * ACh^T over the objects in use, with ACh in Q24.8, or, when `normalised`
 /// (`rule::bits::NORMALISED_UPDATE`), ACh / max(ACh) in Q0.32 (at most 1); each weight
-/// saturates at +-`bounds::READOUT`, never wrapping. Integer only. (The caller resets OUT.)
+/// saturates at +-`bounds::READOUT`. Integer only. (The caller resets OUT.) A weight already
+/// beyond the bound, which the state's invariants reject, also ends within it, though not
+/// always at the end an unbounded sum would pick.
 pub(crate) fn learn_q<const N: usize, const M: usize>(
     weights: &mut [[i64; M]; N],
-    cr: &[i64; M],
-    n: usize,
+    cr: &CorrectionQ32,
     rate: Mag,
     charges: &[u32; N],
     normalised: bool,
@@ -159,21 +185,9 @@ pub(crate) fn learn_q<const N: usize, const M: usize>(
         0
     };
     let frac = if normalised { 32 } else { CHARGE_FRAC as i32 };
-    // Per object: the rate's mantissa (< 2^31), the shift to Q31.32, the rounding half of a
-    // right shift, and the sign.
-    let mut coef = [(0u32, 0i32, 0u64, false); M];
-    for (c, &x) in coef.iter_mut().zip(cr).take(n) {
-        let mag = rate.mul(Mag::norm(x.unsigned_abs(), 32));
-        // value (2^-frac) * m * 2^-e -> Q31.32: shift by e + frac - 32.
-        let s = mag.e + frac - W_FRAC as i32;
-        let half = if (1..63).contains(&s) {
-            1u64 << (s - 1)
-        } else {
-            0
-        };
-        *c = (mag.m as u32, s, half, x < 0);
-    }
-    let coef = &coef[..n.min(M)];
+    let on = Factor::new(rate, cr.on, frac);
+    let off = Factor::new(rate, cr.off, frac);
+    let one_value = cr.on == cr.off;
     for (column, &ach) in weights.iter_mut().zip(charges) {
         if ach == 0 {
             continue;
@@ -184,26 +198,90 @@ pub(crate) fn learn_q<const N: usize, const M: usize>(
         } else {
             ach as u64
         };
-        for (w, &(m, s, half, negative)) in column.iter_mut().zip(coef) {
-            let p = mul_wide(value, m); // < 2^63: value <= 2^32, m < 2^31
-            let inc = if s >= 0 {
-                if s >= 63 {
-                    0
-                } else {
-                    // p + half < 2^63 + 2^61 fits u64, and its shift (s >= 1, or s = 0 with
-                    // half 0) fits i64.
-                    shr_u64(p + half, s as u32) as i64
-                }
+        let inc_on = on.apply(value);
+        let inc_off = if one_value { inc_on } else { off.apply(value) };
+        for (object, w) in column.iter_mut().enumerate().take(cr.n_objects) {
+            let inc = if object == cr.correct {
+                inc_on
             } else {
-                let l = (-s) as u32;
-                if l >= 63 || p.leading_zeros() <= l + 1 {
-                    i64::MAX
-                } else {
-                    (p << l) as i64
-                }
+                inc_off
             };
-            let inc = if negative { -inc } else { inc };
-            *w = w.saturating_add(inc).clamp(-READOUT_Q, READOUT_Q);
+            *w = add_increment(*w, inc);
+        }
+    }
+}
+
+/// The largest change of one weight in one reward: from any weight within +-READOUT_Q it
+/// reaches the other bound, so capping an increment here changes no clamped result, and
+/// the sum of a weight and an increment cannot overflow.
+const INCREMENT_MAX: i64 = 2 * READOUT_Q;
+
+/// w + inc within +-READOUT_Q, for an increment from [`Factor::apply`]: with |w| <=
+/// READOUT_Q and |inc| <= `INCREMENT_MAX` the sum fits, and clamps as the unbounded sum
+/// would. (A weight beyond the bound also ends within it; the sum may wrap on the way.)
+#[inline(always)]
+fn add_increment(w: i64, inc: i64) -> i64 {
+    w.wrapping_add(inc).clamp(-READOUT_Q, READOUT_Q)
+}
+
+/// One value of eta LR Cr in eq. 4, as a sign, a mantissa and the shift that takes its
+/// product with a charge to Q31.32.
+#[derive(Clone, Copy)]
+struct Factor {
+    /// Below 2^31.
+    m: u32,
+    /// The product's right shift to Q31.32 (negative: a left shift).
+    s: i32,
+    /// The rounding half of a right shift (0 when there is none).
+    half: u64,
+    negative: bool,
+}
+
+impl Factor {
+    /// `rate` times `cr` (Q0.32), for charges with `frac` fraction bits.
+    fn new(rate: Mag, cr: i64, frac: i32) -> Factor {
+        let mag = rate.mul(Mag::norm(cr.unsigned_abs(), 32));
+        // value (2^-frac) * m * 2^-e -> Q31.32: shift by e + frac - 32.
+        let s = mag.e + frac - W_FRAC as i32;
+        let half = if (1..63).contains(&s) {
+            1u64 << (s - 1)
+        } else {
+            0
+        };
+        Factor {
+            m: mag.m as u32,
+            s,
+            half,
+            negative: cr < 0,
+        }
+    }
+
+    /// value times the factor in Q31.32, rounded, for a charge `value` of at most 2^32; its
+    /// magnitude saturates at `INCREMENT_MAX`.
+    #[inline(always)]
+    fn apply(self, value: u64) -> i64 {
+        let p = mul_wide(value, self.m); // < 2^63: value <= 2^32, m < 2^31
+        let inc = if self.s >= 0 {
+            if self.s >= 63 {
+                0
+            } else {
+                // p + half < 2^63 + 2^61 fits u64, and its shift (s >= 1, or s = 0 with
+                // half 0) fits i64.
+                shr_u64(p + self.half, self.s as u32) as i64
+            }
+        } else {
+            let l = (-self.s) as u32;
+            if l >= 63 || p.leading_zeros() <= l + 1 {
+                INCREMENT_MAX
+            } else {
+                (p << l) as i64
+            }
+        };
+        let inc = inc.min(INCREMENT_MAX);
+        if self.negative {
+            -inc
+        } else {
+            inc
         }
     }
 }
@@ -229,6 +307,75 @@ mod tests {
         assert_eq!(neg.as_slice(), &[-0.1, -0.1, 0.05, 0.0]);
         let all = correction::<4>(Reward::AllNeg, 0, 3);
         assert_eq!(all.as_slice(), &[0.1, 0.1, 0.1, 0.0]);
+    }
+
+    #[test]
+    fn cr_tables_in_q32_are_the_f32_tables() {
+        for kind in [Reward::PosKnown, Reward::NegKnown, Reward::AllNeg] {
+            for n in 1..=4 {
+                for correct in 0..n {
+                    let f = correction::<4>(kind, correct, n);
+                    let q = CorrectionQ32::new(kind, correct, n);
+                    for (k, &x) in f.iter().enumerate() {
+                        let y = q.get(k) as f64 / 4_294_967_296.0;
+                        assert!((y - x as f64).abs() < 1e-9, "{kind:?} {correct}/{n}: {k}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn capped_increments_clamp_as_the_exact_sums() {
+        // Increments from 0 to far past i64::MAX, each against weights at and near the
+        // bounds: the capped sum clamps to the weight the exact (i128) sum clamps to.
+        let r = READOUT_Q as i128;
+        let exact = |f: Factor, value: u64| -> i128 {
+            let p = value as i128 * f.m as i128;
+            let mag = if f.s >= 63 {
+                0
+            } else if f.s >= 0 {
+                (p + f.half as i128) >> f.s
+            } else {
+                p << (-f.s).min(64) // past 2^64 any product > 0 is far beyond the cap
+            };
+            if f.negative {
+                -mag
+            } else {
+                mag
+            }
+        };
+        let mut checked = 0;
+        for m in [1, 3 << 28, (1 << 31) - 1] {
+            for s in -70..70 {
+                for negative in [false, true] {
+                    let half = if (1..63).contains(&s) {
+                        1 << (s - 1)
+                    } else {
+                        0
+                    };
+                    let f = Factor {
+                        m,
+                        s,
+                        half,
+                        negative,
+                    };
+                    for value in [1, 255, 1 << 20, u32::MAX as u64, 1 << 32] {
+                        let inc = exact(f, value);
+                        for w in [-r, -r + 1, -r / 2, 0, r / 2, r - 1, r] {
+                            let want = (w + inc).clamp(-r, r);
+                            let got = add_increment(w as i64, f.apply(value));
+                            assert_eq!(got as i128, want, "w {w} m {m} s {s} value {value}");
+                            checked += (inc.abs() > r) as u32;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            checked > 1000,
+            "the sweep reaches increments past the bound"
+        );
     }
 
     #[test]

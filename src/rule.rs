@@ -26,6 +26,7 @@
 use crate::q::{
     mul16_u, mul_q32_u64, q32, round_shr_u, sat_i32, shr_round, CHARGE_Q, INPUT_Q, LEAK_MAX_Q,
 };
+use crate::readout::CorrectionQ32;
 
 /// The options beyond the paper (the learning-rule options and the background current), as
 /// bits of `Config::rule` (and `alsm_config_t::rule`).
@@ -179,20 +180,21 @@ pub(crate) fn decay_update_q(charge: u32, spiked: bool, charge_unit: u32, decay_
         .min(CHARGE_Q)
 }
 
-/// [`centre`] in Q0.32: subtracts from the first `n` entries of `cr` their mean, rounded to
-/// nearest (half away from zero), so the centred entries sum to within n / 2 of 2^-32 of
-/// zero.
-pub(crate) fn centre_q32(cr: &mut [i64], n: usize) {
-    let n = n.min(cr.len()) as i64;
+/// [`centre`] in Q0.32: subtracts from Cr's values their mean over the objects in use,
+/// rounded to nearest (half away from zero), so the centred Cr sums to within n / 2 of
+/// 2^-32 of zero.
+pub(crate) fn centre_q32(cr: &mut CorrectionQ32) {
+    let n = cr.n_objects as i64;
     if n > 0 {
-        let sum: i64 = cr.iter().sum();
+        let sum = cr.on + (n - 1) * cr.off;
         // Round half away from zero; |sum| < 2^32, n <= 8.
         let mean = if sum >= 0 {
             (sum + n / 2) / n
         } else {
             -((n / 2 - sum) / n)
         };
-        cr.iter_mut().take(n as usize).for_each(|c| *c -= mean);
+        cr.on -= mean;
+        cr.off -= mean;
     }
 }
 

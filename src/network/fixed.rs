@@ -30,7 +30,7 @@ use crate::q::{
     to_fixed, to_fixed32, Mag, Scale, CHARGE_FRAC, CHARGE_Q, LEAK_MAX_Q, READOUT_Q, STO_FRAC,
     STO_MAX_Q, U_Q, V_FLOOR_Q, V_PEAK_Q, W_FRAC,
 };
-use crate::readout::{add_q, initial_weight, learn_q, Reward};
+use crate::readout::{add_q, initial_weight, learn_q, CorrectionQ32, Reward};
 use crate::reservoir::{OwnedTables, Reservoir, Tables};
 use crate::rule::{
     accumulate_input, background, background_q, bits, centre_q32, decay_q24, decay_update_q,
@@ -236,9 +236,9 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         let eta = Mag::norm(self.eta.m.unsigned_abs(), self.eta.shift as i32);
         let rate = eta.mul(Mag::norm(lr, 32));
         let centred = options.has(bits::CENTRED_READOUT) && kind != Reward::AllNeg;
-        let cr = correction_q32::<M>(kind, correct, n, centred);
+        let cr = correction_q32(kind, correct, n, centred);
         let normalised = options.has(bits::NORMALISED_UPDATE);
-        learn_q(&mut self.weights, &cr, n, rate, &self.charges, normalised);
+        learn_q(&mut self.weights, &cr, rate, &self.charges, normalised);
         if options.has(bits::RESET_CHARGE) {
             self.charges = [0; N];
         }
@@ -329,17 +329,12 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     }
 }
 
-/// Cr of Sec. II.B in Q0.32 (`readout::correction_q32`), centred on its mean over the
+/// Cr of Sec. II.B in Q0.32 (`readout::CorrectionQ32`), centred on its mean over the
 /// `n_objects` outputs in use when `centred` (`bits::CENTRED_READOUT`, `rule::centre_q32`).
-fn correction_q32<const M: usize>(
-    kind: Reward,
-    correct: usize,
-    n_objects: usize,
-    centred: bool,
-) -> [i64; M] {
-    let mut cr = crate::readout::correction_q32::<M>(kind, correct, n_objects);
+fn correction_q32(kind: Reward, correct: usize, n_objects: usize, centred: bool) -> CorrectionQ32 {
+    let mut cr = CorrectionQ32::new(kind, correct, n_objects);
     if centred {
-        centre_q32(&mut cr, n_objects);
+        centre_q32(&mut cr);
     }
     cr
 }
@@ -528,7 +523,8 @@ mod tests {
 
     #[test]
     fn centred_readout_keeps_column_sums() {
-        let cr = correction_q32::<M>(Reward::PosKnown, 0, 4, true);
+        let cr = correction_q32(Reward::PosKnown, 0, 4, true);
+        let cr: [i64; M] = core::array::from_fn(|k| cr.get(k));
         let want = [0.15, -0.05, -0.05, -0.05, 0.0, 0.0, 0.0, 0.0];
         // Cr is the f32 tables' 0.1 and 0.05 (0.1f32 = 0.1 + 1.5e-9) in Q0.32.
         for (c, w) in cr.iter().zip(want) {
