@@ -422,10 +422,10 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         libm::expf(log_growth / POWER_ITERATIONS as f32)
     }
 
-    /// Integer recurrent drive of the next step: acc[post] = sum of +-q over the synapses of
-    /// the neurons in `fired`.
-    pub(crate) fn propagate(&self, fired: &[u16], acc: &mut [i32; N]) {
-        acc.fill(0);
+    /// Integer recurrent drive of the next step: adds to `acc` (cleared by the step's
+    /// [`take_currents_q`](Self::take_currents_q)) +-q over the synapses of the neurons in
+    /// `fired`.
+    pub(crate) fn push_spikes(&self, fired: &[u16], acc: &mut [i32; N]) {
         for &j in fired {
             self.push(j as usize, acc);
         }
@@ -570,17 +570,24 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     ///   16 x 16-bit products, exact. A per-level current of 0.5 or more (an input gain some
     ///   65 times the default at full STO) does not fit Q16.32 in i32; such a channel takes
     ///   the wide branch, Q16.16 per level, whose products q * per_level saturate.
-    pub(crate) fn currents_q(&self, acc: &[i32; N], input: &[i32], current: &mut [i32; N]) {
+    ///
+    /// As [`take_currents`](Self::take_currents), it clears `acc` as it reads it, for the
+    /// next step's drive.
+    pub(crate) fn take_currents_q(
+        &self,
+        acc: &mut [i32; N],
+        input: &[i32],
+        current: &mut [i32; N],
+    ) {
         let recurrent = Coef::of(self.recurrent_scale, V_FRAC);
         // STO (Q23.8) * scale -> current per weight level in Q16.32 (16 extra bits).
         let input_scale = Coef::of(self.input_scale, V_FRAC + 16 - STO_FRAC);
-        for (c, &a) in current.iter_mut().zip(acc) {
+        for (c, a) in current.iter_mut().zip(acc.iter_mut()) {
             // Most neurons receive no spike in a step: a drive of 0 gives 0 whatever the
             // scale, without the product.
-            *c = if a == 0 {
-                0
-            } else {
-                recurrent.apply(a).clamp(-CURRENT_Q, CURRENT_Q)
+            *c = match core::mem::take(a) {
+                0 => 0,
+                a => recurrent.apply(a).clamp(-CURRENT_Q, CURRENT_Q),
             };
         }
         for ((&s, targets), weights) in input
@@ -605,7 +612,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         }
     }
 
-    /// The wide branch of [`currents_q`](Self::currents_q): one channel's synaptic
+    /// The wide branch of [`take_currents_q`](Self::take_currents_q): one channel's synaptic
     /// currents, q * (STO * scale in Q16.16 per level), each product saturated to i32.
     #[cold]
     #[inline(never)]
@@ -692,7 +699,7 @@ mod tests {
     fn propagation_sums_signed_levels() {
         let r = build(9);
         let mut acc = [0i32; 150];
-        r.propagate(&[0, 149], &mut acc);
+        r.push_spikes(&[0, 149], &mut acc);
         let mut expect = [0i32; 150];
         for k in 0..16 {
             expect[r.tables.targets[0][k] as usize] += r.tables.weights[0][k] as i32;
@@ -700,7 +707,8 @@ mod tests {
         }
         assert_eq!(acc, expect);
         // An index out of range is ignored, not a panic.
-        r.propagate(&[u16::MAX], &mut acc);
+        let mut acc = [0i32; 150];
+        r.push_spikes(&[u16::MAX], &mut acc);
         assert_eq!(acc, [0; 150]);
     }
 
@@ -708,7 +716,7 @@ mod tests {
     fn the_steps_currents_are_the_reference_ones() {
         let r = build(9);
         let mut acc = [0i32; 150];
-        r.propagate(&[0, 3, 149], &mut acc);
+        r.push_spikes(&[0, 3, 149], &mut acc);
         let sto = [120.0, 0.0, -35.5, 0.0, 0.0, 0.0, 0.0, 0.0];
         let mut reference = [0.0f32; 150];
         r.currents(&acc, &sto, &mut reference);

@@ -56,7 +56,7 @@ pub struct FixedNetwork<
     /// v and u in Q16.16.
     pub(crate) v: [i32; N],
     pub(crate) u: [i32; N],
-    /// Integer recurrent drive for the next step (see `Reservoir::propagate`).
+    /// Integer recurrent drive for the next step (see `Reservoir::push_spikes`).
     pub(crate) recurrent: [i32; N],
     /// Activation charges in Q24.8.
     pub(crate) charges: [u32; N],
@@ -171,10 +171,11 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
             );
         }
 
-        // Currents in Q16.16: the recurrent drive, then the inputs.
+        // Currents in Q16.16: the recurrent drive, then the inputs. The drive is cleared as
+        // it is read, for this step's spikes.
         let mut current = [0i32; N];
         self.reservoir
-            .currents_q(&self.recurrent, input, &mut current);
+            .take_currents_q(&mut self.recurrent, input, &mut current);
         // bits::BACKGROUND_CURRENT: the same draws as the f32 network's, in Q16.16.
         let n_exc = self.reservoir.n_exc as usize;
         if let Some(key) = self.shell.background_key() {
@@ -212,7 +213,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
                 }
             }
         });
-        self.reservoir.propagate(&fired, &mut self.recurrent);
+        self.reservoir.push_spikes(&fired, &mut self.recurrent);
 
         self.shell.count_step(fired.len() as u64);
         self.shell.stats.peak_charge = self.shell.stats.peak_charge.max(peak);

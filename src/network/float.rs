@@ -30,7 +30,7 @@ pub struct Network<
 > {
     pub(crate) reservoir: Reservoir<N, M, F, FI, T>,
     pub(crate) neurons: Population<N>,
-    /// Integer recurrent drive for the next step (see `Reservoir::propagate`).
+    /// Integer recurrent drive for the next step (see `Reservoir::push_spikes`).
     pub(crate) recurrent: [i32; N],
     pub(crate) charges: [f32; N],
     pub(crate) readout: Readout<N, M>,
@@ -151,7 +151,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
             self.rule().has(bits::DECAY_LEAK),
         );
         // Eq. 8 and the push, spike by spike in index order (as `Readout::accumulate` and
-        // `Reservoir::propagate` would over the list of the neurons that fired).
+        // `Reservoir::push_spikes` would over the list of the neurons that fired).
         let mut spikes = 0u64;
         let (readout, reservoir, recurrent) =
             (&mut self.readout, &self.reservoir, &mut self.recurrent);
