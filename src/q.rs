@@ -242,13 +242,25 @@ impl Mag {
     }
 }
 
-/// x * m as floor(x * m / 2^16) and the 16 bits below it, for any x and m < 2^16, from two
-/// 16 x 16-bit products: with x = xh 2^16 + xl (xh = x >> 16 in [-2^15, 2^15), xl < 2^16),
-/// |xh m| < 2^31 and xl m < 2^32, and their sum xh m + (xl m >> 16) lies within i32
-/// (|x m / 2^16| < 2^31). Exact: x m = p 2^16 + r.
+/// x * m as floor(x * m / 2^16) and the 16 bits below it, for any x and m < 2^16: one long
+/// multiply where the core has one ([`LONG_MULTIPLY`]), [`mul16_parts`] elsewhere. Both are
+/// exact (x m = p 2^16 + r), so the two give the same bits.
 #[inline(always)]
 pub(crate) fn mul16(x: i32, m: u32) -> (i32, u32) {
     debug_assert!(m < 1 << 16);
+    if LONG_MULTIPLY {
+        let p = x as i64 * m as i64;
+        ((p >> 16) as i32, p as u32 & 0xffff)
+    } else {
+        mul16_parts(x, m)
+    }
+}
+
+/// [`mul16`] from two 16 x 16-bit products: with x = xh 2^16 + xl (xh = x >> 16 in
+/// [-2^15, 2^15), xl < 2^16), |xh m| < 2^31 and xl m < 2^32, and their sum xh m + (xl m >> 16)
+/// lies within i32 (|x m / 2^16| < 2^31).
+#[inline(always)]
+fn mul16_parts(x: i32, m: u32) -> (i32, u32) {
     let hi = (x >> 16) * m as i32;
     let lo = (x as u32 & 0xffff) * m;
     (hi + (lo >> 16) as i32, lo & 0xffff)
@@ -534,12 +546,14 @@ mod tests {
     fn products_from_16_bit_parts_are_the_exact_ones() {
         for x in spread() {
             let m = x.rotate_left(7) & 0xffff;
-            let (p, r) = mul16(x as i32, m);
-            assert_eq!(
-                p as i64 * 65536 + r as i64,
-                x as i32 as i64 * m as i64,
-                "{x} {m}"
-            );
+            // Both forms, whichever of them this core's mul16 takes.
+            for (p, r) in [mul16(x as i32, m), mul16_parts(x as i32, m)] {
+                assert_eq!(
+                    p as i64 * 65536 + r as i64,
+                    x as i32 as i64 * m as i64,
+                    "{x} {m}"
+                );
+            }
             let (p, r) = mul16_u(x, m);
             assert_eq!(p as u64 * 65536 + r as u64, x as u64 * m as u64, "{x} {m}");
             for s in [17, 18, 21, 29, 32, 33, 40, 47] {

@@ -582,13 +582,15 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         let recurrent = Coef::of(self.recurrent_scale, V_FRAC);
         // STO (Q23.8) * scale -> current per weight level in Q16.32 (16 extra bits).
         let input_scale = Coef::of(self.input_scale, V_FRAC + 16 - STO_FRAC);
+        // Most neurons receive no spike in a step: a drive of 0 gives a current of 0
+        // whatever the scale, and leaves both arrays as they are.
+        current.fill(0);
         for (c, a) in current.iter_mut().zip(acc.iter_mut()) {
-            // Most neurons receive no spike in a step: a drive of 0 gives 0 whatever the
-            // scale, without the product.
-            *c = match core::mem::take(a) {
-                0 => 0,
-                a => recurrent.apply(a).clamp(-CURRENT_Q, CURRENT_Q),
-            };
+            if *a != 0 {
+                *c = recurrent
+                    .apply(core::mem::take(a))
+                    .clamp(-CURRENT_Q, CURRENT_Q);
+            }
         }
         for ((&s, targets), weights) in input
             .iter()

@@ -191,28 +191,28 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         // bits::DECAY_LEAK: the charge keeps (1 - DECAY_PER_UNIT_LEAK * CL) of itself.
         let decay = options.has(bits::DECAY_LEAK).then(|| decay_q24(self.leak));
 
-        // Neurons, charge (eq. 1) and OUT (eq. 8), neuron by neuron in index order.
+        // Neurons, then the charges (eq. 1) and OUT (eq. 8) in passes of their own, so that
+        // the neuron loop holds only the neurons' state in registers.
         let mut fired = heapless::Vec::<u16, N>::new();
-        let mut peak = 0u32;
-        let (unit, leak) = (self.charge_unit, self.leak);
-        let (charges, out, weights) = (&mut self.charges, &mut self.out, &self.weights);
         advance_q(&mut self.v, &mut self.u, &current, n_exc, |i, spike| {
-            let Some(c) = charges.get_mut(i) else {
-                return;
-            };
-            *c = match decay {
-                Some(d) => decay_update_q(*c, spike, unit, d),
-                None => update_q(*c, spike, unit, leak),
-            };
-            peak = peak.max(*c);
             if spike {
                 // Capacity is N, one slot per neuron: the push cannot fail.
                 let _ = fired.push(i as u16);
-                if let Some(column) = weights.get(i) {
-                    add_q(out, column);
-                }
             }
         });
+        let (unit, leak) = (self.charge_unit, self.leak);
+        let peak = match decay {
+            Some(d) => charge_pass(&mut self.charges, &fired, |c, s| {
+                decay_update_q(c, s, unit, d)
+            }),
+            None => charge_pass(&mut self.charges, &fired, |c, s| update_q(c, s, unit, leak)),
+        };
+        // In index order, as the spikes came: saturating sums depend on their order.
+        for &j in &fired {
+            if let Some(column) = self.weights.get(usize::from(j)) {
+                add_q(&mut self.out, column);
+            }
+        }
         self.reservoir.push_spikes(&fired, &mut self.recurrent);
 
         self.shell.count_step(fired.len() as u64);
@@ -330,6 +330,39 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     }
 }
 
+/// Every charge's update (`update(charge, spiked)`), in index order, with the neurons in
+/// `fired` (ascending) spiked: a run of quiet neurons between two spikes is one tight loop.
+/// Returns the highest new charge (0 if none is higher).
+#[inline(always)]
+fn charge_pass<const N: usize>(
+    charges: &mut [u32; N],
+    fired: &[u16],
+    update: impl Fn(u32, bool) -> u32,
+) -> u32 {
+    let mut peak = 0u32;
+    let mut settle = |run: &mut [u32], spiked: bool| {
+        for c in run {
+            *c = update(*c, spiked);
+            peak = peak.max(*c);
+        }
+    };
+    let mut start = 0;
+    for &j in fired {
+        let j = usize::from(j);
+        if let Some(run) = charges.get_mut(start..j) {
+            settle(run, false);
+        }
+        if let Some(c) = charges.get_mut(j..=j) {
+            settle(c, true);
+        }
+        start = j + 1;
+    }
+    if let Some(run) = charges.get_mut(start..) {
+        settle(run, false);
+    }
+    peak
+}
+
 /// Cr of Sec. II.B in Q0.32 (`readout::CorrectionQ32`), centred on its mean over the
 /// `n_objects` outputs in use when `centred` (`bits::CENTRED_READOUT`, `rule::centre_q32`).
 fn correction_q32(kind: Reward, correct: usize, n_objects: usize, centred: bool) -> CorrectionQ32 {
@@ -415,6 +448,25 @@ mod tests {
     /// The default configuration (seed 1, the C library's default reservoir).
     fn seed_config() -> Config {
         Config::default()
+    }
+
+    #[test]
+    fn charge_pass_is_the_update_neuron_by_neuron() {
+        // The reference: each neuron in index order, spiked if it is in `fired`.
+        let update = |c: u32, s: bool| update_q(c, s, 300, 7);
+        let start: [u32; 12] = core::array::from_fn(|i| (i as u32 * 977) % 2000);
+        let lists: [&[u16]; 6] = [&[], &[0], &[11], &[0, 1, 2], &[3, 7, 8, 11], &[5]];
+        for fired in lists {
+            let mut want = start;
+            let mut want_peak = 0;
+            for (i, c) in want.iter_mut().enumerate() {
+                *c = update(*c, fired.contains(&(i as u16)));
+                want_peak = want_peak.max(*c);
+            }
+            let mut got = start;
+            let peak = charge_pass(&mut got, fired, update);
+            assert_eq!((got, peak), (want, want_peak), "{fired:?}");
+        }
     }
 
     #[test]
