@@ -92,6 +92,32 @@ pub(crate) fn update_q(charge: u32, spiked: bool, charge_unit: u32, leak: u32) -
         .min(CHARGE_Q)
 }
 
+/// Calls `each(run, spiked)` over `charges` in index order, in runs: each run of neurons
+/// between two spikes of `fired` (ascending indices) with `spiked` false, each neuron of
+/// `fired` as a run of one with `spiked` true. A step's charges are thus updated after its
+/// neuron pass, by tight loops over the quiet runs, and the neuron loop does not hold them.
+#[inline(always)]
+pub(crate) fn for_each_run<T>(
+    charges: &mut [T],
+    fired: &[u16],
+    mut each: impl FnMut(&mut [T], bool),
+) {
+    let mut start = 0;
+    for &j in fired {
+        let j = usize::from(j);
+        if let Some(run) = charges.get_mut(start..j) {
+            each(run, false);
+        }
+        if let Some(one) = charges.get_mut(j..=j) {
+            each(one, true);
+        }
+        start = j + 1;
+    }
+    if let Some(run) = charges.get_mut(start..) {
+        each(run, false);
+    }
+}
+
 /// The highest of `charges` (+0.0 if none is higher).
 ///
 /// The peak is kept in `LANES` running maxima, one per lane, combined at the end, so that

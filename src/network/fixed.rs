@@ -21,7 +21,7 @@
 
 use super::{FixedStats, Prediction, Shell};
 use crate::ambiguity::{first_max, omega_q16, OMEGA_MAX_Q};
-use crate::charge::update_q;
+use crate::charge::{for_each_run, update_q};
 use crate::config::{Config, FAN_OUT, INPUT_FAN_OUT};
 use crate::fields::{at, Digest, Extent, Fields, Scalar, Sum, Visit};
 use crate::invariant::{target_ok, Violation};
@@ -330,9 +330,8 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
     }
 }
 
-/// Every charge's update (`update(charge, spiked)`), in index order, with the neurons in
-/// `fired` (ascending) spiked: a run of quiet neurons between two spikes is one tight loop.
-/// Returns the highest new charge (0 if none is higher).
+/// Every charge's update (`update(charge, spiked)`), with the neurons in `fired` (ascending)
+/// spiked (`charge::for_each_run`). Returns the highest new charge (0 if none is higher).
 #[inline(always)]
 fn charge_pass<const N: usize>(
     charges: &mut [u32; N],
@@ -340,26 +339,12 @@ fn charge_pass<const N: usize>(
     update: impl Fn(u32, bool) -> u32,
 ) -> u32 {
     let mut peak = 0u32;
-    let mut settle = |run: &mut [u32], spiked: bool| {
+    for_each_run(charges, fired, |run, spiked| {
         for c in run {
             *c = update(*c, spiked);
             peak = peak.max(*c);
         }
-    };
-    let mut start = 0;
-    for &j in fired {
-        let j = usize::from(j);
-        if let Some(run) = charges.get_mut(start..j) {
-            settle(run, false);
-        }
-        if let Some(c) = charges.get_mut(j..=j) {
-            settle(c, true);
-        }
-        start = j + 1;
-    }
-    if let Some(run) = charges.get_mut(start..) {
-        settle(run, false);
-    }
+    });
     peak
 }
 
