@@ -449,6 +449,32 @@ impl Coef {
             0..=15 => widen(p, r, self.shift),
             _ => 0,
         };
+        self.signed(y)
+    }
+
+    /// Whether this is a factor of 1 or more (a shift below 16): [`Self::apply_widening`].
+    pub(crate) fn widens(self) -> bool {
+        self.shift <= 15
+    }
+
+    /// [`Self::apply`] of a factor that [`Self::widens`], without the test of its shift:
+    /// the same value.
+    #[inline(always)]
+    pub(crate) fn apply_widening(self, x: i32) -> i32 {
+        debug_assert!(self.widens());
+        let (p, r) = mul16(x, self.m);
+        self.signed(widen(p, r, self.shift))
+    }
+
+    /// [`Self::apply`] out of line, for a kind of factor a loop does not expect.
+    #[cold]
+    #[inline(never)]
+    pub(crate) fn apply_cold(self, x: i32) -> i32 {
+        self.apply(x)
+    }
+
+    #[inline(always)]
+    fn signed(self, y: i32) -> i32 {
         if self.negative {
             y.saturating_neg()
         } else {
@@ -576,6 +602,19 @@ mod tests {
                 };
                 let want = want.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
                 assert_eq!(c.apply(x as i32), want, "{x} {m} {s}");
+                assert_eq!(c.apply_cold(x as i32), want, "{x} {m} {s}");
+                assert_eq!(c.widens(), s < 16);
+                if c.widens() {
+                    assert_eq!(c.apply_widening(x as i32), want, "{x} {m} {s}");
+                }
+                let negated = Coef {
+                    negative: true,
+                    ..c
+                };
+                if negated.widens() {
+                    let want = negated.apply(x as i32);
+                    assert_eq!(negated.apply_widening(x as i32), want, "{x} {m} {s}");
+                }
             }
             let k = x.rotate_left(11);
             let want = (x as u64 * k as u64 + (1 << 31)) >> 32;

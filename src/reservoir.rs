@@ -585,11 +585,18 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         // Most neurons receive no spike in a step: a drive of 0 gives a current of 0
         // whatever the scale, and leaves both arrays as they are.
         current.fill(0);
+        // The recurrent scale is a factor of 1 or more (near 5-10), which `apply_widening`
+        // takes without the match on its shift; a scale of another kind, out of line.
+        let widens = recurrent.widens();
         for (c, a) in current.iter_mut().zip(acc.iter_mut()) {
             if *a != 0 {
-                *c = recurrent
-                    .apply(core::mem::take(a))
-                    .clamp(-CURRENT_Q, CURRENT_Q);
+                let a = core::mem::take(a);
+                let y = if widens {
+                    recurrent.apply_widening(a)
+                } else {
+                    recurrent.apply_cold(a)
+                };
+                *c = y.clamp(-CURRENT_Q, CURRENT_Q);
             }
         }
         for ((&s, targets), weights) in input
