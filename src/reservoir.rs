@@ -585,8 +585,10 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
         // Most neurons receive no spike in a step: a drive of 0 gives a current of 0
         // whatever the scale, and leaves both arrays as they are.
         current.fill(0);
-        // The recurrent scale is a factor of 1 or more (near 5-10), which `apply_widening`
-        // takes without the match on its shift; a scale of another kind, out of line.
+        // A recurrent scale of 1 or more (the default configuration's is near 5-10) is
+        // taken by `apply_widening`, without the match on its shift; a smaller one (a
+        // recurrent gain or spectral radius far below the default's) by `apply_cold`, out
+        // of line.
         let widens = recurrent.widens();
         for (c, a) in current.iter_mut().zip(acc.iter_mut()) {
             if *a != 0 {
