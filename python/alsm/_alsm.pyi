@@ -110,4 +110,7 @@ def sim_reproduce(
     progress: bool = True,
     config: Union[str, "PathLike[str]", None] = None,
 ) -> list[dict[str, Any]]:
-    """The sweep of ``alsm-sim reproduce``; the records in grid order."""
+    """The sweep of ``alsm-sim reproduce``; the records in grid order.
+
+    Ctrl-C stops it: the runs in flight finish, none other starts, no report is written,
+    and ``KeyboardInterrupt`` is raised."""

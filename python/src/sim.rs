@@ -14,8 +14,36 @@ use alsm_sim::report;
 use alsm_sim::runner::Runner;
 use alsm_sim::setup::ExperimentFile;
 use alsm_sim::spec::{single_run, valid_secs, Steps, MAX_SECS};
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use std::path::PathBuf;
+use std::time::Duration;
+
+/// `work` (which runs on `runner`) on a thread of its own, while this one, Python's, waits
+/// without the GIL and checks for signals every 50 ms, as Python code between bytecodes
+/// would. On Ctrl-C (or any signal whose handler raises) the runner is stopped, the runs in
+/// flight finish, and the handler's exception (KeyboardInterrupt) is returned.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    runner: &Runner,
+    work: impl FnOnce() -> T + Send,
+) -> PyResult<T> {
+    std::thread::scope(|scope| {
+        let worker = scope.spawn(work);
+        while !worker.is_finished() {
+            py.detach(|| std::thread::sleep(Duration::from_millis(50)));
+            if let Err(signal) = py.check_signals() {
+                runner.stop();
+                // The runs in flight end; what the worker returns is dropped.
+                let _ = worker.join();
+                return Err(signal);
+            }
+        }
+        worker
+            .join()
+            .map_err(|_| PyRuntimeError::new_err("the sweep's thread panicked"))
+    })
+}
 
 /// Records (`RunResult::record`, the simulator's JSON form) as Python objects, read by
 /// `json.loads` as a reader of `alsm-sim run --json` would.
@@ -131,6 +159,9 @@ fn settings(value: &Bound<'_, PyAny>) -> PyResult<Vec<Setting>> {
 /// profile: "paper" or "improved" (the rule options of every cell). threads: worker
 /// threads (default one per core). progress: a progress bar on stderr (drawn on a
 /// terminal only). config: an experiment file, as `alsm-sim reproduce --config`.
+///
+/// Ctrl-C stops the sweep: the runs in flight finish, none other starts, no report is
+/// written, and KeyboardInterrupt is raised.
 #[pyfunction]
 #[pyo3(signature = (
     settings = None, reps = 3, seed = 1, profile = "paper", learn_secs = 180.0,
@@ -176,7 +207,7 @@ pub fn sim_reproduce<'py>(
         .transpose()
         .map_err(refused)?;
     let runner = Runner::new(threads, progress).map_err(refused)?;
-    let results = py.detach(|| execute(&spec, &runner)).map_err(refused)?;
+    let results = interruptible(py, &runner, || execute(&spec, &runner))?.map_err(refused)?;
     if let Some(dir) = out_dir.as_mut() {
         report::write_sweep(dir, &spec, &results).map_err(refused)?;
     }

@@ -5,7 +5,9 @@ import json
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
+import threading
 
 import pytest
 
@@ -112,6 +114,24 @@ def test_reproduce_takes_a_list_of_settings_once_each_in_order():
         alsm.sim.reproduce(settings="A", reps=1, threads=0)
     with pytest.raises(ValueError, match="seed"):
         alsm.sim.reproduce(settings="A", reps=1, seed=-1)
+
+
+def test_ctrl_c_stops_a_sweep_with_keyboard_interrupt(tmp_path):
+    # SIGINT half a second in, as Ctrl-C would send it, into a sweep of 4,900 short runs
+    # on one thread. Without the stop the sweep would finish, write its report, and only
+    # then meet the KeyboardInterrupt.
+    timer = threading.Timer(0.5, signal.raise_signal, args=(signal.SIGINT,))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            alsm.sim.reproduce(
+                settings="A", reps=100, learn_secs=1, test_secs=1, threads=1,
+                out=tmp_path / "report", progress=False,
+            )
+    finally:
+        timer.cancel()
+    # No report of the stopped sweep: the directory was made for it and is empty.
+    assert list((tmp_path / "report").iterdir()) == []
 
 
 def test_sim_run_refuses_a_negative_seed_as_a_value_error():

@@ -8,11 +8,14 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-/// A pool of worker threads, with or without a progress bar.
+/// A pool of worker threads, with or without a progress bar, that another thread can stop
+/// ([`Runner::stop`]).
 pub struct Runner {
     pool: rayon::ThreadPool,
     progress: bool,
+    stopped: AtomicBool,
 }
 
 impl Runner {
@@ -26,12 +29,23 @@ impl Runner {
         let pool = builder
             .build()
             .map_err(|e| format!("cannot start threads: {e}"))?;
-        Ok(Runner { pool, progress })
+        Ok(Runner {
+            pool,
+            progress,
+            stopped: AtomicBool::new(false),
+        })
     }
 
     /// How many workers the pool has.
     pub fn threads(&self) -> usize {
         self.pool.current_num_threads()
+    }
+
+    /// Stops the runner from any thread (the Python package's, on Ctrl-C): the jobs that
+    /// have started finish, no other starts, and [`Runner::map`] returns an error. A stopped
+    /// runner runs no more jobs.
+    pub fn stop(&self) {
+        self.stopped.store(true, Ordering::Relaxed);
     }
 
     /// `f` on every job, in parallel; the results in the order of `jobs`.
@@ -43,17 +57,23 @@ impl Runner {
     {
         let bar = self.bar(jobs.len());
         // An indexed parallel iterator collects in index order whatever the schedule.
-        let results: Result<Vec<T>, alsm::Error> = self.pool.install(|| {
+        let results: Result<Vec<T>, Failed> = self.pool.install(|| {
             jobs.par_iter()
                 .map(|j| {
-                    let r = f(j);
+                    if self.stopped.load(Ordering::Relaxed) {
+                        return Err(Failed::Stopped);
+                    }
+                    let r = f(j).map_err(Failed::Core);
                     bar.inc(1);
                     r
                 })
                 .collect()
         });
         bar.finish_and_clear();
-        results.map_err(|e| format!("a run failed in the core: {e:?}"))
+        results.map_err(|e| match e {
+            Failed::Core(e) => format!("a run failed in the core: {e:?}"),
+            Failed::Stopped => "stopped before every run was done".to_string(),
+        })
     }
 
     fn bar(&self, len: usize) -> ProgressBar {
@@ -68,6 +88,12 @@ impl Runner {
         }
         bar
     }
+}
+
+/// Why [`Runner::map`] did not finish.
+enum Failed {
+    Core(alsm::Error),
+    Stopped,
 }
 
 #[cfg(test)]
@@ -107,5 +133,26 @@ mod tests {
             })
             .unwrap_err();
         assert!(e.contains("failed in the core"), "{e}");
+    }
+
+    #[test]
+    fn a_stopped_runner_starts_no_more_jobs() {
+        use std::sync::atomic::AtomicUsize;
+        let r = Runner::new(Some(1), false).unwrap();
+        let started = AtomicUsize::new(0);
+        // One worker takes the jobs in order: the job that stops the runner is the last.
+        let e = r
+            .map(&[0usize, 1, 2, 3, 4, 5], |&j| {
+                started.fetch_add(1, Ordering::Relaxed);
+                if j == 2 {
+                    r.stop();
+                }
+                Ok(j)
+            })
+            .unwrap_err();
+        assert!(e.contains("stopped"), "{e}");
+        assert_eq!(started.load(Ordering::Relaxed), 3);
+        // And it stays stopped.
+        assert!(r.map(&[0usize], |&j| Ok(j)).is_err());
     }
 }
