@@ -442,11 +442,13 @@ impl Coef {
     /// A shift below 16 (a factor of 1 or more in this format) takes the wider branch.
     #[inline]
     pub(crate) fn apply(self, x: i32) -> i32 {
+        if self.widens() {
+            return self.apply_widening(x);
+        }
         let (p, r) = mul16(x, self.m);
         let y = match self.shift {
             17..=47 => round_shr(p, self.shift - 16),
             16 => p + (r >> 15) as i32,
-            0..=15 => widen(p, r, self.shift),
             _ => 0,
         };
         self.signed(y)
@@ -457,8 +459,8 @@ impl Coef {
         self.shift <= 15
     }
 
-    /// [`Self::apply`] of a factor that [`Self::widens`], without the test of its shift:
-    /// the same value.
+    /// [`Self::apply`] of a factor that [`Self::widens`], without the test of its shift (for
+    /// a loop that has tested it once).
     #[inline(always)]
     pub(crate) fn apply_widening(self, x: i32) -> i32 {
         debug_assert!(self.widens());
