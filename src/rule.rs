@@ -187,12 +187,12 @@ pub(crate) fn centre_q32(cr: &mut CorrectionQ32) {
     let n = cr.n_objects as i64;
     if n > 0 {
         let sum = cr.on + (n - 1) * cr.off;
-        // Round half away from zero; |sum| < 2^32, n <= 8.
-        let mean = if sum >= 0 {
-            (sum + n / 2) / n
-        } else {
-            -((n / 2 - sum) / n)
-        };
+        // Round half away from zero. |Cr| <= 0.1 and n <= 8 keep |sum| + n / 2 below 2^32:
+        // a 32-bit quotient of magnitudes, which needs no 64-bit division routine.
+        let magnitude = sum.unsigned_abs() + n as u64 / 2;
+        debug_assert!(magnitude < 1 << 32);
+        let mean = (magnitude as u32 / n as u32) as i64;
+        let mean = if sum >= 0 { mean } else { -mean };
         cr.on -= mean;
         cr.off -= mean;
     }

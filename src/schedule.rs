@@ -174,9 +174,23 @@ pub(crate) fn exp_q32(k: u32) -> u64 {
 /// for Omega <= 100.
 const THREE_PERCENT: (u32, u32) = coef(0.03 / 256.0);
 
-/// 0.01 * Omega in Q0.32.
+/// 0.01 * Omega in Q0.32: floor(Omega 2^16 / 100) = floor(Omega 2^14 / 25) for Omega in
+/// Q16.16, as 2^14 a + floor(2^14 b / 25) with Omega = 25 a + b (b < 25). Each quotient by 25
+/// is one 32 x 32-bit product ([`div25`]), where a 64-bit `/` would link the general 64-bit
+/// division routine (about 1.3 KB with its 32-bit helper on a core without a divide
+/// instruction) for one quotient a reward.
 fn omega_percent_q32(omega: u32) -> u64 {
-    ((omega as u64) << (32 - OMEGA_FRAC)) / 100
+    const _: () = assert!(32 - OMEGA_FRAC == 16);
+    let a = div25(omega);
+    let b = omega - 25 * a;
+    ((a as u64) << 14) + div25(b << 14) as u64
+}
+
+/// floor(x / 25) for every u32 x: x M / 2^35 with M = ceil(2^35 / 25) = 2^35 / 25 + 7 / 25,
+/// whose excess 7 x / (25 2^35) stays below the 1 / 25 that the fraction of x / 25 leaves
+/// for x < 2^35 / 7, beyond every u32.
+fn div25(x: u32) -> u32 {
+    ((x as u64 * 0x51eb_851f) >> 35) as u32
 }
 
 /// LR of Table I in Q0.32 (see `LrSetting::value`).
@@ -218,6 +232,36 @@ mod tests {
 
     fn close(a: f32, b: f32) -> bool {
         (a - b).abs() <= 1e-6 * b.abs().max(1.0)
+    }
+
+    #[test]
+    fn omega_percent_is_the_64_bit_quotient() {
+        let mut x = 0x9e37_79b9u32;
+        let edges = [
+            0,
+            1,
+            24,
+            25,
+            26,
+            OMEGA_MAX_Q,
+            OMEGA_MAX_Q + 1,
+            u32::MAX - 1,
+            u32::MAX,
+        ];
+        let spread = (0..20_000).map(|_| {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            x >> (x % 31)
+        });
+        for omega in edges.into_iter().chain(0..5000).chain(spread) {
+            assert_eq!(
+                omega_percent_q32(omega),
+                ((omega as u64) << 16) / 100,
+                "{omega}"
+            );
+            assert_eq!(div25(omega), omega / 25, "{omega}");
+        }
     }
 
     #[test]
