@@ -2,7 +2,8 @@
 # Footprint and speed of alsm on Cortex-M, under QEMU, for each build of the C library:
 # `default` (every feature), `f32` (--no-default-features --features f32,integrity) and
 # `fixed` (the same with fixed), and `f32-lean` and `fixed-lean`, the same without the state
-# check (--features f32, --features fixed). Per build and firmware image: sizeof(alsm_t),
+# check (--features f32, --features fixed), and `f32-small` and `fixed-small`, the lean ones
+# in the size-optimised cargo profile `small` (capi/Cargo.toml). Per build and firmware image: sizeof(alsm_t),
 # the library's flash in the example firmware (text + rodata of libalsm.a's members in the
 # linked image, and of that the reservoir tables), the library's flash in the minimal
 # application (bench/minimal_app.c: config, init, set_target, step, reward, predict;
@@ -32,13 +33,15 @@ cargo_dir="${CAPI_TARGET_DIR:-$root/capi/target}"
 # shellcheck source=bench/common/minimal_app.sh
 source "$root/bench/common/minimal_app.sh"
 
-# build name, cargo feature flags, and its images (machine:image)
+# build name, cargo feature flags, cargo profile, and its images (machine:image)
 builds=(
-  "f32|--no-default-features --features f32,integrity|mps2-an386:mps2-an386-f32.elf"
-  "fixed|--no-default-features --features fixed,integrity|mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
-  "f32-lean|--no-default-features --features f32|mps2-an386:mps2-an386-f32.elf"
-  "fixed-lean|--no-default-features --features fixed|mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
-  "default||mps2-an386:mps2-an386-f32.elf mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
+  "f32|--no-default-features --features f32,integrity|release|mps2-an386:mps2-an386-f32.elf"
+  "fixed|--no-default-features --features fixed,integrity|release|mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
+  "f32-lean|--no-default-features --features f32|release|mps2-an386:mps2-an386-f32.elf"
+  "fixed-lean|--no-default-features --features fixed|release|mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
+  "f32-small|--no-default-features --features f32|small|mps2-an386:mps2-an386-f32.elf"
+  "fixed-small|--no-default-features --features fixed|small|mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
+  "default||release|mps2-an386:mps2-an386-f32.elf mps2-an386:mps2-an386-fixed.elf microbit:microbit-fixed.elf"
 )
 
 lib_flash() { # map elf -> "library flash, of which tables"
@@ -73,7 +76,7 @@ trace="$build/f32/trace.h" # made by the first build's make, used by the others
 n_builds=${#builds[@]}
 i=0
 for spec in "${builds[@]}"; do
-  IFS='|' read -r name features images <<<"$spec"
+  IFS='|' read -r name features profile images <<<"$spec"
   i=$((i + 1))
   echo "[$i/$n_builds] building the $name library and its images" >&2
   out="$build/$name"
@@ -82,12 +85,12 @@ for spec in "${builds[@]}"; do
   for im in $images; do targets+=("$out/${im#*:}"); done
   [ -f "$trace" ] && targets+=("TRACE=$trace")
   make -s -C "$root/c_examples/firmware" BUILD="$out" CARGO_TARGET_DIR="$cargo_dir" \
-    CAPI_FEATURES="$features" "${targets[@]}" >/dev/null
+    CAPI_FEATURES="$features" CAPI_PROFILE="$profile" "${targets[@]}" >/dev/null
   for im in $images; do
     image="${im#*:}"
     rust=thumbv7em-none-eabihf; [[ $image == microbit* ]] && rust=thumbv6m-none-eabi
     arith=ALSM_ARITHMETIC_F32; [[ $image == *fixed* ]] && arith=ALSM_ARITHMETIC_FIXED
-    link_minimal_app "$rust" "$arith" "$cargo_dir/$rust/release/libalsm.a" "$out/min-$image" \
+    link_minimal_app "$rust" "$arith" "$cargo_dir/$rust/$profile/libalsm.a" "$out/min-$image" \
       -Wl,-Map="$out/min-$image.map"
   done
 done
@@ -96,7 +99,7 @@ measured="$(mktemp)"
 trap 'rm -f "$measured"' EXIT
 printf '%-10s %-22s %7s %10s %9s %9s %7s %7s %11s %13s\n' build image alsm_t lib_flash "(tables)" min_flash ram stack instr/step instr/reward
 for spec in "${builds[@]}"; do
-  IFS='|' read -r name _ images <<<"$spec"
+  IFS='|' read -r name _ _ images <<<"$spec"
   out="$build/$name"
   for im in $images; do
     machine="${im%%:*}"; image="${im#*:}"

@@ -23,6 +23,8 @@ TRACE_SEED  ?= 7
 # cargo flags of the library's features, e.g. "--no-default-features --features fixed"
 # (docs/c-api.md); empty: the default build, which has them all.
 CAPI_FEATURES ?=
+# The cargo profile of libalsm.a: release (speed) or small (flash; capi/Cargo.toml).
+CAPI_PROFILE ?= release
 
 # Per core: the Rust target of libalsm.a, and the matching gcc flags.
 M4F_RUST    := thumbv7em-none-eabihf
@@ -35,8 +37,8 @@ CFLAGS      := -std=c99 -O2 -g -Wall -Wextra -Wpedantic -Werror -ffreestanding \
 LDFLAGS     := -nostdlib -Wl,--gc-sections -Wl,-z,noexecstack -L.
 LIBS        := -lgcc
 
-LIB_M4F     := $(CARGO_TARGET_DIR)/$(M4F_RUST)/release/libalsm.a
-LIB_M0      := $(CARGO_TARGET_DIR)/$(M0_RUST)/release/libalsm.a
+LIB_M4F     := $(CARGO_TARGET_DIR)/$(M4F_RUST)/$(CAPI_PROFILE)/libalsm.a
+LIB_M0      := $(CARGO_TARGET_DIR)/$(M0_RUST)/$(CAPI_PROFILE)/libalsm.a
 SOURCES     := firmware.c startup.c board.h report.h
 
 IMAGES      := $(BUILD)/mps2-an386-f32.elf $(BUILD)/mps2-an386-fixed.elf $(BUILD)/microbit-fixed.elf
@@ -52,7 +54,7 @@ $(BUILD)/trace.h: synthetic_trace.rs $(ROOT)/examples/firmware_trace.rs | $(BUIL
 
 # libalsm.a for each core (cargo decides whether it is up to date).
 $(LIB_M4F) $(LIB_M0): FORCE
-	$(CARGO) build --quiet --manifest-path $(ROOT)/capi/Cargo.toml --release \
+	$(CARGO) build --quiet --manifest-path $(ROOT)/capi/Cargo.toml --profile $(CAPI_PROFILE) \
 	  --target $(if $(findstring $(M0_RUST),$@),$(M0_RUST),$(M4F_RUST)) --target-dir $(CARGO_TARGET_DIR) \
 	  $(CAPI_FEATURES)
 

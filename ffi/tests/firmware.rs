@@ -8,7 +8,8 @@
 //! the M0 image's fixed-point step and reward reach no soft-float routine, and that its
 //! fixed-point step reaches no 64-bit multiply or division routine. The real-time images
 //! (`make realtime`: one step per SysTick tick) are held to the same outputs and their
-//! counters to the trace; how long their steps took is bench/realtime.sh's to report.
+//! counters to the trace; how long their steps took is bench/realtime.sh's to report. The
+//! images of the size-optimised library (cargo profile `small`) are held to the same outputs.
 //!
 //! Without the ARM tools the test says so and passes, except under CI (`CI` set), where the
 //! tools are installed and their absence is a failure.
@@ -331,16 +332,16 @@ fn check_m0_call_graph(elf: &Path) {
     );
 }
 
-/// Builds the make `goal` of `c_examples/firmware` on the default build's trace
-/// (examples/firmware_trace.rs, seed 7) into a directory of its own, and returns the trace
-/// and that directory (None, and nothing built, without the Cortex-M tools). The libraries'
-/// target dir is shared (cargo locks it).
-fn build_firmware(goal: &str) -> Option<(synthetic_trace::Trace, PathBuf)> {
+/// Builds the make `goal` of `c_examples/firmware`, with libalsm.a in the cargo `profile`
+/// (`release` or `small`), on the default build's trace (examples/firmware_trace.rs, seed 7)
+/// into a directory of its own, and returns the trace and that directory (None, and nothing
+/// built, without the Cortex-M tools). The libraries' target dir is shared (cargo locks it).
+fn build_firmware(goal: &str, profile: &str) -> Option<(synthetic_trace::Trace, PathBuf)> {
     if !tools_present() {
         return None;
     }
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("firmware");
-    let build = tmp.join(format!("build-{goal}"));
+    let build = tmp.join(format!("build-{goal}-{profile}"));
     std::fs::create_dir_all(&build).unwrap();
     let trace = synthetic_trace::generate(7, 4, 16, 8, 300);
     let trace_h = build.join("trace.h");
@@ -352,6 +353,7 @@ fn build_firmware(goal: &str) -> Option<(synthetic_trace::Trace, PathBuf)> {
         .arg(format!("TRACE={}", trace_h.display()))
         .arg(format!("CARGO_TARGET_DIR={}", tmp.join("cargo").display()))
         .arg(format!("CARGO={}", env!("CARGO")))
+        .arg(format!("CAPI_PROFILE={profile}"))
         .arg(goal)
         .status()
         .expect("make");
@@ -362,7 +364,7 @@ fn build_firmware(goal: &str) -> Option<(synthetic_trace::Trace, PathBuf)> {
 #[test]
 #[cfg_attr(miri, ignore)]
 fn firmware_matches_host_bit_for_bit() {
-    let Some((trace, build)) = build_firmware("all") else {
+    let Some((trace, build)) = build_firmware("all", "release") else {
         return;
     };
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("firmware");
@@ -377,6 +379,27 @@ fn firmware_matches_host_bit_for_bit() {
     }
     check_m0_call_graph(&build.join("microbit-fixed.elf"));
     compile_docs_snippet(&common::root(), &tmp);
+}
+
+/// The library of the size-optimised profile (`small`: opt-level "s", the crates optimised as
+/// one module) computes the same numbers: its images print the host's outputs too, and its
+/// M0 step still reaches no soft-float or 64-bit multiply routine.
+#[test]
+#[cfg_attr(miri, ignore)]
+fn small_profile_firmware_matches_host_bit_for_bit() {
+    let Some((trace, build)) = build_firmware("all", "small") else {
+        return;
+    };
+    for (machine, image, expected) in &images(&trace, "") {
+        let got = run_qemu(machine, &build.join(image));
+        assert!(got.lines().any(|l| l.starts_with("bench ")), "{got}");
+        assert_eq!(
+            &exact_part(&got),
+            expected,
+            "{image} (small) differs from the host"
+        );
+    }
+    check_m0_call_graph(&build.join("microbit-fixed.elf"));
 }
 
 /// The three firmware images `{prefix}{board}-{arithmetic}.elf`, each with its QEMU machine
@@ -415,7 +438,7 @@ fn bench_fields(output: &str) -> BTreeMap<String, u64> {
 #[test]
 #[cfg_attr(miri, ignore)]
 fn realtime_firmware_matches_host_and_counts_agree() {
-    let Some((trace, build)) = build_firmware("realtime") else {
+    let Some((trace, build)) = build_firmware("realtime", "release") else {
         return;
     };
     let steps: u64 = trace.reaches.iter().map(|r| r.sto.len() as u64).sum();
