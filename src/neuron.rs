@@ -533,14 +533,21 @@ fn izhikevich_q_in<const QUIET: bool>(
     let mut u = u + du;
     let fired = v >= V_PEAK_Q;
     if fired {
-        v = p.c;
-        u += p.d;
+        (v, u) = spike_reset(u, p);
     }
     if QUIET {
         (fired, v, u)
     } else {
         (fired, v.max(V_FLOOR_Q), u.clamp(-U_Q, U_Q))
     }
+}
+
+/// The reset after a spike, v = c and u + d: rare, so out of line, which leaves the neuron
+/// loop a branch around it rather than selects on every neuron.
+#[cold]
+#[inline(never)]
+fn spike_reset(u: i32, p: &FixedParams) -> (i32, i32) {
+    (p.c, u + p.d)
 }
 
 /// Every neuron at rest in Q16.16, in place (the twin of [`Population::at_rest`]): v = -65,
@@ -566,28 +573,29 @@ pub(crate) fn advance_q<const N: usize>(
     mut each: impl FnMut(usize, bool),
 ) {
     let n_exc = n_exc.min(N);
-    let (v_exc, v_inh) = v.split_at_mut(n_exc);
-    let (u_exc, u_inh) = u.split_at_mut(n_exc);
-    let (c_exc, c_inh) = current.split_at(n_exc);
-    advance_type_q(v_exc, u_exc, c_exc, 0, &EXCITATORY_Q, &mut each);
-    advance_type_q(v_inh, u_inh, c_inh, n_exc, &INHIBITORY_Q, &mut each);
+    advance_type_q(v, u, current, 0..n_exc, &EXCITATORY_Q, &mut each);
+    advance_type_q(v, u, current, n_exc..N, &INHIBITORY_Q, &mut each);
 }
 
-/// [`advance_q`] for the neurons of one type, the first of them neuron `first`.
+/// [`advance_q`] for the neurons `range`, all of one type. The neuron's index is the loop's
+/// one induction variable (the three arrays are indexed by it, within N), which leaves the
+/// M0's eight registers to the arithmetic rather than to three pointers and a counter.
 #[inline(always)]
-fn advance_type_q(
-    v: &mut [i32],
-    u: &mut [i32],
-    current: &[i32],
-    first: usize,
+fn advance_type_q<const N: usize>(
+    v: &mut [i32; N],
+    u: &mut [i32; N],
+    current: &[i32; N],
+    range: core::ops::Range<usize>,
     p: &FixedParams,
     each: &mut impl FnMut(usize, bool),
 ) {
-    for (i, ((v, u), &c)) in v.iter_mut().zip(u.iter_mut()).zip(current).enumerate() {
-        let (spike, nv, nu) = izhikevich_q(*v, *u, c, p);
-        *v = nv;
-        *u = nu;
-        each(first + i, spike);
+    for j in range {
+        if let (Some(v), Some(u), Some(&c)) = (v.get_mut(j), u.get_mut(j), current.get(j)) {
+            let (spike, nv, nu) = izhikevich_q(*v, *u, c, p);
+            *v = nv;
+            *u = nu;
+            each(j, spike);
+        }
     }
 }
 
