@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# The Cortex-M guard: builds the C library three ways (every feature, f32 only, fixed point
-# only), links the example firmware and the minimal application against each, runs the
-# firmware under QEMU, and fails when a flash size, peak stack or instruction count is more
-# than 10 % above bench/embedded.baseline (bench/embedded.sh --check). Counts under QEMU's
+# The Cortex-M guard: builds the C library the seven ways of bench/embedded.sh (every
+# feature; each arithmetic alone, with and without the state check; and without it in the
+# size-optimised profile), links the example firmware and the minimal application against
+# each, runs the firmware under QEMU, and fails when a flash size, peak stack or
+# instruction count is more than 10 % above bench/embedded.baseline (bench/embedded.sh
+# --check). Counts under QEMU's
 # -icount are exact, so the guard times nothing and does not depend on machine load.
 #
 # Needs what scripts/setup.sh installs (the Cortex-M Rust targets, gcc-arm-none-eabi,
