@@ -3,14 +3,15 @@
 # `default` (every feature), `f32` (--no-default-features --features f32,integrity) and
 # `fixed` (the same with fixed), and `f32-lean` and `fixed-lean`, the same without the state
 # check (--features f32, --features fixed), and `f32-small` and `fixed-small`, the lean ones
-# in the size-optimised cargo profile `small` (capi/Cargo.toml). Per build and firmware image: sizeof(alsm_t),
-# the library's flash in the example firmware (text + rodata of libalsm.a's members in the
-# linked image, and of that the reservoir tables), the library's flash in the minimal
-# application (bench/minimal_app.c: config, init, set_target, step, reward, predict;
-# --gc-sections), RAM (data + bss), peak stack (painted), and instructions per alsm_step /
-# alsm_reward (QEMU -icount shift=0, SysTick: 40 instructions per tick on mps2-an386 at
-# 25 MHz, 62.5 on microbit at 16 MHz). The trace is the firmware examples' (4 objects,
-# 150 neurons, 7200 steps, 16 rewards). Every figure is exact and repeatable.
+# in the size-optimised cargo profile `small` (capi/Cargo.toml). Per build and firmware
+# image: sizeof(alsm_t), the library's flash in the example firmware (text + rodata of
+# libalsm.a's members in the linked image, and of that the reservoir tables), the
+# library's flash in the minimal application (bench/minimal_app.c: config, init,
+# set_target, step, reward, predict; --gc-sections), RAM (data + bss), peak stack
+# (painted), and instructions per alsm_step / alsm_reward (QEMU -icount shift=0, SysTick:
+# 40 instructions per tick on mps2-an386 at 25 MHz, 62.5 on microbit at 16 MHz). The trace
+# is the firmware examples' (4 objects, 150 neurons, 7200 steps, 16 rewards). Every figure
+# is exact and repeatable.
 #
 #   bench/embedded.sh            print the table
 #   bench/embedded.sh --check    and fail if a figure is more than 10 % above

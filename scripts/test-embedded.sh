@@ -4,8 +4,8 @@
 # size-optimised profile), links the example firmware and the minimal application against
 # each, runs the firmware under QEMU, and fails when a flash size, peak stack or
 # instruction count is more than 10 % above bench/embedded.baseline (bench/embedded.sh
-# --check). Counts under QEMU's
-# -icount are exact, so the guard times nothing and does not depend on machine load.
+# --check). Counts under QEMU's -icount are exact, so the guard times nothing and does not
+# depend on machine load.
 #
 # Needs what scripts/setup.sh installs (the Cortex-M Rust targets, gcc-arm-none-eabi,
 # qemu-system-arm, make, python3). Run it after the Cortex-M builds of scripts/test.sh: it

@@ -497,6 +497,20 @@ fn widen(p: i32, r: u32, s: u32) -> i32 {
     (p << l).saturating_add(low as i32)
 }
 
+/// A few edge values and `n` more spread over the whole range of 32 bits (xorshift), for
+/// the tests of integer kernels against their wide reference.
+#[cfg(test)]
+pub(crate) fn spread(n: usize) -> impl Iterator<Item = u32> {
+    let mut x = 0x9e37_79b9u32;
+    let edges = [0, 1, 0xffff, 0x1_0000, i32::MAX as u32, 1 << 31, u32::MAX];
+    edges.into_iter().chain((0..n).map(move |_| {
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        x >> (x % 31)
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -520,7 +534,7 @@ mod tests {
         assert_eq!(to_fixed(f32::NAN, 8, 1000), None);
         assert_eq!(to_fixed(f32::NEG_INFINITY, 8, 1000), None);
         // The 32-bit conversion gives the same values.
-        for x in spread() {
+        for x in spread(4000) {
             for f in [
                 f32::from_bits(x),
                 f32::from_bits(x) * 1e-30,
@@ -552,18 +566,6 @@ mod tests {
         assert_eq!(coef(0.2), (52429, 18));
     }
 
-    /// A few thousand values spread over the whole range of 32 bits (xorshift).
-    fn spread() -> impl Iterator<Item = u32> {
-        let mut x = 0x9e37_79b9u32;
-        let edges = [0, 1, 0xffff, 0x1_0000, i32::MAX as u32, 1 << 31, u32::MAX];
-        edges.into_iter().chain((0..4000).map(move |_| {
-            x ^= x << 13;
-            x ^= x >> 17;
-            x ^= x << 5;
-            x >> (x % 31)
-        }))
-    }
-
     /// round(x m / 2^s), ties up, from the exact 64-bit product: the reference.
     fn reference(x: i64, m: i64, s: u32) -> i64 {
         (x * m + (1 << (s - 1))) >> s
@@ -572,7 +574,7 @@ mod tests {
     #[test]
     #[cfg_attr(miri, ignore)] // thousands of products per format: minutes interpreted
     fn products_from_16_bit_parts_are_the_exact_ones() {
-        for x in spread() {
+        for x in spread(4000) {
             let m = x.rotate_left(7) & 0xffff;
             // Both forms, whichever of them this core's mul16 takes.
             for (p, r) in [mul16(x as i32, m), mul16_parts(x as i32, m)] {

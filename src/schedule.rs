@@ -236,25 +236,12 @@ mod tests {
 
     #[test]
     fn omega_percent_is_the_64_bit_quotient() {
-        let mut x = 0x9e37_79b9u32;
-        let edges = [
-            0,
-            1,
-            24,
-            25,
-            26,
-            OMEGA_MAX_Q,
-            OMEGA_MAX_Q + 1,
-            u32::MAX - 1,
-            u32::MAX,
-        ];
-        let spread = (0..20_000).map(|_| {
-            x ^= x << 13;
-            x ^= x >> 17;
-            x ^= x << 5;
-            x >> (x % 31)
-        });
-        for omega in edges.into_iter().chain(0..5000).chain(spread) {
+        let edges = [24, 25, 26, OMEGA_MAX_Q, OMEGA_MAX_Q + 1, u32::MAX - 1];
+        for omega in edges
+            .into_iter()
+            .chain(0..5000)
+            .chain(crate::q::spread(20_000))
+        {
             assert_eq!(
                 omega_percent_q32(omega),
                 ((omega as u64) << 16) / 100,

@@ -371,13 +371,7 @@ fn firmware_matches_host_bit_for_bit() {
 
     let runs = images(&trace, "");
     assert!(runs[0].2.contains("test 23 "), "{}", runs[0].2);
-    for (machine, image, expected) in &runs {
-        let got = run_qemu(machine, &build.join(image));
-        println!("{image}:\n{got}");
-        assert!(got.lines().any(|l| l.starts_with("bench ")), "{got}");
-        assert_eq!(&exact_part(&got), expected, "{image} differs from the host");
-    }
-    check_m0_call_graph(&build.join("microbit-fixed.elf"));
+    check_images_match_host(&runs, &build, "release");
     compile_docs_snippet(&common::root(), &tmp);
 }
 
@@ -390,13 +384,21 @@ fn small_profile_firmware_matches_host_bit_for_bit() {
     let Some((trace, build)) = build_firmware("all", "small") else {
         return;
     };
-    for (machine, image, expected) in &images(&trace, "") {
+    check_images_match_host(&images(&trace, ""), &build, "small");
+}
+
+/// Runs each image of `runs` (built in `build`, libalsm.a of the cargo `profile`) in QEMU: it
+/// must print a bench line and, apart from it, the host's output; and the M0 image's step
+/// must keep to its call graph ([`check_m0_call_graph`]).
+fn check_images_match_host(runs: &[(&str, String, String)], build: &Path, profile: &str) {
+    for (machine, image, expected) in runs {
         let got = run_qemu(machine, &build.join(image));
+        println!("{image} ({profile}):\n{got}");
         assert!(got.lines().any(|l| l.starts_with("bench ")), "{got}");
         assert_eq!(
             &exact_part(&got),
             expected,
-            "{image} (small) differs from the host"
+            "{image} ({profile}) differs from the host"
         );
     }
     check_m0_call_graph(&build.join("microbit-fixed.elf"));
