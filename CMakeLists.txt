@@ -53,6 +53,14 @@ else()
   string(REGEX REPLACE "[^a-z0-9]+" "-" alsm_feature_dir "${ALSM_FEATURES}")
   set(alsm_cargo_dir "${ALSM_CARGO_TARGET_DIR}/features-${alsm_feature_dir}")
 endif()
+# The cargo profile of libalsm.a: release (speed) or small (flash: optimised for size across
+# the crates, the same numbers; capi/Cargo.toml and docs/firmware.md). Each has its own
+# directory under the target directory, as cargo puts it.
+set(ALSM_CARGO_PROFILE "release" CACHE STRING "cargo profile of libalsm.a: release or small")
+set_property(CACHE ALSM_CARGO_PROFILE PROPERTY STRINGS release small)
+if(NOT ALSM_CARGO_PROFILE MATCHES "^(release|small)$")
+  message(FATAL_ERROR "ALSM_CARGO_PROFILE is release or small, not '${ALSM_CARGO_PROFILE}'")
+endif()
 find_program(CARGO cargo HINTS "$ENV{CARGO_HOME}/bin" "$ENV{HOME}/.cargo/bin")
 if(NOT CARGO)
   message(FATAL_ERROR "cargo not found (install Rust with rustup, or set -DCARGO=/path/to/cargo)")
@@ -60,10 +68,10 @@ endif()
 
 if(ALSM_RUST_TARGET STREQUAL "")
   set(alsm_target_args "")
-  set(alsm_lib_dir "${alsm_cargo_dir}/release")
+  set(alsm_lib_dir "${alsm_cargo_dir}/${ALSM_CARGO_PROFILE}")
 else()
   set(alsm_target_args --target "${ALSM_RUST_TARGET}")
-  set(alsm_lib_dir "${alsm_cargo_dir}/${ALSM_RUST_TARGET}/release")
+  set(alsm_lib_dir "${alsm_cargo_dir}/${ALSM_RUST_TARGET}/${ALSM_CARGO_PROFILE}")
 endif()
 set(alsm_lib "${alsm_lib_dir}/libalsm.a")
 # The header of this build, which capi/build.rs writes beside the library: the committed
@@ -92,7 +100,7 @@ endif()
 
 # cargo decides what is up to date, so it runs on every build.
 add_custom_target(alsm_cargo ALL
-  COMMAND "${CARGO}" build --release --manifest-path "${CMAKE_CURRENT_SOURCE_DIR}/capi/Cargo.toml"
+  COMMAND "${CARGO}" build --profile "${ALSM_CARGO_PROFILE}" --manifest-path "${CMAKE_CURRENT_SOURCE_DIR}/capi/Cargo.toml"
           ${alsm_target_args} ${alsm_feature_args} --target-dir "${alsm_cargo_dir}"
   BYPRODUCTS "${alsm_lib}" "${alsm_header}"
   WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"

@@ -135,6 +135,16 @@ for core in cortex-m4f cortex-m0; do
   grep -q "Tag_CPU_arch: ${core_arch[$core]}\$" <<<"$(arm-none-eabi-readelf -A "$image")" \
     || { echo "FAILED: $image is not built for ${core_arch[$core]}"; exit 1; }
 done
+# The size-optimised library through the package: a fixed-point-only M0 package of the cargo
+# profile small installs the library that profile built, and the consumer links it.
+step "cortex-m0, profile small, fixed point only: cmake build + install, consumer built"
+install_alsm m0-small -DCMAKE_TOOLCHAIN_FILE="$root/cmake/cortex-m0.cmake" \
+  -DALSM_CARGO_PROFILE=small -DALSM_FEATURES=fixed
+target_dir=$(sed -n 's/^ALSM_CARGO_TARGET_DIR:PATH=//p' "$tmp/build-m0-small/CMakeCache.txt")
+small_lib="$target_dir/features-fixed/thumbv6m-none-eabi/small/libalsm.a"
+cmp -s "$tmp/m0-small/lib/libalsm.a" "$small_lib" \
+  || { echo "FAILED: the installed library is not the small profile's ($small_lib)"; exit 1; }
+build_consumer m0-small -DCMAKE_TOOLCHAIN_FILE="$root/cmake/cortex-m0.cmake"
 step "host consumer refuses the Cortex-M4F package"
 if cmake -S c_examples/cmake -B "$tmp/consumer-mismatch" -DCMAKE_PREFIX_PATH="$tmp/cortex-m4f" \
   >"$tmp/log" 2>&1; then
