@@ -6,6 +6,13 @@ cd "$(dirname "$0")/.."
 
 bash scripts/setup.sh
 
+# Each crate is built once here, so incremental caches would only take disk (more than a
+# gigabyte in the debug build alone). A full run writes several gigabytes of build products:
+# the free space is printed first, so that a full disk shows as the cause and not as a
+# compile error.
+export CARGO_INCREMENTAL=0
+echo "== free disk where the build goes: $(df -h --output=avail . | tail -n 1 | tr -d ' ') [$(date +%T)]"
+
 echo "== format and lints [$(date +%T)]"
 cargo fmt --all -- --check
 cargo fmt --manifest-path capi/Cargo.toml -- --check
@@ -49,4 +56,4 @@ bash bench/icount.sh
 # Miri, fuzzing and the 10^7-step soak (docs/reliability.md).
 bash scripts/trust.sh
 
-echo "== all passed [$(date +%T)]"
+echo "== all passed, $(du -sh . | cut -f1) on disk after the run [$(date +%T)]"
