@@ -4,8 +4,10 @@
 # source tree with add_subdirectory; a program builds with
 # `pkg-config --cflags --libs alsm` and runs; a package of one arithmetic
 # (-DALSM_FEATURES=fixed) installs its own build's header; the same consumer builds for the
-# Cortex-M4F and the Cortex-M0 with the toolchain files in cmake/. Everything goes to a temporary directory
-# except cargo's work, which stays in capi/target (shared with a plain cargo build).
+# Cortex-M4F and the Cortex-M0 with the toolchain files in cmake/, and with a fixed-point-only
+# M0 library of the profile small, which PlatformIO's build script (run in a stand-in for
+# PlatformIO) must build the same. Everything goes to a temporary directory except the CMake
+# package's cargo work, which stays in capi/target (shared with a plain cargo build).
 #
 # Needs cmake, pkg-config (installed here if missing, on Debian), cargo with the
 # thumbv7em-none-eabihf and thumbv6m-none-eabi targets, a host cc and arm-none-eabi-gcc
@@ -145,6 +147,37 @@ small_lib="$target_dir/features-fixed/thumbv6m-none-eabi/small/libalsm.a"
 cmp -s "$tmp/m0-small/lib/libalsm.a" "$small_lib" \
   || { echo "FAILED: the installed library is not the small profile's ($small_lib)"; exit 1; }
 build_consumer m0-small -DCMAKE_TOOLCHAIN_FILE="$root/cmake/cortex-m0.cmake"
+# PlatformIO cannot run here (its platforms come from its own registry), so its build script
+# runs in a stand-in for PlatformIO's environments: an M0 board whose platformio.ini asks for
+# a fixed-point-only library of the profile small gets that library, the same as the CMake
+# package's, in its link, and the header of that build first in its include path.
+step "PlatformIO build script (stand-in environment): cortex-m0, profile small, fixed point only"
+# (Inside $(...), so its failure reports on stderr; set -e then stops the script.)
+standin() {
+  python3 "$root/scripts/platformio-standin.py" "$root" "$tmp/pio" "$@" >"$tmp/report" 2>"$tmp/log" \
+    || { cat "$tmp/log" >&2; echo "FAILED: the PlatformIO stand-in itself" >&2; return 1; }
+  tail -n 1 "$tmp/report"
+}
+# One field of the stand-in's report: a list's items joined by spaces.
+field() { python3 -c 'import json, sys; v = json.loads(sys.argv[1])[sys.argv[2]]; print(v if isinstance(v, int) else " ".join(v))' "$report" "$1"; }
+expect() { [ "$(field "$1")" = "$2" ] || { cat "$tmp/log"; echo "FAILED: PlatformIO's $1 is '$(field "$1")', not '$2'"; exit 1; }; }
+report=$(standin cortex-m0 custom_alsm_features=fixed custom_alsm_cargo_profile=small)
+pio_lib_dir="$tmp/pio/alsm-cargo/features-fixed/thumbv6m-none-eabi/small"
+expect status 0
+expect LIBPATH "$pio_lib_dir"
+expect LIBS alsm
+expect LINKFLAGS -Wl,--gc-sections
+expect CPPPATH "$pio_lib_dir/include"
+grep -qx '#define ALSM_FEATURES 2' "$pio_lib_dir/include/alsm.h" \
+  || { echo "FAILED: the PlatformIO build's header does not say fixed point only"; exit 1; }
+cmp -s "$pio_lib_dir/libalsm.a" "$small_lib" \
+  || { echo "FAILED: PlatformIO's library differs from the CMake package's of the same build"; exit 1; }
+report=$(standin cortex-m0 custom_alsm_cargo_profile=fast)
+grep -q '"status": 1' <<<"$report" && grep -q 'release or small' "$tmp/log" \
+  || { echo "FAILED: an unknown cargo profile did not stop the build: $report"; exit 1; }
+report=$(standin cortex-a9)
+grep -q '"status": 1' <<<"$report" && grep -q 'custom_alsm_rust_target' "$tmp/log" \
+  || { echo "FAILED: an unknown core did not stop the build: $report"; exit 1; }
 step "host consumer refuses the Cortex-M4F package"
 if cmake -S c_examples/cmake -B "$tmp/consumer-mismatch" -DCMAKE_PREFIX_PATH="$tmp/cortex-m4f" \
   >"$tmp/log" 2>&1; then
