@@ -169,9 +169,9 @@ impl Range<'_> {
             // neuron takes the whole step out of line.
             let v1 = half_steps(*v, *u, i);
             let u1 = recover(v1, *u, self.p);
-            let quiet = i.abs() <= bounds::CURRENT
-                && (bounds::V_FLOOR..V_PEAK).contains(&v1)
-                && u1.abs() <= bounds::U;
+            let quiet = abs_within(i, bounds::CURRENT)
+                && within_floor_and_peak(v1)
+                && abs_within(u1, bounds::U);
             if quiet {
                 *v = v1;
                 *u = u1;
@@ -191,6 +191,27 @@ impl Range<'_> {
             }
         }
     }
+}
+
+/// `x.abs() <= bound` for a positive finite `bound`, on the bits: without the sign bit the
+/// bits of floats order as their magnitudes, a NaN's above every finite one's. On a core
+/// whose FPU compares through its status register (FPv4: compare, move to the flags,
+/// branch), one integer compare with a shifted operand instead.
+#[inline(always)]
+fn abs_within(x: f32, bound: f32) -> bool {
+    x.to_bits() << 1 <= bound.to_bits() << 1
+}
+
+/// `(bounds::V_FLOOR..V_PEAK).contains(&v)` on the bits, two integer compares: a v with the
+/// sign bit clear (+0, positive, a positive NaN) has bits below V_PEAK's as an i32 only if it
+/// is below V_PEAK, and meets the second compare (its bits as a u32 are below 2^31); a v with
+/// the sign bit set (-0, negative, a negative NaN) meets the first (a negative i32) and has
+/// bits as a u32 at most V_FLOOR's only if it is -0 or at least V_FLOOR.
+#[inline(always)]
+fn within_floor_and_peak(v: f32) -> bool {
+    const { assert!(bounds::V_FLOOR < 0.0 && V_PEAK > 0.0) };
+    let b = v.to_bits();
+    (b as i32) < V_PEAK.to_bits() as i32 && b <= bounds::V_FLOOR.to_bits()
 }
 
 /// One neuron's whole step in the scalar pass, out of line: from its v, u, current and
@@ -614,6 +635,41 @@ mod tests {
         assert!(!fired);
         assert!((v - -58.105).abs() < 1e-4, "v = {v}");
         assert!((u - -12.97242).abs() < 1e-5, "u = {u}");
+    }
+
+    #[test]
+    fn the_quiet_tests_on_bits_are_the_float_compares() {
+        // Every bound and its neighbours on both sides in both signs, the zeros, the
+        // infinities, NaNs of both signs, and random bit patterns (every exponent alike).
+        let mut edges = std::vec::Vec::new();
+        for x in [
+            bounds::CURRENT,
+            bounds::U,
+            bounds::V_FLOOR,
+            V_PEAK,
+            0.0,
+            f32::INFINITY,
+        ] {
+            for b in [x.to_bits(), (-x).to_bits()] {
+                edges.extend([b.wrapping_sub(1), b, b.wrapping_add(1)]);
+            }
+        }
+        edges.extend([
+            f32::NAN.to_bits(),
+            (-f32::NAN).to_bits(),
+            0x7f80_0001,
+            0xff80_0001,
+        ]);
+        let n = if cfg!(miri) { 1 << 10 } else { 1 << 22 };
+        let random = crate::q::xorshift(0x2545_f491).take(n);
+        for bits in edges.into_iter().chain(random) {
+            let x = f32::from_bits(bits);
+            for bound in [bounds::CURRENT, bounds::U] {
+                assert_eq!(abs_within(x, bound), x.abs() <= bound, "{bits:#x}");
+            }
+            let contains = (bounds::V_FLOOR..V_PEAK).contains(&x);
+            assert_eq!(within_floor_and_peak(x), contains, "{bits:#x}");
+        }
     }
 
     #[test]

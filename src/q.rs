@@ -501,14 +501,21 @@ fn widen(p: i32, r: u32, s: u32) -> i32 {
 /// the tests of integer kernels against their wide reference.
 #[cfg(test)]
 pub(crate) fn spread(n: usize) -> impl Iterator<Item = u32> {
-    let mut x = 0x9e37_79b9u32;
     let edges = [0, 1, 0xffff, 0x1_0000, i32::MAX as u32, 1 << 31, u32::MAX];
-    edges.into_iter().chain((0..n).map(move |_| {
+    edges
+        .into_iter()
+        .chain(xorshift(0x9e37_79b9).take(n).map(|x| x >> (x % 31)))
+}
+
+/// Marsaglia's 32-bit xorshift from `seed` (not 0): uniform bit patterns for the tests.
+#[cfg(test)]
+pub(crate) fn xorshift(mut x: u32) -> impl Iterator<Item = u32> {
+    core::iter::repeat_with(move || {
         x ^= x << 13;
         x ^= x >> 17;
         x ^= x << 5;
-        x >> (x % 31)
-    }))
+        x
+    })
 }
 
 #[cfg(test)]
