@@ -266,6 +266,29 @@ fn mul16_parts(x: i32, m: u32) -> (i32, u32) {
     (hi + (lo >> 16) as i32, lo & 0xffff)
 }
 
+/// round(x m / 2^16) (ties up) for any x and m < 2^16: [`mul16`]'s floor plus the top bit
+/// of its remainder. From the 16-bit parts it rounds the low product itself, as
+/// floor((floor(xl m / 2^15) + 1) / 2): three operations on it where the bit's extraction
+/// takes four (the same value: halving n + 1 and halving n + f + 1, 0 <= f < 1, floor alike).
+#[inline(always)]
+pub(crate) fn mul16_round(x: i32, m: u32) -> i32 {
+    debug_assert!(m < 1 << 16);
+    if LONG_MULTIPLY {
+        let (p, r) = mul16(x, m);
+        p + (r >> 15) as i32
+    } else {
+        mul16_round_parts(x, m)
+    }
+}
+
+/// [`mul16_round`] from two 16 x 16-bit products (see [`mul16_parts`]).
+#[inline(always)]
+fn mul16_round_parts(x: i32, m: u32) -> i32 {
+    let hi = (x >> 16) * m as i32;
+    let lo = (x as u32 & 0xffff) * m;
+    hi + (((lo >> 15) + 1) >> 1) as i32
+}
+
 /// [`mul16`] for an unsigned x: floor(x m / 2^16) (< 2^32) and the 16 bits below it.
 #[inline(always)]
 pub(crate) fn mul16_u(x: u32, m: u32) -> (u32, u32) {
@@ -590,6 +613,10 @@ mod tests {
                     x as i32 as i64 * m as i64,
                     "{x} {m}"
                 );
+            }
+            for rounded in [mul16_round(x as i32, m), mul16_round_parts(x as i32, m)] {
+                let want = reference(x as i32 as i64, m as i64, 16);
+                assert_eq!(rounded as i64, want, "{x} {m}");
             }
             let (p, r) = mul16_u(x, m);
             assert_eq!(p as u64 * 65536 + r as u64, x as u64 * m as u64, "{x} {m}");

@@ -11,7 +11,7 @@
 //! on the order of the additions; the scale to current is applied once per neuron.
 //! Weights leaving an inhibitory neuron are negative (Dale's law).
 
-use crate::q::{mul16, Coef, CURRENT_Q, STO_FRAC, V_FRAC};
+use crate::q::{mul16, mul16_round, Coef, CURRENT_Q, STO_FRAC, V_FRAC};
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro128PlusPlus;
 
@@ -616,8 +616,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
             }
             for (&t, &q) in targets.iter().zip(weights) {
                 if let Some(c) = current.get_mut(t.index()) {
-                    let (p, r) = mul16(per_level, q as u32);
-                    *c = c.saturating_add(p + (r >> 15) as i32);
+                    *c = c.saturating_add(mul16_round(per_level, q as u32));
                 }
             }
         }
