@@ -614,10 +614,31 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
                 self.add_wide(s, targets, weights, current);
                 continue;
             }
-            for (&t, &q) in targets.iter().zip(weights) {
+            let mut add = |t: &T::Target, q: u16| {
                 if let Some(c) = current.get_mut(t.index()) {
                     *c = c.saturating_add(mul16_round(per_level, q as u32));
                 }
+            };
+            // Eight synapses an iteration, written out: optimised for speed the compiler
+            // unrolls the loop so itself, optimised for size (the `small` profile) it would
+            // not, and the loop's counters and the registers they take would cost the M0
+            // about 4 instructions a synapse. The same additions in the same order.
+            let (t8, t_rest) = targets.as_chunks::<8>();
+            let (w8, w_rest) = weights.as_chunks::<8>();
+            for ([t0, t1, t2, t3, t4, t5, t6, t7], [q0, q1, q2, q3, q4, q5, q6, q7]) in
+                t8.iter().zip(w8)
+            {
+                add(t0, *q0);
+                add(t1, *q1);
+                add(t2, *q2);
+                add(t3, *q3);
+                add(t4, *q4);
+                add(t5, *q5);
+                add(t6, *q6);
+                add(t7, *q7);
+            }
+            for (t, &q) in t_rest.iter().zip(w_rest) {
+                add(t, q);
             }
         }
     }

@@ -160,6 +160,9 @@ const fn exp_neg(x: f64) -> f64 {
 /// product per set bit of k.
 /// r in Q1.31 (at most 1: fits u32) takes each factor as round(r e / 2^32), formed from
 /// 16 x 16-bit products (`q::mul_hi`, exact): the step computes it for L3 and L4.
+/// Out of line: inlined into both schedules it adds about 340 bytes to a firmware image (the
+/// M0's, optimised for size) for a call's few instructions a step.
+#[inline(never)]
 pub(crate) fn exp_q32(k: u32) -> u64 {
     let mut r: u32 = 1 << 31;
     for (i, &e) in EXP_BITS.iter().enumerate() {
