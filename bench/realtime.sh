@@ -11,11 +11,20 @@
 # overran their tick (and of those, the ones that started after it), the deepest backlog of
 # released steps, and the test score (correct predictions of the test reaches).
 #
-# Usage: bench/realtime.sh   (needs scripts/setup.sh's toolchain)
+# Usage: bench/realtime.sh [image...]   (needs scripts/setup.sh's toolchain)
+#   With no image, all three. The library is the firmware Makefile's, which takes
+#   CAPI_FEATURES and CAPI_PROFILE from the environment: e.g. the size-optimised M0 library,
+#     CAPI_PROFILE=small CAPI_FEATURES='--no-default-features --features fixed' \
+#       BUILD=target/realtime-small bash bench/realtime.sh realtime-microbit-fixed.elf
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${BUILD:-$root/target/realtime-bench}"
-make -s -C "$root/c_examples/firmware" BUILD="$build" realtime >/dev/null
+# Each library has its own cargo directory under the build directory, so that a run of
+# other features or another profile does not rebuild the default one's.
+make -s -C "$root/c_examples/firmware" BUILD="$build" CARGO_TARGET_DIR="$build/cargo" realtime >/dev/null
+images=("$@")
+[ ${#images[@]} -eq 0 ] && images=(realtime-mps2-an386-f32.elf realtime-mps2-an386-fixed.elf \
+  realtime-microbit-fixed.elf)
 
 run() { # machine image
   local cpu=()
@@ -26,9 +35,12 @@ run() { # machine image
 
 fmt='%-30s %3s %6s | %7s %7s %6s %6s %6s | %7s %7s %6s %6s | %9s %5s %8s %7s %5s\n'
 printf "$fmt" image MHz budget step_max mean "max%" "mean%" us rew_max mean "mean%" us overruns late latency backlog score
-for spec in mps2-an386:realtime-mps2-an386-f32.elf mps2-an386:realtime-mps2-an386-fixed.elf \
-  microbit:realtime-microbit-fixed.elf; do
-  machine="${spec%%:*}"; image="${spec#*:}"
+for image in "${images[@]}"; do
+  case "$image" in
+    *microbit*) machine=microbit ;;
+    *mps2-an386*) machine=mps2-an386 ;;
+    *) echo "realtime.sh: no QEMU machine for $image" >&2; exit 1 ;;
+  esac
   out="$(run "$machine" "$image")"
   bench="$(grep '^bench ' <<<"$out" | tr '\n' ' ')"
   get() { sed -E "s/.* $1 ([0-9]+).*/\1/" <<<" $bench"; }
