@@ -20,10 +20,11 @@
 # application's flash by symbol. Writes <build>/<image>.profile.csv (api, file, line,
 # function, instructions per call) for plotting.
 #
-#   bench/profile.sh [f32|fixed|m0|m0-lean ...]
+#   bench/profile.sh [f32|fixed|m0|m0-lean|m0-small ...]
 #                                         default: f32, fixed and m0 (f32 and fixed on the
 #                                         M4F, fixed on the M0), each a one-arithmetic build
-#                                         with the state check; m0-lean: the M0's without it
+#                                         with the state check; m0-lean: the M0's without it;
+#                                         m0-small: that one in the cargo profile small
 #   TOP=20 bench/profile.sh               rows per table (default 12)
 #   REPORT_ONLY=1 bench/profile.sh        the tables again from the last run's counts
 #
@@ -33,22 +34,24 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${BUILD:-$root/target/profile}"
 top="${TOP:-12}"
-export CARGO_PROFILE_RELEASE_DEBUG=line-tables-only
+export CARGO_PROFILE_RELEASE_DEBUG=line-tables-only CARGO_PROFILE_SMALL_DEBUG=line-tables-only
 # shellcheck source=bench/common/minimal_app.sh
 source "$root/bench/common/minimal_app.sh"
 
-# name | cargo features | machine | image | Rust target | arithmetic
+# name | cargo features | machine | image | Rust target | arithmetic [| cargo profile, release if none]
 images=(
   "f32|--no-default-features --features f32,integrity|mps2-an386|mps2-an386-f32.elf|thumbv7em-none-eabihf|F32"
   "fixed|--no-default-features --features fixed,integrity|mps2-an386|mps2-an386-fixed.elf|thumbv7em-none-eabihf|FIXED"
   "m0|--no-default-features --features fixed,integrity|microbit|microbit-fixed.elf|thumbv6m-none-eabi|FIXED"
   "m0-lean|--no-default-features --features fixed|microbit|microbit-fixed.elf|thumbv6m-none-eabi|FIXED"
+  "m0-small|--no-default-features --features fixed|microbit|microbit-fixed.elf|thumbv6m-none-eabi|FIXED|small"
 )
 wanted=("$@")
 [ ${#wanted[@]} -eq 0 ] && wanted=(f32 fixed m0)
 
 for spec in "${images[@]}"; do
-  IFS='|' read -r name features machine image rust arith <<<"$spec"
+  IFS='|' read -r name features machine image rust arith profile <<<"$spec"
+  profile="${profile:-release}"
   [[ " ${wanted[*]} " == *" $name "* ]] || continue
   # Each build of the library has its own cargo directory: the images of one build link
   # that build's libalsm.a.
@@ -62,7 +65,7 @@ for spec in "${images[@]}"; do
   else
   echo "[$name] building $image with line tables" >&2
   make -s -C "$root/c_examples/firmware" BUILD="$out" CARGO_TARGET_DIR="$build/cargo-$name" \
-    CAPI_FEATURES="$features" "$out/$image" >/dev/null
+    CAPI_FEATURES="$features" CAPI_PROFILE="$profile" "$out/$image" >/dev/null
 
   # Entry addresses of the API (Thumb symbols have bit 0 set; the PC has not).
   entries="$(arm-none-eabi-nm "$elf" | python3 -c '
@@ -177,7 +180,7 @@ for (api, a), n in per.items():
 # bench/embedded.sh's committed figures for this build and image (its run uses -icount;
 # this one cannot, see above, so the firmware's own SysTick figures are not comparable).
 key = {"f32": "f32.mps2-an386-f32", "fixed": "fixed.mps2-an386-fixed", "m0": "fixed.microbit-fixed",
-       "m0-lean": "fixed-lean.microbit-fixed"}[name]
+       "m0-lean": "fixed-lean.microbit-fixed", "m0-small": "fixed-small.microbit-fixed"}[name]
 baseline = dict(l.strip().split("=", 1) for l in open(baseline_path) if "=" in l)
 firmware = {"alsm_step": baseline.get(key + ".instr_step", "?"),
             "alsm_reward": baseline.get(key + ".instr_reward", "?")}
@@ -205,7 +208,7 @@ PY
 
   # Where the minimal application's library flash goes (bench/embedded.sh's min_flash), by
   # symbol: the API functions hold what they inline.
-  link_minimal_app "$rust" "ALSM_ARITHMETIC_$arith" "$build/cargo-$name/$rust/release/libalsm.a" \
+  link_minimal_app "$rust" "ALSM_ARITHMETIC_$arith" "$build/cargo-$name/$rust/$profile/libalsm.a" \
     "$out/min-$image"
   echo
   echo "== $name minimal application: library flash by symbol (bytes)"
