@@ -622,7 +622,7 @@ impl<const N: usize, const M: usize, const F: usize, const FI: usize, T: Tables<
             // Eight synapses an iteration, written out: optimised for speed the compiler
             // unrolls the loop so itself, optimised for size (the `small` profile) it would
             // not, and the loop's counters and the registers they take would cost the M0
-            // about 4 instructions a synapse. The same additions in the same order.
+            // about 5 instructions a synapse. The same additions in the same order.
             let (t8, t_rest) = targets.as_chunks::<8>();
             let (w8, w_rest) = weights.as_chunks::<8>();
             for ([t0, t1, t2, t3, t4, t5, t6, t7], [q0, q1, q2, q3, q4, q5, q6, q7]) in
