@@ -88,12 +88,12 @@ program_env = DefaultEnvironment()  # noqa: F821
 program_env.Append(LIBPATH=[lib_dir], LIBS=["alsm"])
 # The header written beside the library says which features it holds (ALSM_FEATURES). It
 # goes before the library's include directory, whose committed header describes the default
-# build, in the environment of the project's own sources (projenv) and in the library's.
+# build, in the environment of the project's own sources (projenv; the library's own compiles
+# nothing).
 try:
     Import("projenv")  # noqa: F821
 except Exception:  # a PlatformIO that does not give it to library scripts
     projenv = program_env
-for build_env in (env, projenv):  # noqa: F821
-    build_env.Prepend(CPPPATH=[os.path.join(lib_dir, "include")])
+projenv.Prepend(CPPPATH=[os.path.join(lib_dir, "include")])  # noqa: F821
 if target:
     program_env.Append(LINKFLAGS=["-Wl,--gc-sections"])

@@ -172,12 +172,14 @@ grep -qx '#define ALSM_FEATURES 2' "$pio_lib_dir/include/alsm.h" \
   || { echo "FAILED: the PlatformIO build's header does not say fixed point only"; exit 1; }
 cmp -s "$pio_lib_dir/libalsm.a" "$small_lib" \
   || { echo "FAILED: PlatformIO's library differs from the CMake package's of the same build"; exit 1; }
+# An unknown profile and an unknown core stop the build, each with a message that names
+# the option to set.
 report=$(standin cortex-m0 custom_alsm_cargo_profile=fast)
-grep -q '"status": 1' <<<"$report" && grep -q 'release or small' "$tmp/log" \
-  || { echo "FAILED: an unknown cargo profile did not stop the build: $report"; exit 1; }
+expect status 1
+grep -q 'release or small' "$tmp/log" || { cat "$tmp/log"; echo "FAILED: no message for the profile"; exit 1; }
 report=$(standin cortex-a9)
-grep -q '"status": 1' <<<"$report" && grep -q 'custom_alsm_rust_target' "$tmp/log" \
-  || { echo "FAILED: an unknown core did not stop the build: $report"; exit 1; }
+expect status 1
+grep -q 'custom_alsm_rust_target' "$tmp/log" || { cat "$tmp/log"; echo "FAILED: no message for the core"; exit 1; }
 step "host consumer refuses the Cortex-M4F package"
 if cmake -S c_examples/cmake -B "$tmp/consumer-mismatch" -DCMAKE_PREFIX_PATH="$tmp/cortex-m4f" \
   >"$tmp/log" 2>&1; then
